@@ -103,6 +103,8 @@ class World:
         """All static edges as an (S, 4) array of x0, y0, x1, y1."""
         segs = []
         for poly in self.polygons():
+            if _signed_area(poly) < 0:       # wind counter-clockwise (lidar culls back faces)
+                poly = poly[::-1]
             nxt = np.roll(poly, -1, axis=0)
             segs.append(np.hstack([poly, nxt]))
         return np.vstack(segs) if segs else np.zeros((0, 4))
@@ -112,6 +114,11 @@ class World:
         rows = [(c.center[0], c.center[1], c.radius) for c in self.obstacles
                 if isinstance(c, Circle)]
         return np.asarray(rows, dtype=float).reshape(-1, 3)
+
+
+def _signed_area(poly: np.ndarray) -> float:
+    x, y = poly[:, 0], poly[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
 
 # ---- loading and validation -------------------------------------------------------------
@@ -178,8 +185,7 @@ def _obstacle(item, source, where):
             _fail(source, f'{where}.points', 'expected a list of at least 3 [x, y] points')
         points = tuple(_vector(p, 2, source, f'{where}.points[{i}]') for i, p in enumerate(pts))
         arr = np.asarray(points)
-        area = 0.5 * np.sum(arr[:, 0] * np.roll(arr[:, 1], -1) - np.roll(arr[:, 0], -1) * arr[:, 1])
-        if abs(area) < 1e-9:
+        if abs(_signed_area(arr)) < 1e-9:
             _fail(source, f'{where}.points', 'polygon has zero area')
         if not _convex(arr):
             _fail(source, f'{where}.points', 'polygon must be convex (split it into several)')
@@ -264,15 +270,15 @@ def load_world(path: str | pathlib.Path, seed: int | None = None) -> World:
 
 
 def builtin_worlds_dir() -> pathlib.Path:
-    """The installed worlds/ folder (share/rl_nav_sim/worlds), or the source tree's."""
+    """The worlds/ folder: beside the package in a source tree, else share/rl_nav_sim."""
+    source_tree = pathlib.Path(__file__).resolve().parents[1] / 'worlds'
+    if source_tree.is_dir():
+        return source_tree
     try:
         from ament_index_python.packages import get_package_share_directory
-        share = pathlib.Path(get_package_share_directory('rl_nav_sim')) / 'worlds'
-        if share.is_dir():
-            return share
-    except Exception:   # not installed through ament (plain checkout, unit tests)
-        pass
-    return pathlib.Path(__file__).resolve().parents[1] / 'worlds'
+        return pathlib.Path(get_package_share_directory('rl_nav_sim')) / 'worlds'
+    except Exception:   # not installed through ament: nothing built in
+        return source_tree
 
 
 def resolve_world(name_or_path: str, seed: int | None = None) -> World:
