@@ -23,6 +23,7 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
+            'sim_node = rl_nav_sim.sim_node:main',
         ],
     },
 )

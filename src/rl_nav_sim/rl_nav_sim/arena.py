@@ -73,11 +73,15 @@ class Arena:
             shape.friction = 0.0
             shape.filter = pymunk.ShapeFilter(group=j + 1)   # queries can skip own body
             body.position = (-10.0 - 3 * j, -10.0)      # parked outside until placed
+            body.velocity_func = self._make_drive(j)
             self.space.add(body, shape)
             self.bodies.append(body)
             self.shapes.append(shape)
             self._shape_robot[shape] = j
         self.touching = np.zeros(len(self.robot_ids), dtype=bool)
+        self.drive = np.zeros((len(self.robot_ids), 2))   # commanded v, w per robot
+        self._touched_now = np.zeros(len(self.robot_ids), dtype=bool)
+        self._touched_last = np.zeros(len(self.robot_ids), dtype=bool)
         self._static_shapes = []
         self.movers: list[_Mover] = []
         self.set_world(world)
@@ -114,23 +118,43 @@ class Arena:
         body.angle = float(pose[2])
         body.velocity = (0.0, 0.0)
         body.angular_velocity = 0.0
+        self._touched_last[j] = False
         self.space.reindex_shapes_for_body(body)
+
+    def _make_drive(self, j: int):
+        """velocity_func of robot j: the wheels set the velocity, then the contact solver
+        corrects it (pymunk integrates velocities before solving, positions after)."""
+        def drive(body, gravity, damping, dt):
+            v, w = self.drive[j]
+            a = body.angle
+            body.velocity = (v * math.cos(a), v * math.sin(a))
+            body.angular_velocity = w
+        return drive
 
     def _on_contact(self, arbiter, space, data):
         for shape in arbiter.shapes:
             j = self._shape_robot.get(shape)
             if j is not None:
-                self.touching[j] = True
+                self._touched_now[j] = True
 
     def substep(self, v: np.ndarray, w: np.ndarray, dt: float):
         """Drive robots at body-frame (v, w) for dt seconds; move obstacles; step physics."""
+        self.drive[:, 0] = v
+        self.drive[:, 1] = w
+        # Free robots move at the new command in this very substep (no actuation lag); a
+        # robot touching something keeps the velocity the solver left it, so it does not
+        # push into the obstacle (the command is re-applied before solving, in _drive).
         for j, body in enumerate(self.bodies):
-            a = body.angle
-            body.velocity = (v[j] * math.cos(a), v[j] * math.sin(a))
-            body.angular_velocity = w[j]
+            if not self._touched_last[j]:
+                a = body.angle
+                body.velocity = (v[j] * math.cos(a), v[j] * math.sin(a))
+                body.angular_velocity = w[j]
+        self._touched_now[:] = False
         for mover in self.movers:
             mover.update(dt)
         self.space.step(dt)
+        self._touched_last[:] = self._touched_now
+        self.touching |= self._touched_now
 
     def poses(self) -> np.ndarray:
         return np.array([(b.position.x, b.position.y, b.angle) for b in self.bodies])

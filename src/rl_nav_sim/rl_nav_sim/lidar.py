@@ -63,8 +63,7 @@ def _expand(counts: np.ndarray):
     """For pairs with `counts` beams each: (pair index, offset within pair) per beam."""
     total = int(counts.sum())
     pair = np.repeat(np.arange(len(counts)), counts)
-    starts = np.cumsum(counts) - counts
-    offset = np.arange(total) - np.repeat(starts, counts)
+    offset = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
     return pair, offset
 
 
@@ -72,55 +71,26 @@ class Lidar:
     """Casts scans for R sensors at once. Geometry is given in the world frame.
 
     Segments must come from closed polygons wound counter-clockwise (World.segments()
-    guarantees it): a sensor outside a polygon can then only see the edges that face it,
-    and the others are skipped (back-face culling).
+    guarantees it): a sensor outside a polygon sees only the edges that face it, and the
+    others are skipped (back-face culling). A front face, seen from the sensor, runs
+    clockwise from its first to its second endpoint, which fixes its angular interval.
     """
 
     def __init__(self, config: LidarConfig, rng: np.random.Generator | None = None):
         self.config = config
         self.rng = rng if rng is not None else np.random.default_rng(0)
-        angles = config.beam_angles()
-        self._cos, self._sin = np.cos(angles), np.sin(angles)
+        self._angles = config.beam_angles()
+        self._seg_src = None
 
-    def _beam_ranges(self, rel_lo, rel_hi):
-        """Beam index intervals [k0, k1] (possibly empty) covering relative angles.
-
-        With a full circle one interval suffices (indices are taken modulo beams); a
-        partial field of view needs the interval shifted by -2pi and +2pi as well, since a
-        shape's interval may straddle +-pi.
-        """
-        c = self.config
-        inc = c.angle_increment if c.beams > 1 else 1.0
-
-        def interval(shift):
-            k0 = np.ceil((rel_lo + shift - c.angle_min) / inc - 1e-9).astype(np.int64)
-            k1 = np.floor((rel_hi + shift - c.angle_min) / inc + 1e-9).astype(np.int64)
-            return k0, k1
-
-        if c.full_circle:
-            k0, k1 = interval(0.0)
-            return [(k0, np.minimum(k1, k0 + c.beams - 1))]
-        out = []
-        for shift in (0.0, -TWO_PI, TWO_PI):
-            k0, k1 = interval(shift)
-            out.append((np.maximum(k0, 0), np.minimum(k1, c.beams - 1)))
-        return out
-
-    def _beams_of(self, lo, hi):
-        """Expanded (pair, beam) arrays for angular intervals [lo, hi] per pair."""
-        pairs, beams = [], []
-        for k0, k1 in self._beam_ranges(lo, hi):
-            counts = np.maximum(k1 - k0 + 1, 0)
-            pair, off = _expand(counts)
-            if len(pair):
-                pairs.append(pair)
-                beams.append((k0[pair] + off) % self.config.beams)
-        if len(pairs) == 1:
-            return pairs[0], beams[0]
-        if not pairs:
-            empty = np.zeros(0, dtype=np.int64)
-            return empty, empty
-        return np.concatenate(pairs), np.concatenate(beams)
+    def _segment_parts(self, segments):
+        """Endpoints, edge vectors, midpoints and half-lengths, cached per array."""
+        if segments is not self._seg_src:
+            segs = np.asarray(segments, dtype=float)
+            ex, ey = segs[:, 2] - segs[:, 0], segs[:, 3] - segs[:, 1]
+            self._seg_parts = (segs[:, 0], segs[:, 1], ex, ey,
+                               segs[:, 0] + ex / 2, segs[:, 1] + ey / 2, np.hypot(ex, ey) / 2)
+            self._seg_src = segments
+        return self._seg_parts
 
     def cast(self, origins, headings, segments=None, segment_owner=None, circles=None,
              circle_owner=None, circle_exclude=None, sensor_owner=None, add_noise=True):
@@ -133,26 +103,91 @@ class Lidar:
         to (a robot's own body), or -1.
         """
         c = self.config
+        beams = c.beams
         origins = np.asarray(origins, dtype=float).reshape(-1, 2)
         headings = np.asarray(headings, dtype=float).reshape(-1)
         n = len(origins)
-        flat = np.full(n * c.beams, np.inf)
-        cos_h, sin_h = np.cos(headings), np.sin(headings)
-        hits = []
+        ox, oy = origins[:, 0:1], origins[:, 1:2]
+        flat = np.full(n * beams, np.inf)
+        lo_parts, span_parts, robot_parts = [], [], []
+
+        # -- segment pairs: (robot, front-facing segment within range) --
+        n_seg = 0
         if segments is not None and len(segments):
-            hits.append(self._cast_segments(origins, cos_h, sin_h,
-                                            np.asarray(segments, dtype=float),
-                                            segment_owner, sensor_owner))
+            ax, ay, ex, ey, mx, my, half = self._segment_parts(segments)
+            rx, ry = ax - ox, ay - oy                          # (R, S)
+            ok = rx * ey < ry * ex                             # cross(a - o, e) < 0
+            ok &= np.hypot(mx - ox, my - oy) - half <= c.range_max
+            if segment_owner is not None and sensor_owner is not None:
+                ok &= np.asarray(sensor_owner)[:, None] == np.asarray(segment_owner)[None, :]
+            r_s, s_s = np.nonzero(ok)
+            n_seg = len(r_s)
+            if n_seg:
+                pax, pay = rx[r_s, s_s], ry[r_s, s_s]
+                pex, pey = ex[s_s], ey[s_s]
+                seg_cross = pax * pey - pay * pex              # < 0 for front faces
+                head = headings[r_s]
+                hi = np.arctan2(pay, pax) - head
+                lo = np.arctan2(pay + pey, pax + pex) - head
+                lo_parts.append(lo)
+                span_parts.append((hi - lo) % TWO_PI)
+                robot_parts.append(r_s)
+
+        # -- circle pairs: (robot, circle within range, sensor outside it) --
+        n_circ = 0
         if circles is not None and len(circles):
-            hits.append(self._cast_circles(origins, cos_h, sin_h,
-                                           np.asarray(circles, dtype=float),
-                                           circle_owner, circle_exclude, sensor_owner))
-        hits = [h for h in hits if h is not None]
-        if hits:
-            index = np.concatenate([h[0] for h in hits]) if len(hits) > 1 else hits[0][0]
-            value = np.concatenate([h[1] for h in hits]) if len(hits) > 1 else hits[0][1]
-            np.minimum.at(flat, index, value)
-        ranges = flat.reshape(n, c.beams)
+            circles = np.asarray(circles, dtype=float)
+            cr = circles[:, 2]
+            px, py = circles[:, 0] - ox, circles[:, 1] - oy    # (R, C)
+            d2 = px * px + py * py
+            ok = (d2 > cr * cr) & (d2 <= (c.range_max + cr) ** 2)
+            if circle_owner is not None and sensor_owner is not None:
+                ok &= np.asarray(sensor_owner)[:, None] == np.asarray(circle_owner)[None, :]
+            if circle_exclude is not None:
+                ok &= np.asarray(circle_exclude)[None, :] != np.arange(n)[:, None]
+            r_c, c_c = np.nonzero(ok)
+            n_circ = len(r_c)
+            if n_circ:
+                qx, qy, qd2 = px[r_c, c_c], py[r_c, c_c], d2[r_c, c_c]
+                qr2 = cr[c_c] ** 2
+                half_angle = np.arcsin(np.sqrt(qr2 / qd2))
+                lo = np.arctan2(qy, qx) - headings[r_c] - half_angle
+                lo_parts.append(lo)
+                span_parts.append(2.0 * half_angle)
+                robot_parts.append(r_c)
+
+        if lo_parts:
+            lo = np.concatenate(lo_parts) if len(lo_parts) > 1 else lo_parts[0]
+            span = np.concatenate(span_parts) if len(span_parts) > 1 else span_parts[0]
+            robot = np.concatenate(robot_parts) if len(robot_parts) > 1 else robot_parts[0]
+            lo = (lo + math.pi) % TWO_PI - math.pi
+            dirs = self._angles[None, :] + headings[:, None]
+            cos_t, sin_t = np.cos(dirs).ravel(), np.sin(dirs).ravel()
+            index_parts, t_parts = [], []
+            for shift in ((0.0,) if c.full_circle else (0.0, -TWO_PI)):
+                k0, counts = self._beam_interval(lo + shift, span)
+                if not counts.any():
+                    continue
+                pair, off = _expand(counts)
+                beam = k0[pair] + off
+                if c.full_circle:
+                    beam %= beams
+                index = robot[pair] * beams + beam
+                dx, dy = cos_t[index], sin_t[index]
+                split = int(counts[:n_seg].sum())
+                if split:   # ray-segment: t = cross(a, e) / cross(d, e)
+                    ps = pair[:split]
+                    t_parts.append(seg_cross[ps] / (dx[:split] * pey[ps] - dy[:split] * pex[ps]))
+                if split < len(pair):   # ray-circle: nearest root of |t d - p| = r
+                    pc = pair[split:] - n_seg
+                    cx_, cy_ = qx[pc], qy[pc]
+                    proj = cx_ * dx[split:] + cy_ * dy[split:]
+                    disc = np.maximum(qr2[pc] - qd2[pc] + proj * proj, 0.0)
+                    t_parts.append(proj - np.sqrt(disc))
+                index_parts.append(index)
+            if index_parts:
+                np.minimum.at(flat, np.concatenate(index_parts), np.concatenate(t_parts))
+        ranges = flat.reshape(n, beams)
         if add_noise and c.noise_std > 0:
             hit = np.isfinite(ranges)
             ranges[hit] += self.rng.normal(0.0, c.noise_std, size=int(hit.sum()))
@@ -160,77 +195,14 @@ class Lidar:
         ranges[ranges < c.range_min] = -np.inf
         return ranges
 
-    @staticmethod
-    def _to_sensor_frame(px, py, origins, cos_h, sin_h):
-        """World points (R, K) -> sensor-frame coordinates (R, K)."""
-        dx = px - origins[:, 0:1]
-        dy = py - origins[:, 1:2]
-        return (dx * cos_h[:, None] + dy * sin_h[:, None],
-                -dx * sin_h[:, None] + dy * cos_h[:, None])
-
-    # ---- segments ---------------------------------------------------------------------
-    def _cast_segments(self, origins, cos_h, sin_h, segs, owner, sensor_owner):
+    def _beam_interval(self, lo, span):
+        """First beam index and beam count inside [lo, lo + span] (relative angles)."""
         c = self.config
-        ax, ay = self._to_sensor_frame(segs[None, :, 0], segs[None, :, 1], origins, cos_h, sin_h)
-        bx, by = self._to_sensor_frame(segs[None, :, 2], segs[None, :, 3], origins, cos_h, sin_h)
-        ex, ey = bx - ax, by - ay
-        # front faces of CCW polygons only: the sensor is on the edge's outer side
-        ok = ax * ey - ay * ex < 0
-        # out of range: the segment's nearest point is farther than range_max
-        length2 = np.maximum(ex * ex + ey * ey, 1e-18)
-        t = np.clip(-(ax * ex + ay * ey) / length2, 0.0, 1.0)
-        ok &= np.hypot(ax + t * ex, ay + t * ey) <= c.range_max
-        if owner is not None and sensor_owner is not None:
-            ok &= np.asarray(sensor_owner)[:, None] == np.asarray(owner)[None, :]
-        r_idx, s_idx = np.nonzero(ok)
-        if not len(r_idx):
-            return None
-        pax, pay = ax[r_idx, s_idx], ay[r_idx, s_idx]
-        pex, pey = ex[r_idx, s_idx], ey[r_idx, s_idx]
-        # seen from outside a CCW polygon, a front face runs clockwise: from b to a
-        hi = np.arctan2(pay, pax)
-        lo = np.arctan2(pay + pey, pax + pex)
-        lo = np.where(lo > hi, lo - TWO_PI, lo)
-        pair, beam = self._beams_of(lo, hi)
-        if not len(pair):
-            return None
-        dx, dy = self._cos[beam], self._sin[beam]
-        qax, qay, qex, qey = pax[pair], pay[pair], pex[pair], pey[pair]
-        denom = dx * qey - dy * qex
-        denom = np.where(np.abs(denom) < 1e-12, np.nan, denom)
-        tt = (qax * qey - qay * qex) / denom
-        u = (qax * dy - qay * dx) / denom
-        valid = (tt >= 0) & (u >= -1e-9) & (u <= 1 + 1e-9)
-        index = r_idx[pair] * c.beams + beam
-        return index[valid], tt[valid]
-
-    # ---- circles ----------------------------------------------------------------------
-    def _cast_circles(self, origins, cos_h, sin_h, circles, owner, exclude, sensor_owner):
-        c = self.config
-        px, py = self._to_sensor_frame(circles[None, :, 0], circles[None, :, 1], origins,
-                                       cos_h, sin_h)
-        d = np.hypot(px, py)
-        rad = np.broadcast_to(circles[None, :, 2], d.shape)
-        ok = (d - rad <= c.range_max) & (d > rad)              # inside a circle: no return
-        if owner is not None and sensor_owner is not None:
-            ok &= np.asarray(sensor_owner)[:, None] == np.asarray(owner)[None, :]
-        if exclude is not None:
-            ok &= np.asarray(exclude)[None, :] != np.arange(len(origins))[:, None]
-        r_idx, c_idx = np.nonzero(ok)
-        if not len(r_idx):
-            return None
-        cx, cy = px[r_idx, c_idx], py[r_idx, c_idx]
-        dd, rr = d[r_idx, c_idx], rad[r_idx, c_idx]
-        centre = np.arctan2(cy, cx)
-        half = np.arcsin(np.clip(rr / dd, 0.0, 1.0))
-        pair, beam = self._beams_of(centre - half, centre + half)
-        if not len(pair):
-            return None
-        dx, dy = self._cos[beam], self._sin[beam]
-        qx, qy, qr = cx[pair], cy[pair], rr[pair]
-        proj = qx * dx + qy * dy
-        disc = qr * qr - ((qx * qx + qy * qy) - proj * proj)
-        valid = (disc >= 0) & (proj > 0)
-        tt = proj - np.sqrt(np.maximum(disc, 0.0))
-        index = r_idx[pair] * c.beams + beam
-        return index[valid], tt[valid]
+        inc = c.angle_increment if c.beams > 1 else 1.0
+        k0 = np.ceil((lo - c.angle_min) / inc - 1e-9).astype(np.int64)
+        k1 = np.floor((lo + span - c.angle_min) / inc + 1e-9).astype(np.int64)
+        if not c.full_circle:
+            k0 = np.maximum(k0, 0)
+            k1 = np.minimum(k1, c.beams - 1)
+        counts = np.clip(k1 - k0 + 1, 0, c.beams)
+        return k0, counts

@@ -33,23 +33,25 @@ class RobotConfig:
                 raise ValueError(f'robot {name} must be a finite number > 0, got {value!r}')
 
 
+def _clip(x, bound):
+    # np.minimum/np.maximum: several times cheaper than np.clip on tiny arrays
+    return np.minimum(np.maximum(x, -bound), bound)
+
+
 def clamp_command(cfg: RobotConfig, v: np.ndarray, w: np.ndarray):
     """Clamp commands (arrays of v, w) to velocity and wheel-speed limits."""
-    v = np.clip(v, -cfg.max_linear_velocity, cfg.max_linear_velocity)
-    w = np.clip(w, -cfg.max_angular_velocity, cfg.max_angular_velocity)
+    v = _clip(v, cfg.max_linear_velocity)
+    w = _clip(w, cfg.max_angular_velocity)
     half = cfg.wheel_base / 2.0
     wheel = np.maximum(np.abs(v - w * half), np.abs(v + w * half))
-    scale = np.where(wheel > cfg.max_wheel_speed,
-                     cfg.max_wheel_speed / np.maximum(wheel, 1e-12), 1.0)
+    scale = cfg.max_wheel_speed / np.maximum(wheel, cfg.max_wheel_speed)
     return v * scale, w * scale
 
 
 def accelerate(cfg: RobotConfig, v_now, w_now, v_target, w_target, dt: float):
     """Move current velocities toward targets within the acceleration limits over dt."""
-    dv = np.clip(v_target - v_now, -cfg.max_linear_acceleration * dt,
-                 cfg.max_linear_acceleration * dt)
-    dw = np.clip(w_target - w_now, -cfg.max_angular_acceleration * dt,
-                 cfg.max_angular_acceleration * dt)
+    dv = _clip(v_target - v_now, cfg.max_linear_acceleration * dt)
+    dw = _clip(w_target - w_now, cfg.max_angular_acceleration * dt)
     return v_now + dv, w_now + dw
 
 
