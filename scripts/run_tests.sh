@@ -7,4 +7,4 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 # A private domain per session (1..100) unless the caller picked one; conftest.py checks it.
 export ROS_DOMAIN_ID=${RL_NAV_TEST_DOMAIN_ID:-$(( ($$ % 100) + 1 ))}
 export PYTHONDONTWRITEBYTECODE=1
-exec python -m pytest tests "$@"
+exec python -m pytest "$@"

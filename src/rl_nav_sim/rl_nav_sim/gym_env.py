@@ -84,7 +84,8 @@ class NavEnv(gym.Env):
         terminated = reached or collided
         truncated = (not terminated) and self._steps >= self.max_steps
         info = {'distance': after, 'goal_reached': reached, 'collision': collided,
-                'clearance': float(self._obs.clearance[0]), 'time': self._obs.time}
+                'clearance': float(self._obs.clearance[0]),
+                'episode_time': self._steps * self.sim.config.control_period}
         return self._pack(self._obs), float(reward), terminated, truncated, info
 
     def render(self):

@@ -205,6 +205,7 @@ class SimNode(Node):
         response.goal_pose = self._pose_stamped(result.goal, 0.0, stamp)
         self._publish_goal(robot)
         self._publish(self.sim.observe(), only=robot)   # first observation of the episode
+        self._last_step_wall = self.steady.now().nanoseconds   # lockstep wait starts anew
         return response
 
     # ---- publishing -------------------------------------------------------------------
