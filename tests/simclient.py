@@ -2,7 +2,7 @@
 
 import threading
 
-from geometry_msgs.msg import Twist
+from geometry_msgs.msg import Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
@@ -24,13 +24,15 @@ def stamp_ns(stamp) -> int:
 class SimClient:
     """Records what one robot's topics carry; optionally answers each scan with a command."""
 
-    def __init__(self, probe, ns: str = ''):
+    def __init__(self, probe, ns: str = '', stamped: bool = False):
         node = probe.node
+        self.stamped = stamped
         self.node, self.ns = node, ns
         self.lock = threading.Lock()
         self.scans, self.odoms, self.contacts, self.clocks = [], [], [], []
         self.controller = None          # f(scan) -> (v, w) or None: answer scans
-        self.cmd_pub = node.create_publisher(Twist, ns + 'cmd_vel', RELIABLE)
+        self.cmd_pub = node.create_publisher(TwistStamped if stamped else Twist,
+                                             ns + 'cmd_vel', RELIABLE)
         node.create_subscription(LaserScan, ns + 'scan', self._on_scan, RELIABLE)
         node.create_subscription(Odometry, ns + 'odom', self._keep(self.odoms), RELIABLE)
         node.create_subscription(Contact, ns + 'contact', self._keep(self.contacts), RELIABLE)
@@ -52,8 +54,9 @@ class SimClient:
                 self.command(*command)
 
     def command(self, v: float, w: float = 0.0):
-        msg = Twist()
-        msg.linear.x, msg.angular.z = float(v), float(w)
+        msg = TwistStamped() if self.stamped else Twist()
+        twist = msg.twist if self.stamped else msg
+        twist.linear.x, twist.angular.z = float(v), float(w)
         self.cmd_pub.publish(msg)
 
     def wait_ready(self, timeout=30.0):

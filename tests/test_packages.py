@@ -17,6 +17,10 @@ UPSTREAM_ROSDEP_KEYS = {'python3-numpy', 'python3-yaml', 'python3-pil', 'python3
 OWN_ROSDEP_KEYS = set(yaml.safe_load((ROOT / 'rosdep' / 'rl_nav.yaml').read_text()))
 
 
+# ROS packages of every real install that the PyPI wheels do not provide.
+NOT_IN_WHEELS = {'tf2_msgs', 'launch', 'launch_ros'}
+
+
 def installed_ros_packages():
     names = set()
     for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
@@ -27,7 +31,8 @@ def installed_ros_packages():
 
 
 def is_ros_package(module: str, known: set) -> bool:
-    return module in known or module.endswith(('_msgs', '_srvs', '_interfaces'))
+    return (module in known or module in NOT_IN_WHEELS
+            or module.endswith(('_msgs', '_srvs', '_interfaces')))
 
 
 def imported_top_level_modules(package_dir: pathlib.Path):
@@ -78,7 +83,7 @@ def test_manifest_declares_every_ros_import(package_dir):
 
 @pytest.mark.parametrize('package_dir', PACKAGES, ids=lambda p: p.name)
 def test_every_dependency_is_a_ros_package_or_a_rosdep_key(package_dir):
-    known = installed_ros_packages() | {p.name for p in PACKAGES} | {'tf2_msgs'}
+    known = installed_ros_packages() | {p.name for p in PACKAGES} | NOT_IN_WHEELS
     _, deps = declared(package_dir)
     unknown = sorted(d for d in deps if d not in known and d not in UPSTREAM_ROSDEP_KEYS
                      and d not in OWN_ROSDEP_KEYS)

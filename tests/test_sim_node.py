@@ -167,3 +167,16 @@ def test_invalid_configuration_exits_with_a_clear_error():
 def _pose2d(x, y, theta):
     from geometry_msgs.msg import Pose2D
     return Pose2D(x=x, y=y, theta=theta)
+
+
+def test_twist_stamped_commands_when_configured(sim, ros_probe):
+    sim(*EMPTY, '-p', 'cmd_vel_stamped:=true')
+    client = SimClient(ros_probe, stamped=True)
+    client.wait_ready()
+    res = client.reset(use_start=True, start=_pose2d(2.0, 4.0, 0.0), use_goal=True)
+    t0 = stamp_ns(res.stamp)
+    client.controller = lambda scan: (0.4, 0.0) if stamp_ns(scan.header.stamp) < t0 + SECOND \
+        else None
+    client.command(0.4)
+    odom = client.odom_at(t0 + SECOND)
+    assert odom.twist.twist.linear.x == pytest.approx(0.4)

@@ -44,15 +44,16 @@ def test_turning_in_place_and_arcs():
 
 def test_velocity_and_wheel_limits():
     cfg = RobotConfig()
-    v, w = clamp_command(cfg, np.array([5.0, -5.0, 0.5]), np.array([0.0, 0.0, 2.0]))
-    assert v[0] == pytest.approx(cfg.max_linear_velocity)
-    assert v[1] == pytest.approx(-cfg.max_linear_velocity)
-    wheel = max(abs(v[2] - w[2] * cfg.wheel_base / 2), abs(v[2] + w[2] * cfg.wheel_base / 2))
-    assert wheel <= cfg.max_wheel_speed + 1e-12
+    assert clamp_command(cfg, 5.0, 0.0) == (cfg.max_linear_velocity, 0.0)
+    assert clamp_command(cfg, -5.0, 0.0) == (-cfg.max_linear_velocity, 0.0)
+    assert clamp_command(cfg, 0.0, -9.0) == (0.0, -cfg.max_angular_velocity)
+    v, w = clamp_command(cfg, 0.5, 2.0)
+    assert max(abs(v - w * cfg.wheel_base / 2), abs(v + w * cfg.wheel_base / 2)) \
+        <= cfg.max_wheel_speed + 1e-12
     tight = RobotConfig(max_wheel_speed=0.3)
-    v, w = clamp_command(tight, np.array([0.5]), np.array([2.0]))
-    assert max(abs(v[0] - w[0] * 0.08), abs(v[0] + w[0] * 0.08)) == pytest.approx(0.3)
-    assert w[0] / v[0] == pytest.approx(4.0)          # curvature kept
+    v, w = clamp_command(tight, 0.5, 2.0)
+    assert max(abs(v - w * 0.08), abs(v + w * 0.08)) == pytest.approx(0.3)
+    assert w / v == pytest.approx(4.0)          # curvature kept
 
 
 def test_over_limit_and_nan_commands():

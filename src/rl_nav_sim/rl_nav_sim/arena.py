@@ -79,7 +79,7 @@ class Arena:
             self.shapes.append(shape)
             self._shape_robot[shape] = j
         self.touching = np.zeros(len(self.robot_ids), dtype=bool)
-        self.drive = np.zeros((len(self.robot_ids), 2))   # commanded v, w per robot
+        self.drive = [(0.0, 0.0)] * len(self.robot_ids)   # commanded v, w per robot
         self._touched_now = np.zeros(len(self.robot_ids), dtype=bool)
         self._touched_last = np.zeros(len(self.robot_ids), dtype=bool)
         self._static_shapes = []
@@ -137,18 +137,18 @@ class Arena:
             if j is not None:
                 self._touched_now[j] = True
 
-    def substep(self, v: np.ndarray, w: np.ndarray, dt: float):
-        """Drive robots at body-frame (v, w) for dt seconds; move obstacles; step physics."""
-        self.drive[:, 0] = v
-        self.drive[:, 1] = w
+    def substep(self, drive, dt: float):
+        """Drive robots at body-frame (v, w) pairs for dt seconds; move obstacles; step."""
+        self.drive = drive
         # Free robots move at the new command in this very substep (no actuation lag); a
         # robot touching something keeps the velocity the solver left it, so it does not
         # push into the obstacle (the command is re-applied before solving, in _drive).
         for j, body in enumerate(self.bodies):
             if not self._touched_last[j]:
+                v, w = drive[j]
                 a = body.angle
-                body.velocity = (v[j] * math.cos(a), v[j] * math.sin(a))
-                body.angular_velocity = w[j]
+                body.velocity = (v * math.cos(a), v * math.sin(a))
+                body.angular_velocity = w
         self._touched_now[:] = False
         for mover in self.movers:
             mover.update(dt)

@@ -10,8 +10,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 
 @dataclass(frozen=True)
 class RobotConfig:
@@ -33,26 +31,26 @@ class RobotConfig:
                 raise ValueError(f'robot {name} must be a finite number > 0, got {value!r}')
 
 
-def _clip(x, bound):
-    # np.minimum/np.maximum: several times cheaper than np.clip on tiny arrays
-    return np.minimum(np.maximum(x, -bound), bound)
-
-
-def clamp_command(cfg: RobotConfig, v: np.ndarray, w: np.ndarray):
-    """Clamp commands (arrays of v, w) to velocity and wheel-speed limits."""
-    v = _clip(v, cfg.max_linear_velocity)
-    w = _clip(w, cfg.max_angular_velocity)
+def clamp_command(cfg: RobotConfig, v: float, w: float) -> tuple[float, float]:
+    """Clamp a command to the velocity limits, then scale it (keeping its curvature) so
+    that neither wheel exceeds max_wheel_speed."""
+    v = min(max(v, -cfg.max_linear_velocity), cfg.max_linear_velocity)
+    w = min(max(w, -cfg.max_angular_velocity), cfg.max_angular_velocity)
     half = cfg.wheel_base / 2.0
-    wheel = np.maximum(np.abs(v - w * half), np.abs(v + w * half))
-    scale = cfg.max_wheel_speed / np.maximum(wheel, cfg.max_wheel_speed)
-    return v * scale, w * scale
+    wheel = max(abs(v - w * half), abs(v + w * half))
+    if wheel > cfg.max_wheel_speed:
+        scale = cfg.max_wheel_speed / wheel
+        v, w = v * scale, w * scale
+    return v, w
 
 
-def accelerate(cfg: RobotConfig, v_now, w_now, v_target, w_target, dt: float):
-    """Move current velocities toward targets within the acceleration limits over dt."""
-    dv = _clip(v_target - v_now, cfg.max_linear_acceleration * dt)
-    dw = _clip(w_target - w_now, cfg.max_angular_acceleration * dt)
-    return v_now + dv, w_now + dw
+def accelerate(cfg: RobotConfig, v_now: float, w_now: float, v_target: float,
+               w_target: float, dt: float) -> tuple[float, float]:
+    """Move the current velocities toward the targets within the acceleration limits."""
+    dv_max = cfg.max_linear_acceleration * dt
+    dw_max = cfg.max_angular_acceleration * dt
+    return (v_now + min(max(v_target - v_now, -dv_max), dv_max),
+            w_now + min(max(w_target - w_now, -dw_max), dw_max))
 
 
 def valid_command(v: float, w: float) -> bool:

@@ -26,6 +26,7 @@ from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 ParameterType)
 from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -83,11 +84,15 @@ class _Robot:
         self.fresh = False            # a command arrived since the last step
         self.last_command_ns = None   # sim time of the last valid command
         self.rejected = 0
+        self.msgs = None              # reused scan, odom, contact messages
 
 
 class SimNode(Node):
     def __init__(self):
         super().__init__('sim')
+        # No per-publisher QoS-event handlers: each is one more entity the executor waits on
+        # every step; subscribers still report incompatible QoS on their side.
+        self._pub_events = PublisherEventCallbacks(use_default_callbacks=False)
         for p in P.PARAMS:
             self.declare_parameter(p.name, p.default, _descriptor(p))
         v = {p.name: self.get_parameter(p.name).value for p in P.PARAMS}
@@ -102,17 +107,17 @@ class SimNode(Node):
         for i in range(n):
             ns = f"{v['robot_prefix']}{i}/" if n > 1 else ''
             self.robots.append(_Robot(i, ns, ns))
-        self.clock_pub = self.create_publisher(ClockMsg, '/clock', SENSOR_PUB)
+        self.clock_pub = self._publisher(ClockMsg, '/clock', SENSOR_PUB)
         self.tf_pub = self.tf_static_pub = None
         if v['publish_tf'] and TFMessage is not None:
-            self.tf_pub = self.create_publisher(TFMessage, '/tf', SENSOR_PUB)
-            self.tf_static_pub = self.create_publisher(TFMessage, '/tf_static', LATCHED)
+            self.tf_pub = self._publisher(TFMessage, '/tf', SENSOR_PUB)
+            self.tf_static_pub = self._publisher(TFMessage, '/tf_static', LATCHED)
         twist_type = TwistStamped if v['cmd_vel_stamped'] else Twist
         for r in self.robots:
-            r.scan_pub = self.create_publisher(LaserScan, r.ns + 'scan', SENSOR_PUB)
-            r.odom_pub = self.create_publisher(Odometry, r.ns + 'odom', SENSOR_PUB)
-            r.contact_pub = self.create_publisher(Contact, r.ns + 'contact', SENSOR_PUB)
-            r.goal_pub = self.create_publisher(PoseStamped, r.ns + 'goal_pose', LATCHED)
+            r.scan_pub = self._publisher(LaserScan, r.ns + 'scan', SENSOR_PUB)
+            r.odom_pub = self._publisher(Odometry, r.ns + 'odom', SENSOR_PUB)
+            r.contact_pub = self._publisher(Contact, r.ns + 'contact', SENSOR_PUB)
+            r.goal_pub = self._publisher(PoseStamped, r.ns + 'goal_pose', LATCHED)
             r.cmd_sub = self.create_subscription(
                 twist_type, r.ns + 'cmd_vel', lambda m, r=r: self._on_cmd(r, m), COMMAND_SUB)
             r.reset_srv = self.create_service(
@@ -137,6 +142,9 @@ class SimNode(Node):
             f"simulating {n} robot(s) in '{v['world']}' ({v['mode']}, "
             f"{v['control_period']} s/step, {v['lidar_beams']} beams); tf "
             f"{'on' if self.tf_pub else 'off (tf2_msgs not installed)'}")
+
+    def _publisher(self, msg_type, topic, qos):
+        return self.create_publisher(msg_type, topic, qos, event_callbacks=self._pub_events)
 
     # ---- time -------------------------------------------------------------------------
     def sim_time_ns(self) -> int:
@@ -234,6 +242,20 @@ class SimNode(Node):
                     scan_time=self.v['control_period'], range_min=c.range_min,
                     range_max=c.range_max)
 
+    def _messages(self, robot):
+        """The robot's scan, odom and contact messages, built once and reused every step
+        (constructing an Odometry costs more than filling one)."""
+        if robot.msgs is None:
+            scan = LaserScan(**self._scan_template)
+            scan.header.frame_id = self._frame(robot, 'laser_frame')
+            odom = Odometry()
+            odom.header.frame_id = self._frame(robot, 'odom_frame')
+            odom.child_frame_id = self._frame(robot, 'base_frame')
+            contact = Contact()
+            contact.header.frame_id = self._frame(robot, 'base_frame')
+            robot.msgs = (scan, odom, contact)
+        return robot.msgs
+
     def _publish(self, obs, only: _Robot | None = None):
         stamp = self._stamp()
         if only is None:
@@ -241,30 +263,23 @@ class SimNode(Node):
         transforms = []
         for r in (self.robots if only is None else [only]):
             i = r.index
-            scan = LaserScan(**self._scan_template)
+            scan, odom, contact = self._messages(r)
             scan.header.stamp = stamp
-            scan.header.frame_id = self._frame(r, 'laser_frame')
             ranges = array.array('f')
             ranges.frombytes(obs.scans[i].astype(np.float32).tobytes())
             scan.ranges = ranges
             r.scan_pub.publish(scan)
 
-            x, y, theta = (float(a) for a in obs.poses[i])
-            odom = Odometry()
+            x, y, theta = obs.poses[i].tolist()
             odom.header.stamp = stamp
-            odom.header.frame_id = self._frame(r, 'odom_frame')
-            odom.child_frame_id = self._frame(r, 'base_frame')
-            odom.pose.pose.position.x, odom.pose.pose.position.y = x, y
+            position, orientation = odom.pose.pose.position, odom.pose.pose.orientation
+            position.x, position.y = x, y
             q = yaw_quaternion(theta)
-            (odom.pose.pose.orientation.x, odom.pose.pose.orientation.y,
-             odom.pose.pose.orientation.z, odom.pose.pose.orientation.w) = q
-            odom.twist.twist.linear.x = float(obs.twists[i, 0])
-            odom.twist.twist.angular.z = float(obs.twists[i, 1])
+            orientation.z, orientation.w = q[2], q[3]
+            odom.twist.twist.linear.x, odom.twist.twist.angular.z = obs.twists[i].tolist()
             r.odom_pub.publish(odom)
 
-            contact = Contact()
             contact.header.stamp = stamp
-            contact.header.frame_id = self._frame(r, 'base_frame')
             contact.in_contact = bool(obs.contact[i])
             contact.contact_count = int(obs.contact_count[i])
             contact.clearance = float(obs.clearance[i])
@@ -272,11 +287,11 @@ class SimNode(Node):
 
             if self.tf_pub is not None:
                 tf = TransformStamped()
-                tf.header = odom.header
+                tf.header.stamp = stamp
+                tf.header.frame_id = odom.header.frame_id
                 tf.child_frame_id = odom.child_frame_id
                 tf.transform.translation.x, tf.transform.translation.y = x, y
-                (tf.transform.rotation.x, tf.transform.rotation.y, tf.transform.rotation.z,
-                 tf.transform.rotation.w) = q
+                tf.transform.rotation.z, tf.transform.rotation.w = q[2], q[3]
                 transforms.append(tf)
         if transforms:
             self.tf_pub.publish(TFMessage(transforms=transforms))

@@ -92,8 +92,9 @@ class Simulator:
         for a, arena in enumerate(self.arenas):
             for j, rid in enumerate(arena.robot_ids):
                 self.arena_of[rid], self.slot_of[rid] = a, j
-        self.v_state = np.zeros(n_robots)
-        self.w_state = np.zeros(n_robots)
+        self._drive_state = [(0.0, 0.0)] * n_robots     # wheels' current v, w per robot
+        # robot ids in the order of the arenas' concatenated per-robot arrays -> robot order
+        self._arena_order = np.argsort(np.concatenate([a.robot_ids for a in self.arenas]))
         self.goals = np.zeros((n_robots, 2))
         self.episode_ids = np.full(n_robots, -1, dtype=np.int64)
         self.contact_count = np.zeros(n_robots, dtype=np.int64)
@@ -170,7 +171,7 @@ class Simulator:
             raise ResetError(f'start {s[:2]} is inside or within {radius} m of an obstacle')
         arena.place(j, s)
         self.goals[i] = g
-        self.v_state[i] = self.w_state[i] = 0.0
+        self._drive_state[i] = (0.0, 0.0)
         self.contact_count[i] = 0
         self._last_contact[i] = False
         self.episode_ids[i] += 1
@@ -183,22 +184,27 @@ class Simulator:
         Non-finite commands stop their robot (the node warns about them); others are
         clamped to the robot's limits and reached under its acceleration limits.
         """
-        cmd = np.array(commands, dtype=float).reshape(self.n, 2)
-        cmd[~np.isfinite(cmd).all(axis=1)] = 0.0
-        v_t, w_t = clamp_command(self.robot_cfg, cmd[:, 0], cmd[:, 1])
+        cmd = np.asarray(commands, dtype=float).reshape(self.n, 2).tolist()
+        cfg = self.robot_cfg
+        targets = []
+        for v, w in cmd:   # plain floats: a handful of robots, cheaper than numpy
+            if not (math.isfinite(v) and math.isfinite(w)):
+                v = w = 0.0
+            targets.append(clamp_command(cfg, v, w))
         dt = self.config.control_period / self.config.substeps
+        state = self._drive_state
         for arena in self.arenas:
             arena.touching[:] = False
         for _ in range(self.config.substeps):
-            self.v_state, self.w_state = accelerate(self.robot_cfg, self.v_state,
-                                                    self.w_state, v_t, w_t, dt)
+            for i, (vt, wt) in enumerate(targets):
+                state[i] = accelerate(cfg, state[i][0], state[i][1], vt, wt, dt)
             for arena in self.arenas:
-                ids = arena.robot_ids
-                arena.substep(self.v_state[ids], self.w_state[ids], dt)
+                arena.substep([state[i] for i in arena.robot_ids], dt)
         self.step_count += 1
-        contact = np.zeros(self.n, dtype=bool)
-        for arena in self.arenas:
-            contact[arena.robot_ids] = arena.touching
+        if len(self.arenas) == 1:
+            contact = self.arenas[0].touching.copy()
+        else:
+            contact = np.concatenate([a.touching for a in self.arenas])[self._arena_order]
         self._last_contact = contact
         self.contact_count += contact
         return self.observe()
