@@ -59,12 +59,12 @@ class LidarConfig:
         return self.angle_min + np.arange(self.beams) * self.angle_increment
 
 
-def _expand(counts: np.ndarray):
-    """For pairs with `counts` beams each: (pair index, offset within pair) per beam."""
+def _expand(counts: np.ndarray, k0: np.ndarray):
+    """For pairs covering counts[p] beams from k0[p]: (pair index, beam index) per beam."""
     total = int(counts.sum())
     pair = np.repeat(np.arange(len(counts)), counts)
-    offset = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
-    return pair, offset
+    beam = np.repeat(k0 - (np.cumsum(counts) - counts), counts) + np.arange(total)
+    return pair, beam
 
 
 class Lidar:
@@ -80,6 +80,7 @@ class Lidar:
         self.config = config
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self._angles = config.beam_angles()
+        self._inv_inc = 1.0 / config.angle_increment if config.beams > 1 else 1.0
         self._seg_src = None
 
     def _segment_parts(self, segments):
@@ -168,8 +169,7 @@ class Lidar:
                 k0, counts = self._beam_interval(lo + shift, span)
                 if not counts.any():
                     continue
-                pair, off = _expand(counts)
-                beam = k0[pair] + off
+                pair, beam = _expand(counts, k0)
                 if c.full_circle:
                     beam %= beams
                 index = robot[pair] * beams + beam
@@ -198,11 +198,14 @@ class Lidar:
     def _beam_interval(self, lo, span):
         """First beam index and beam count inside [lo, lo + span] (relative angles)."""
         c = self.config
-        inc = c.angle_increment if c.beams > 1 else 1.0
-        k0 = np.ceil((lo - c.angle_min) / inc - 1e-9).astype(np.int64)
-        k1 = np.floor((lo + span - c.angle_min) / inc + 1e-9).astype(np.int64)
-        if not c.full_circle:
-            k0 = np.maximum(k0, 0)
-            k1 = np.minimum(k1, c.beams - 1)
-        counts = np.clip(k1 - k0 + 1, 0, c.beams)
-        return k0, counts
+        x = (lo - c.angle_min) * self._inv_inc
+        k0 = np.ceil(x - 1e-9)
+        counts = np.floor(x + span * self._inv_inc + 1e-9) - k0 + 1.0
+        if not c.full_circle:   # only beams 0 .. beams-1 exist
+            low = np.maximum(k0, 0.0)
+            counts -= low - k0
+            k0 = low
+            np.minimum(counts, c.beams - k0, out=counts)
+        np.minimum(counts, c.beams, out=counts)
+        np.maximum(counts, 0.0, out=counts)
+        return k0.astype(np.int64), counts.astype(np.int64)
