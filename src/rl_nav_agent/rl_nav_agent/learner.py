@@ -1,0 +1,140 @@
+"""The trainer's core: transitions in, gradient updates, policy weights and checkpoints out.
+
+Off-policy algorithms (SAC; TD3 and DDPG share the interface) learn from a replay buffer
+once `learning_starts` transitions have arrived, keeping `updates_per_step` gradient
+updates per received transition (the update-to-data ratio). Per-publisher sequence numbers
+are tracked to count lost transitions.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from rl_nav_agent.networks import describe
+from rl_nav_agent.replay_buffer import ReplayBuffer
+from rl_nav_agent.sac import SAC, SACConfig
+from rl_nav_agent.weights import PolicyBundle, export_actor
+
+CHECKPOINT_FORMAT = 1
+
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    algorithm: str = 'sac'
+    buffer_size: int = 300_000
+    learning_starts: int = 2_000
+    updates_per_step: float = 1.0      # update-to-data ratio
+    batch_size: int = 256
+    hidden: tuple = (256, 256)
+    gamma: float = 0.99
+    tau: float = 0.005
+    lr: float = 3e-4
+    seed: int = 0
+
+
+class SequenceTracker:
+    """Counts messages missing from each publisher's sequence (gaps), and restarts."""
+
+    def __init__(self):
+        self.last = {}
+        self.lost = 0
+        self.restarts = 0
+
+    def see(self, publisher: str, sequence: int):
+        last = self.last.get(publisher)
+        if last is not None:
+            if sequence > last + 1:
+                self.lost += sequence - last - 1
+            elif sequence <= last:        # the publisher restarted its count
+                self.restarts += 1
+        self.last[publisher] = sequence
+
+
+def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
+    if cfg.algorithm == 'sac':
+        return SAC(obs_dim, act_dim, SACConfig(hidden=tuple(cfg.hidden), actor_lr=cfg.lr,
+                                               critic_lr=cfg.lr, alpha_lr=cfg.lr,
+                                               gamma=cfg.gamma, tau=cfg.tau,
+                                               batch_size=cfg.batch_size), seed=cfg.seed)
+    raise ValueError(f"algorithm '{cfg.algorithm}' is not available in the trainer yet "
+                     "(available: sac)")
+
+
+class Learner:
+    def __init__(self, cfg: LearnerConfig, obs_dim: int, act_dim: int):
+        self.cfg, self.obs_dim, self.act_dim = cfg, obs_dim, act_dim
+        self.algo = make_algorithm(cfg, obs_dim, act_dim)
+        self.buffer = ReplayBuffer(obs_dim, act_dim, cfg.buffer_size, seed=cfg.seed)
+        self.sequences = SequenceTracker()
+        self.env_steps = 0
+        self.rejected = 0
+        self.version = 0
+        self.last_stats = {}
+        self._rate = (time.monotonic(), 0)
+        self.updates_per_second = 0.0
+
+    @property
+    def updates(self) -> int:
+        return self.algo.updates
+
+    def add(self, publisher: str, sequence: int, obs, act, reward: float, next_obs,
+            terminated: bool) -> bool:
+        """Store a transition; False (and counted) if its shape or values are unusable."""
+        self.sequences.see(publisher, sequence)
+        obs = np.asarray(obs, np.float32)
+        next_obs = np.asarray(next_obs, np.float32)
+        act = np.asarray(act, np.float32)
+        if (obs.shape != (self.obs_dim,) or next_obs.shape != (self.obs_dim,)
+                or act.shape != (self.act_dim,) or not np.isfinite(reward)
+                or not (np.all(np.isfinite(obs)) and np.all(np.isfinite(next_obs))
+                        and np.all(np.isfinite(act)))):
+            self.rejected += 1
+            return False
+        self.buffer.add(obs, act, reward, next_obs, terminated)
+        self.env_steps += 1
+        return True
+
+    def updates_due(self) -> int:
+        if self.env_steps < self.cfg.learning_starts or len(self.buffer) == 0:
+            return 0
+        target = int((self.env_steps - self.cfg.learning_starts + 1) * self.cfg.updates_per_step)
+        return max(target - self.updates, 0)
+
+    def update(self, n: int) -> int:
+        for _ in range(n):
+            self.last_stats = self.algo.update(self.buffer.sample(self.cfg.batch_size))
+        now = time.monotonic()
+        t0, u0 = self._rate
+        if now - t0 >= 2.0:
+            self.updates_per_second = (self.updates - u0) / (now - t0)
+            self._rate = (now, self.updates)
+        return n
+
+    def policy(self) -> PolicyBundle:
+        self.version += 1
+        actor = self.algo.actor
+        network = describe(actor, self.obs_dim, self.cfg.hidden, 'relu')
+        return export_actor(actor, self.version, self.cfg.algorithm, network, self.obs_dim,
+                            self.act_dim, gradient_steps=self.updates,
+                            env_steps=self.env_steps)
+
+    # ---- checkpoints ----------------------------------------------------------------
+    def state(self) -> dict:
+        return {'format': CHECKPOINT_FORMAT, 'algorithm': self.cfg.algorithm,
+                'obs_dim': self.obs_dim, 'act_dim': self.act_dim,
+                'algo': self.algo.state_dict(), 'env_steps': self.env_steps,
+                'version': self.version, 'lost': self.sequences.lost}
+
+    def restore(self, state: dict):
+        for key, mine in (('algorithm', self.cfg.algorithm), ('obs_dim', self.obs_dim),
+                          ('act_dim', self.act_dim)):
+            if state.get(key) != mine:
+                raise ValueError(f'checkpoint {key} is {state.get(key)!r}, this trainer '
+                                 f'runs {mine!r}')
+        self.algo.load_state_dict(state['algo'])
+        self.env_steps = int(state['env_steps'])
+        self.version = int(state['version'])
+        self.sequences.lost = int(state.get('lost', 0))

@@ -1,0 +1,92 @@
+"""Observation: any LaserScan + odometry + goal -> a fixed-size vector for the policy.
+
+Layout (ObservationConfig.dim = sectors + 3 + 2):
+  [0, sectors)      lidar sectors: the scan's field of view cut into `sectors` equal arcs,
+                    min-pooled, divided by max_range (1 = nothing within max_range);
+  sectors + 0       goal distance / max_goal_distance, clipped to [0, 1];
+  sectors + 1, + 2  cos and sin of the goal bearing in the robot frame;
+  sectors + 3, + 4  the previous action (policy space, [-1, 1]).
+
+REP-117 readings: +inf (no return) counts as max_range, -inf (too close) as 0, NaN
+(invalid) is ignored; a sector with no valid reading counts as free (1). Ranges beyond
+the scan's own range_max are treated as no return. Because sectors are defined by angle,
+the same policy runs on scans of any beam count, field of view or range limits.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ObservationConfig:
+    sectors: int = 20
+    max_range: float = 3.5            # m, sector distances are divided by this
+    max_goal_distance: float = 10.0   # m
+    fov: float = 2 * math.pi          # rad, arc covered by the sectors, centred ahead
+
+    def __post_init__(self):
+        if self.sectors < 1:
+            raise ValueError(f'sectors must be >= 1, got {self.sectors}')
+        if not (self.max_range > 0 and self.max_goal_distance > 0):
+            raise ValueError('max_range and max_goal_distance must be > 0')
+        if not 0 < self.fov <= 2 * math.pi + 1e-9:
+            raise ValueError(f'fov must be in (0, 2 pi], got {self.fov}')
+
+    @property
+    def dim(self) -> int:
+        return self.sectors + 5
+
+
+def scan_sectors(ranges, angle_min: float, angle_increment: float, range_min: float,
+                 range_max: float, cfg: ObservationConfig) -> np.ndarray:
+    """Min-pooled, normalised sector distances in [0, 1] from one scan."""
+    r = np.asarray(ranges, dtype=np.float64)
+    n = len(r)
+    out = np.ones(cfg.sectors)
+    if n == 0:
+        return out
+    r = r.copy()
+    r[np.isposinf(r)] = np.inf
+    r[np.isneginf(r)] = 0.0
+    valid = ~np.isnan(r)
+    if range_max > 0:
+        r[valid & (r > range_max)] = np.inf         # beyond the sensor's own limit
+    below = valid & (r < range_min) & np.isfinite(r)
+    r[below] = 0.0                                   # too close: as REP-117's -inf
+    angles = angle_min + np.arange(n) * angle_increment
+    rel = (angles + math.pi) % (2 * math.pi) - math.pi   # wrap to [-pi, pi)
+    half = cfg.fov / 2
+    start = -half
+    idx = np.floor((rel - start) / cfg.fov * cfg.sectors).astype(np.int64)
+    inside = valid & (idx >= 0) & (idx < cfg.sectors)
+    if cfg.fov >= 2 * math.pi - 1e-9:
+        idx %= cfg.sectors
+        inside = valid
+    dist = np.minimum(np.where(np.isinf(r), cfg.max_range, r), cfg.max_range) / cfg.max_range
+    np.minimum.at(out, idx[inside], dist[inside])
+    return out
+
+
+def goal_in_robot_frame(pose, goal) -> tuple[float, float]:
+    """(distance m, bearing rad) of goal (x, y) seen from pose (x, y, yaw)."""
+    dx, dy = goal[0] - pose[0], goal[1] - pose[1]
+    bearing = math.atan2(dy, dx) - pose[2]
+    return math.hypot(dx, dy), (bearing + math.pi) % (2 * math.pi) - math.pi
+
+
+def build_observation(sectors: np.ndarray, pose, goal, last_action,
+                      cfg: ObservationConfig) -> np.ndarray:
+    dist, bearing = goal_in_robot_frame(pose, goal)
+    return np.concatenate([
+        sectors,
+        [min(dist / cfg.max_goal_distance, 1.0), math.cos(bearing), math.sin(bearing)],
+        np.asarray(last_action, dtype=np.float64).reshape(2),
+    ]).astype(np.float32)
+
+
+def yaw_from_quaternion(x: float, y: float, z: float, w: float) -> float:
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))

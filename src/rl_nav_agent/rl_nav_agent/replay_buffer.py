@@ -1,0 +1,43 @@
+"""Replay buffer for off-policy learners: a fixed-size ring of transitions in numpy."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+
+class ReplayBuffer:
+    def __init__(self, obs_dim: int, act_dim: int, capacity: int, seed: int = 0):
+        if capacity < 1:
+            raise ValueError(f'replay capacity must be >= 1, got {capacity}')
+        self.capacity = capacity
+        self.obs = np.zeros((capacity, obs_dim), np.float32)
+        self.next_obs = np.zeros((capacity, obs_dim), np.float32)
+        self.act = np.zeros((capacity, act_dim), np.float32)
+        self.rew = np.zeros(capacity, np.float32)
+        self.terminated = np.zeros(capacity, np.float32)
+        self.size = 0
+        self.pos = 0
+        self.rng = np.random.default_rng(seed)
+
+    def __len__(self):
+        return self.size
+
+    def add(self, obs, act, reward, next_obs, terminated: bool):
+        """Store one transition. Only `terminated` stops bootstrapping: a truncated step's
+        next_obs is a real state whose value the target still uses."""
+        i = self.pos
+        self.obs[i] = obs
+        self.act[i] = act
+        self.rew[i] = reward
+        self.next_obs[i] = next_obs
+        self.terminated[i] = float(terminated)
+        self.pos = (i + 1) % self.capacity
+        self.size = min(self.size + 1, self.capacity)
+
+    def sample(self, batch_size: int) -> dict:
+        if self.size == 0:
+            raise ValueError('cannot sample from an empty replay buffer')
+        idx = self.rng.integers(0, self.size, size=batch_size)
+        return {k: torch.from_numpy(getattr(self, k)[idx])
+                for k in ('obs', 'act', 'rew', 'next_obs', 'terminated')}

@@ -1,0 +1,120 @@
+"""Soft Actor-Critic (Haarnoja et al. 2018, with the automatic temperature of the 2018
+"Algorithms and Applications" paper).
+
+- twin Q networks and Polyak-averaged target copies (tau);
+- tanh-squashed Gaussian policy; log pi includes the tanh correction, summed over dims;
+- target: y = r + gamma * (1 - terminated) * (min Q'(s', a') - alpha * log pi(a'|s')),
+  a' ~ pi(s'); truncated transitions bootstrap (only `terminated` masks);
+- temperature: minimise -log_alpha * (log pi + target_entropy), target_entropy = -dim(A).
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+
+import torch
+from torch.nn import functional as F
+
+from rl_nav_agent.networks import QNetwork, SquashedGaussianActor
+
+
+@dataclass(frozen=True)
+class SACConfig:
+    hidden: tuple = (256, 256)
+    actor_lr: float = 3e-4
+    critic_lr: float = 3e-4
+    alpha_lr: float = 3e-4
+    gamma: float = 0.99
+    tau: float = 0.005
+    batch_size: int = 256
+    initial_alpha: float = 1.0
+    autotune: bool = True
+    target_entropy: float | None = None    # None: -dim(A)
+
+
+class SAC:
+    algorithm = 'sac'
+    off_policy = True
+
+    def __init__(self, obs_dim: int, act_dim: int, cfg: SACConfig = SACConfig(), seed: int = 0):
+        torch.manual_seed(seed)
+        self.cfg, self.obs_dim, self.act_dim = cfg, obs_dim, act_dim
+        self.actor = SquashedGaussianActor(obs_dim, act_dim, cfg.hidden)
+        self.q1, self.q2 = QNetwork(obs_dim, act_dim, cfg.hidden), QNetwork(obs_dim, act_dim,
+                                                                            cfg.hidden)
+        self.q1_target, self.q2_target = copy.deepcopy(self.q1), copy.deepcopy(self.q2)
+        for p in list(self.q1_target.parameters()) + list(self.q2_target.parameters()):
+            p.requires_grad_(False)
+        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.actor_lr)
+        self.critic_opt = torch.optim.Adam(list(self.q1.parameters())
+                                           + list(self.q2.parameters()), lr=cfg.critic_lr)
+        self.target_entropy = (-float(act_dim) if cfg.target_entropy is None
+                               else cfg.target_entropy)
+        self.log_alpha = torch.tensor(float(torch.log(torch.tensor(cfg.initial_alpha))),
+                                      requires_grad=True)
+        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg.alpha_lr)
+        self.updates = 0
+
+    @property
+    def alpha(self) -> float:
+        return float(self.log_alpha.exp())
+
+    def critic_target(self, batch) -> torch.Tensor:
+        with torch.no_grad():
+            next_act, next_logp = self.actor.sample(batch['next_obs'])
+            q_next = torch.min(self.q1_target(batch['next_obs'], next_act),
+                               self.q2_target(batch['next_obs'], next_act))
+            alpha = self.log_alpha.exp()
+            return batch['rew'] + self.cfg.gamma * (1.0 - batch['terminated']) * (
+                q_next - alpha * next_logp)
+
+    def update(self, batch) -> dict:
+        target = self.critic_target(batch)
+        q1, q2 = self.q1(batch['obs'], batch['act']), self.q2(batch['obs'], batch['act'])
+        critic_loss = F.mse_loss(q1, target) + F.mse_loss(q2, target)
+        self.critic_opt.zero_grad(set_to_none=True)
+        critic_loss.backward()
+        self.critic_opt.step()
+
+        act, logp = self.actor.sample(batch['obs'])
+        q_pi = torch.min(self.q1(batch['obs'], act), self.q2(batch['obs'], act))
+        alpha = self.log_alpha.exp().detach()
+        actor_loss = (alpha * logp - q_pi).mean()
+        self.actor_opt.zero_grad(set_to_none=True)
+        actor_loss.backward()
+        self.actor_opt.step()
+
+        alpha_loss = torch.zeros(())
+        if self.cfg.autotune:
+            alpha_loss = -(self.log_alpha * (logp.detach() + self.target_entropy)).mean()
+            self.alpha_opt.zero_grad(set_to_none=True)
+            alpha_loss.backward()
+            self.alpha_opt.step()
+
+        with torch.no_grad():
+            for net, tgt in ((self.q1, self.q1_target), (self.q2, self.q2_target)):
+                for p, tp in zip(net.parameters(), tgt.parameters()):
+                    tp.mul_(1.0 - self.cfg.tau).add_(p, alpha=self.cfg.tau)
+        self.updates += 1
+        return {'critic_loss': critic_loss.item(), 'actor_loss': actor_loss.item(),
+                'alpha_loss': alpha_loss.item(), 'alpha': self.alpha,
+                'entropy': -logp.mean().item(), 'q': q1.mean().item()}
+
+    # ---- checkpoints ----------------------------------------------------------------
+    def state_dict(self) -> dict:
+        return {'actor': self.actor.state_dict(), 'q1': self.q1.state_dict(),
+                'q2': self.q2.state_dict(), 'q1_target': self.q1_target.state_dict(),
+                'q2_target': self.q2_target.state_dict(), 'log_alpha': self.log_alpha.detach(),
+                'actor_opt': self.actor_opt.state_dict(),
+                'critic_opt': self.critic_opt.state_dict(),
+                'alpha_opt': self.alpha_opt.state_dict(), 'updates': self.updates}
+
+    def load_state_dict(self, state: dict):
+        for name in ('actor', 'q1', 'q2', 'q1_target', 'q2_target'):
+            getattr(self, name).load_state_dict(state[name])
+        with torch.no_grad():
+            self.log_alpha.copy_(state['log_alpha'])
+        for name in ('actor_opt', 'critic_opt', 'alpha_opt'):
+            getattr(self, name).load_state_dict(state[name])
+        self.updates = int(state['updates'])

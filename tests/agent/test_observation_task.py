@@ -1,0 +1,101 @@
+"""Observation building (any scan geometry, REP-117) and the task's reward and flags."""
+
+import math
+
+import numpy as np
+import pytest
+
+from rl_nav_agent.observation import (ObservationConfig, build_observation,
+                                      goal_in_robot_frame, scan_sectors)
+from rl_nav_agent.task import (COLLISION, GOAL, TIMEOUT, TaskConfig, action_to_command,
+                               collided_from_scan, evaluate_step)
+
+CFG = ObservationConfig(sectors=8, max_range=3.5)
+
+
+def room_scan(beams, fov, x=2.0, y=3.0, size=(4.0, 5.0), range_max=10.0):
+    """Exact ranges of a scan at (x, y), heading 0, inside an empty room."""
+    inc = 2 * math.pi / beams if fov >= 2 * math.pi else fov / (beams - 1)
+    amin = -math.pi if fov >= 2 * math.pi else -fov / 2
+    out = []
+    for k in range(beams):
+        a = amin + k * inc
+        dx, dy = math.cos(a), math.sin(a)
+        ts = [t for t in ((size[0] - x) / dx if dx > 1e-12 else None,
+                          -x / dx if dx < -1e-12 else None,
+                          (size[1] - y) / dy if dy > 1e-12 else None,
+                          -y / dy if dy < -1e-12 else None) if t is not None]
+        r = min(ts)
+        out.append(r if r <= range_max else math.inf)
+    return np.array(out), amin, inc
+
+
+def test_sectors_are_min_pooled_and_normalised():
+    ranges, amin, inc = room_scan(360, 2 * math.pi)
+    s = scan_sectors(ranges, amin, inc, 0.0, 10.0, CFG)
+    assert s.shape == (8,) and np.all((0 <= s) & (s <= 1))
+    # sector 4 starts straight ahead: nearest wall ahead is x = 4 (2 m away)
+    assert s[4] == pytest.approx(2.0 / 3.5, abs=1e-6)
+    # sector 0 starts straight behind: the wall at x = 0 is 2 m away
+    assert s[0] == pytest.approx(2.0 / 3.5, abs=1e-6)
+
+
+def test_the_same_world_seen_by_different_lidars_gives_the_same_sectors():
+    a = scan_sectors(*room_scan(360, 2 * math.pi), 0.0, 10.0, CFG)
+    b = scan_sectors(*room_scan(1440, 2 * math.pi), 0.0, 10.0, CFG)
+    np.testing.assert_allclose(a, b, atol=0.02)
+    wide = ObservationConfig(sectors=6, max_range=3.5, fov=math.radians(270))
+    c = scan_sectors(*room_scan(541, math.radians(270)), 0.0, 10.0, wide)
+    d = scan_sectors(*room_scan(1081, 2 * math.pi), 0.0, 10.0, wide)
+    np.testing.assert_allclose(c, d, atol=0.02)
+
+
+def test_rep117_values():
+    ranges = np.array([np.inf, np.nan, -np.inf, 2.0, 50.0, 0.05, np.nan, np.nan])
+    s = scan_sectors(ranges, -math.pi, 2 * math.pi / 8, 0.1, 10.0, CFG)
+    assert s[0] == 1.0            # +inf: nothing in range
+    assert s[1] == 1.0            # NaN only: no information, treated as free
+    assert s[2] == 0.0            # -inf: too close
+    assert s[3] == pytest.approx(2.0 / 3.5)
+    assert s[4] == 1.0            # beyond the sensor's range_max: no return
+    assert s[5] == 0.0            # below range_min: too close
+    assert np.all(scan_sectors([], 0.0, 0.1, 0.0, 1.0, CFG) == 1.0)
+
+
+def test_goal_in_robot_frame_and_layout():
+    d, b = goal_in_robot_frame((1.0, 1.0, math.pi / 2), (1.0, 3.0))
+    assert d == pytest.approx(2.0) and b == pytest.approx(0.0)
+    d, b = goal_in_robot_frame((0.0, 0.0, 0.0), (-1.0, 0.0))
+    assert abs(b) == pytest.approx(math.pi)
+    obs = build_observation(np.full(8, 0.5), (0, 0, 0), (0, 5.0), [0.25, -1.0], CFG)
+    assert obs.shape == (CFG.dim,) and obs.dtype == np.float32
+    np.testing.assert_allclose(obs[8:], [0.5, 0.0, 1.0, 0.25, -1.0], atol=1e-6)
+
+
+def test_reward_termination_and_truncation_are_kept_apart():
+    cfg = TaskConfig(goal_tolerance=0.3, max_steps=10)
+    out = evaluate_step(cfg, 2.0, 1.9, False, 1)
+    assert out.reward == pytest.approx(0.1 - cfg.step_cost) and not out.terminated
+    out = evaluate_step(cfg, 0.5, 0.25, False, 3)
+    assert out.terminated and not out.truncated and out.outcome == GOAL
+    assert out.reward == pytest.approx(0.25 - 0.01 + 10.0)
+    out = evaluate_step(cfg, 1.0, 1.0, True, 3)
+    assert out.terminated and out.outcome == COLLISION and out.reward == pytest.approx(-10.01)
+    out = evaluate_step(cfg, 1.0, 1.0, False, 10)
+    assert out.truncated and not out.terminated and out.outcome == TIMEOUT
+
+
+def test_collision_from_scan_fallback():
+    assert collided_from_scan([1.0, 0.15, np.inf], 0.1, 0.2)
+    assert collided_from_scan([1.0, -np.inf], 0.1, 0.2)
+    assert not collided_from_scan([1.0, np.nan, np.inf], 0.1, 0.2)
+
+
+def test_action_mapping():
+    cfg = TaskConfig(max_linear_velocity=0.5, min_linear_velocity=0.0,
+                     max_angular_velocity=2.0)
+    assert action_to_command(cfg, [1.0, 0.0]) == (0.5, 0.0)
+    assert action_to_command(cfg, [-1.0, -1.0]) == (0.0, -2.0)
+    assert action_to_command(cfg, [0.0, 0.5]) == (0.25, 1.0)
+    assert action_to_command(cfg, [7.0, -9.0]) == (0.5, -2.0)
+    assert action_to_command(cfg, [math.nan, 0.0]) == (0.0, 0.0)
