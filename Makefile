@@ -38,9 +38,9 @@ lint: $(DEPS_STAMP)
 test: setup lint
 	$(ENV) scripts/run_tests.sh $(PYTEST_ARGS)
 
+DEMO_ARGS ?=
 demo: setup
-	@echo "make demo: the training demo lands with the agent issue (#4); nothing to run yet." >&2
-	@exit 2
+	$(ENV) ros_ws/install/rl_nav_agent/lib/rl_nav_agent/demo $(DEMO_ARGS)
 
 bench-sim: setup
 	$(ENV) python benchmarks/bench_sim.py

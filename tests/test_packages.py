@@ -13,7 +13,8 @@ PACKAGES = sorted(p.parent for p in (ROOT / 'src').glob('*/package.xml'))
 PYTHON_PACKAGES = [p for p in PACKAGES if (p / 'setup.py').exists()]
 
 # Keys of the upstream rosdistro database (rosdep/python.yaml) that we use.
-UPSTREAM_ROSDEP_KEYS = {'python3-numpy', 'python3-yaml', 'python3-pil', 'python3-pytest'}
+UPSTREAM_ROSDEP_KEYS = {'python3-numpy', 'python3-yaml', 'python3-pil', 'python3-pytest',
+                        'python3-matplotlib'}
 OWN_ROSDEP_KEYS = set(yaml.safe_load((ROOT / 'rosdep' / 'rl_nav.yaml').read_text()))
 
 

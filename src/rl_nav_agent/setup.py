@@ -23,6 +23,10 @@ setup(
     entry_points={
         'console_scripts': [
             'relay_node = rl_nav_agent.relay_node:main',
+            'agent_node = rl_nav_agent.agent_node:main',
+            'trainer_node = rl_nav_agent.trainer_node:main',
+            'evaluate = rl_nav_agent.evaluate:main',
+            'demo = rl_nav_agent.demo:main',
         ],
     },
 )

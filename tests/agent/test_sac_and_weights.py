@@ -37,11 +37,10 @@ def test_tanh_log_prob_correction_matches_torch_transformed_distribution():
 
 def test_critic_target_masks_only_terminated_transitions():
     sac = SAC(3, 1, SACConfig(hidden=(8,), gamma=0.9))
-    for net in (sac.q1_target, sac.q2_target):        # constant Q' = 2 and 3
-        for p in net.parameters():
-            p.data.zero_()
-    list(sac.q1_target.parameters())[-1].data.fill_(2.0)
-    list(sac.q2_target.parameters())[-1].data.fill_(3.0)
+    for p in sac.q_target.parameters():               # constant Q1' = 2 and Q2' = 3
+        p.data.zero_()
+    sac.q_target.biases[-1].data[0].fill_(2.0)
+    sac.q_target.biases[-1].data[1].fill_(3.0)
     with torch.no_grad():
         sac.log_alpha.fill_(math.log(1e-9))           # alpha ~ 0: target = r + g * min Q'
     batch = {'obs': torch.zeros(3, 3), 'act': torch.zeros(3, 1), 'next_obs': torch.zeros(3, 3),
@@ -50,6 +49,20 @@ def test_critic_target_masks_only_terminated_transitions():
     # row 0: ongoing, row 1: terminated (no bootstrap), row 2: truncated (bootstraps)
     target = sac.critic_target(batch)
     np.testing.assert_allclose(target, [1 + 0.9 * 2.0, 1.0, 1 + 0.9 * 2.0], atol=1e-5)
+
+
+def test_twin_q_equals_two_separate_networks():
+    from rl_nav_agent.networks import TwinQ
+    torch.manual_seed(0)
+    twin = TwinQ(4, 2, (8, 8))
+    obs, act = torch.randn(5, 4), torch.randn(5, 2)
+    for k in range(2):
+        x = torch.cat([obs, act], -1)
+        for i, (w, b) in enumerate(zip(twin.weights, twin.biases)):
+            x = x @ w[k] + b[k]
+            if i < 2:
+                x = torch.relu(x)
+        torch.testing.assert_close(twin(obs, act)[k], x.squeeze(-1))
 
 
 def test_temperature_moves_toward_the_target_entropy():

@@ -95,4 +95,5 @@ class Episode:
     def finish(self, outcome: int, stamp_ns: int, version: int) -> EpisodeSummary:
         self.active = False
         return EpisodeSummary(self.episode_id, outcome, self.steps, self.ret, self.path,
-                              self.start_distance or 0.0, stamp_ns - self.start_ns, version)
+                              self.start_distance or 0.0, max(stamp_ns - self.start_ns, 0),
+                              version)

@@ -103,15 +103,21 @@ class Learner:
         target = int((self.env_steps - self.cfg.learning_starts + 1) * self.cfg.updates_per_step)
         return max(target - self.updates, 0)
 
+    def sample(self) -> dict:
+        return self.buffer.sample(self.cfg.batch_size)
+
     def update(self, n: int) -> int:
         for _ in range(n):
-            self.last_stats = self.algo.update(self.buffer.sample(self.cfg.batch_size))
+            self.update_on(self.sample())
+        return n
+
+    def update_on(self, batch: dict):
+        self.last_stats = self.algo.update(batch)
         now = time.monotonic()
         t0, u0 = self._rate
         if now - t0 >= 2.0:
             self.updates_per_second = (self.updates - u0) / (now - t0)
             self._rate = (now, self.updates)
-        return n
 
     def policy(self) -> PolicyBundle:
         self.version += 1
@@ -125,8 +131,18 @@ class Learner:
     def state(self) -> dict:
         return {'format': CHECKPOINT_FORMAT, 'algorithm': self.cfg.algorithm,
                 'obs_dim': self.obs_dim, 'act_dim': self.act_dim,
+                'network': describe(self.algo.actor, self.obs_dim, self.cfg.hidden, 'relu'),
                 'algo': self.algo.state_dict(), 'env_steps': self.env_steps,
                 'version': self.version, 'lost': self.sequences.lost}
+
+    @staticmethod
+    def policy_from_state(state: dict) -> PolicyBundle:
+        """The actor stored in a checkpoint, as the bundle agents load."""
+        tensors = {k: v.numpy().astype(np.float32) for k, v in state['algo']['actor'].items()}
+        return PolicyBundle(int(state['version']), state['algorithm'], state['network'],
+                            int(state['obs_dim']), int(state['act_dim']), tensors,
+                            gradient_steps=int(state['algo']['updates']),
+                            env_steps=int(state['env_steps']))
 
     def restore(self, state: dict):
         for key, mine in (('algorithm', self.cfg.algorithm), ('obs_dim', self.obs_dim),

@@ -112,6 +112,34 @@ class QNetwork(nn.Module):
         return self.net(torch.cat([obs, act], dim=-1)).squeeze(-1)
 
 
+class TwinQ(nn.Module):
+    """Two Q networks evaluated as one batched network (stacked weights, torch.baddbmm):
+    the same functions as two QNetworks at about half the per-call overhead."""
+
+    def __init__(self, obs_dim, act_dim, hidden=(256, 256), activation='relu', n=2):
+        super().__init__()
+        sizes = [obs_dim + act_dim, *hidden, 1]
+        self.weights = nn.ParameterList()
+        self.biases = nn.ParameterList()
+        for fan_in, fan_out in zip(sizes[:-1], sizes[1:]):
+            bound = 1.0 / math.sqrt(fan_in)     # nn.Linear's default initialisation
+            self.weights.append(nn.Parameter(torch.empty(n, fan_in, fan_out).uniform_(
+                -bound, bound)))
+            self.biases.append(nn.Parameter(torch.empty(n, 1, fan_out).uniform_(-bound, bound)))
+        self.act = ACTIVATIONS[activation]()
+        self.n = n
+
+    def forward(self, obs, act):
+        """(n, batch) Q values."""
+        x = torch.cat([obs, act], dim=-1).unsqueeze(0).expand(self.n, -1, -1)
+        last = len(self.weights) - 1
+        for i, (w, b) in enumerate(zip(self.weights, self.biases)):
+            x = torch.baddbmm(b, x, w)
+            if i < last:
+                x = self.act(x)
+        return x.squeeze(-1)
+
+
 class ValueNetwork(nn.Module):
     def __init__(self, obs_dim, hidden=(64, 64), activation='tanh'):
         super().__init__()

@@ -15,6 +15,8 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from rl_nav_agent import shutdown
+
 
 def resolve_message_type(name: str):
     """Return the message class for 'pkg/msg/Type' (or 'pkg/Type'); ValueError if unknown."""
@@ -72,7 +74,7 @@ class RelayNode(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
+    shutdown.init(args)
     node = None
     try:
         node = RelayNode()

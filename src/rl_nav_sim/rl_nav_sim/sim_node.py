@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import array
 import math
+import signal
 
 import numpy as np
 import rclpy
@@ -30,6 +31,7 @@ from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import LaserScan
 
@@ -315,8 +317,16 @@ class SimNode(Node):
                 f'{self.timeout_steps} after lockstep timeout, {rejected} command(s) rejected')
 
 
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
 def main(args=None):
-    rclpy.init(args=args)
+    # SIGINT/SIGTERM end the spin with the context still valid (rclpy's handler would shut
+    # it down first, and the summary could not be logged)
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGINT, _interrupt)
+    signal.signal(signal.SIGTERM, _interrupt)
     node = None
     try:
         node = SimNode()

@@ -1,0 +1,168 @@
+"""demo (make demo): train SAC through sim_node + agent_node + trainer_node, then evaluate.
+
+Starts the three executables with the launcher, prints a progress line every few seconds,
+stops at a rolling success target or a time budget, evaluates the checkpoint on held-out
+seeds, and leaves a run folder:
+
+    runs/<name>/checkpoint.pt  metrics.csv  learning_curve.png  eval.json
+                trajectory.png  summary.json  logs/<process>.log
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import json
+import os
+import pathlib
+import random
+import sys
+import time
+
+import rclpy
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+from rl_nav_msgs.msg import EpisodeResult, TrainingStats
+from rl_nav_agent.evaluate import render_first, run_evaluation, table
+from rl_nav_agent.launcher import Launcher
+
+STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+
+
+def parse(argv):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--name', default='demo', help='run folder name under --runs')
+    ap.add_argument('--runs', default='runs', help='parent folder of run folders')
+    ap.add_argument('--world', default='random_obstacles')
+    ap.add_argument('--budget', type=float, default=600.0, help='training wall seconds')
+    ap.add_argument('--target-success', type=float, default=0.95,
+                    help='stop early when the success rate of the last --window episodes '
+                    'reaches this')
+    ap.add_argument('--window', type=int, default=100)
+    ap.add_argument('--eval-episodes', type=int, default=100)
+    ap.add_argument('--seed', type=int, default=0)
+    ap.add_argument('--hidden', default='256,256', help='hidden layer widths')
+    ap.add_argument('--learning-starts', type=int, default=2000)
+    ap.add_argument('--progress-every', type=float, default=5.0, help='seconds')
+    ap.add_argument('--fresh', action='store_true', help='ignore an existing checkpoint')
+    return ap.parse_args(argv)
+
+
+class Monitor:
+    """Listens to episode results and training statistics from the test process."""
+
+    def __init__(self, window: int):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node('demo_monitor', context=self.context)
+        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.results = collections.deque(maxlen=window)
+        self.episodes = 0
+        self.stats = None
+        self.node.create_subscription(EpisodeResult, 'episode_results', self._on_result,
+                                      STREAM)
+        self.node.create_subscription(TrainingStats, 'training_stats',
+                                      lambda m: setattr(self, 'stats', m), STREAM)
+
+    def _on_result(self, msg):
+        if not msg.deterministic:
+            self.episodes += 1
+            self.results.append(msg.outcome)
+
+    def rate(self, outcome) -> float:
+        return self.results.count(outcome) / len(self.results) if self.results else 0.0
+
+    def spin_for(self, seconds: float):
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=min(0.1, max(deadline - time.monotonic(), 0)))
+
+    def close(self):
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+def main(argv=None):
+    args = parse(sys.argv[1:] if argv is None else argv)
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = os.environ.get(
+        'ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    os.environ.setdefault('ROS_DOMAIN_ID', str(random.SystemRandom().randint(1, 100)))
+    run = pathlib.Path(args.runs) / args.name
+    run.mkdir(parents=True, exist_ok=True)
+    if args.fresh:
+        for name in ('checkpoint.pt', 'metrics.csv'):
+            (run / name).unlink(missing_ok=True)
+    hidden = '[' + args.hidden + ']'
+    launcher = Launcher(run / 'logs')
+    launcher.forward_signals()
+    monitor = Monitor(args.window)
+    summary = {'world': args.world, 'algorithm': 'sac', 'budget_s': args.budget,
+               'target_success': args.target_success, 'ros_domain_id':
+               int(os.environ['ROS_DOMAIN_ID'])}
+    print(f'demo: run folder {run}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, '
+          f'budget {args.budget:.0f} s, target {args.target_success:.0%} success over the '
+          f'last {args.window} episodes', flush=True)
+    code = 1
+    try:
+        launcher.start('sim', 'rl_nav_sim', 'sim_node', ros_args=[
+            '-p', f'world:={args.world}', '-p', f'seed:={args.seed}'])
+        launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=[
+            '-p', f'run_dir:={run}', '-p', f'seed:={args.seed}', '-p', f'hidden:={hidden}',
+            '-p', f'learning_starts:={args.learning_starts}', '-p', 'use_sim_time:=true'])
+        launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=[
+            '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true'])
+        start = time.monotonic()
+        last = (start, 0)
+        reached = False
+        while time.monotonic() - start < args.budget:
+            monitor.spin_for(args.progress_every)
+            for name in ('sim', 'trainer', 'agent'):
+                if not launcher.running(name):
+                    raise RuntimeError(f'{name} exited early; see {run}/logs/{name}.log')
+            s = monitor.stats
+            steps = s.env_steps if s else 0
+            now = time.monotonic()
+            rate = (steps - last[1]) / max(now - last[0], 1e-9)
+            last = (now, steps)
+            success = monitor.rate(EpisodeResult.OUTCOME_GOAL_REACHED)
+            print(f'[{now - start:6.0f} s] steps {steps:7d} ({rate:5.0f}/s)  episodes '
+                  f'{monitor.episodes:5d}  success {success:6.1%}  collision '
+                  f'{monitor.rate(EpisodeResult.OUTCOME_COLLISION):6.1%}  policy v'
+                  f'{s.policy_version if s else 0}  updates {s.gradient_steps if s else 0} '
+                  f'({s.updates_per_second if s else 0:.0f}/s)', flush=True)
+            if len(monitor.results) >= args.window and success >= args.target_success:
+                reached = True
+                break
+        summary.update({'train_wall_s': round(time.monotonic() - start, 1),
+                        'target_reached': reached,
+                        'train_episodes': monitor.episodes,
+                        'train_success_last_window': monitor.rate(
+                            EpisodeResult.OUTCOME_GOAL_REACHED),
+                        'env_steps': monitor.stats.env_steps if monitor.stats else 0,
+                        'gradient_steps': monitor.stats.gradient_steps if monitor.stats else 0})
+        launcher.stop('agent')
+        launcher.stop('trainer')          # writes checkpoint.pt and learning_curve.png
+        print(f"demo: training stopped after {summary['train_wall_s']:.0f} s "
+              f"({'target reached' if reached else 'time budget'}); evaluating on "
+              f'{args.eval_episodes} held-out seeds', flush=True)
+        result, agent = run_evaluation(run / 'checkpoint.pt', args.eval_episodes,
+                                       timeout=max(300.0, args.eval_episodes * 10.0))
+        (run / 'eval.json').write_text(json.dumps(result, indent=2))
+        render_first(agent, args.world, run / 'trajectory.png')
+        summary['eval'] = {k: v for k, v in result.items() if k not in ('seeds', 'outcomes')}
+        print(table(result) if result.get('episodes') else 'no evaluation episode finished')
+        code = 0 if result.get('episodes') == args.eval_episodes else 1
+    except KeyboardInterrupt:
+        print('demo: interrupted, stopping', flush=True)
+        code = 130
+    finally:
+        launcher.stop_all()
+        monitor.close()
+        (run / 'summary.json').write_text(json.dumps(summary, indent=2))
+    print(f'demo: results in {run}/', flush=True)
+    return code
+
+
+if __name__ == '__main__':
+    sys.exit(main())
