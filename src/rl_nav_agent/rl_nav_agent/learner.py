@@ -59,8 +59,19 @@ def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
                                                critic_lr=cfg.lr, alpha_lr=cfg.lr,
                                                gamma=cfg.gamma, tau=cfg.tau,
                                                batch_size=cfg.batch_size), seed=cfg.seed)
-    raise ValueError(f"algorithm '{cfg.algorithm}' is not available in the trainer yet "
-                     "(available: sac)")
+    if cfg.algorithm == 'td3':
+        from rl_nav_agent.td3 import TD3, TD3Config
+        return TD3(obs_dim, act_dim, TD3Config(hidden=tuple(cfg.hidden), actor_lr=cfg.lr,
+                                               critic_lr=cfg.lr, gamma=cfg.gamma, tau=cfg.tau,
+                                               batch_size=cfg.batch_size), seed=cfg.seed)
+    if cfg.algorithm == 'ddpg':
+        from rl_nav_agent.ddpg import DDPG, DDPGConfig
+        return DDPG(obs_dim, act_dim, DDPGConfig(hidden=tuple(cfg.hidden), gamma=cfg.gamma,
+                                                 tau=cfg.tau, batch_size=cfg.batch_size),
+                    seed=cfg.seed)
+    raise ValueError(f"parameter algorithm: '{cfg.algorithm}' is not available in the "
+                     'trainer (available: sac, td3, ddpg; ppo, a2c and reinforce are not '
+                     'implemented yet)')
 
 
 class Learner:
