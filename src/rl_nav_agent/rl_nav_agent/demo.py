@@ -41,7 +41,9 @@ def parse(argv):
     ap.add_argument('--window', type=int, default=100)
     ap.add_argument('--eval-episodes', type=int, default=100)
     ap.add_argument('--seed', type=int, default=0)
-    ap.add_argument('--hidden', default='256,256', help='hidden layer widths')
+    ap.add_argument('--hidden', default='128,128', help='hidden layer widths')
+    ap.add_argument('--nice', type=int, default=5, help='lower the CPU priority of sim and '
+                    'agent by this much, so the learner gets the cores it needs')
     ap.add_argument('--learning-starts', type=int, default=2000)
     ap.add_argument('--progress-every', type=float, default=5.0, help='seconds')
     ap.add_argument('--fresh', action='store_true', help='ignore an existing checkpoint')
@@ -106,12 +108,12 @@ def main(argv=None):
     code = 1
     try:
         launcher.start('sim', 'rl_nav_sim', 'sim_node', ros_args=[
-            '-p', f'world:={args.world}', '-p', f'seed:={args.seed}'])
+            '-p', f'world:={args.world}', '-p', f'seed:={args.seed}'], nice=args.nice)
         launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=[
             '-p', f'run_dir:={run}', '-p', f'seed:={args.seed}', '-p', f'hidden:={hidden}',
             '-p', f'learning_starts:={args.learning_starts}', '-p', 'use_sim_time:=true'])
         launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=[
-            '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true'])
+            '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true'], nice=args.nice)
         start = time.monotonic()
         last = (start, 0)
         reached = False

@@ -30,14 +30,15 @@ class Launcher:
         self.procs = {}
 
     def start(self, name: str, package: str, executable: str, ros_args=(), args=(),
-              env=None) -> subprocess.Popen:
+              env=None, nice: int = 0) -> subprocess.Popen:
         cmd = [str(find_executable(package, executable)), *args]
         if ros_args:
             cmd += ['--ros-args', '-r', f'__node:={name}', *ros_args]
         log = open(self.log_dir / f'{name}.log', 'ab')
         full_env = dict(os.environ, PYTHONUNBUFFERED='1', **(env or {}))
         proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=full_env,
-                                start_new_session=True)
+                                start_new_session=True,
+                                preexec_fn=(lambda: os.nice(nice)) if nice else None)
         log.close()
         self.procs[name] = proc
         return proc

@@ -33,6 +33,9 @@ class LearnerConfig:
     tau: float = 0.005
     lr: float = 3e-4
     seed: int = 0
+    n_steps: int = 2048                # on-policy: transitions per update
+    epochs: int = 10                   # PPO passes over a rollout
+    minibatch_size: int = 64           # PPO minibatch
 
 
 class SequenceTracker:
@@ -53,7 +56,21 @@ class SequenceTracker:
         self.last[publisher] = sequence
 
 
+ON_POLICY = {'ppo', 'a2c', 'reinforce'}
+
+
 def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
+    if cfg.algorithm in ON_POLICY:
+        from rl_nav_agent.a2c import A2C
+        from rl_nav_agent.policy_gradient import PGConfig
+        from rl_nav_agent.ppo import PPO
+        from rl_nav_agent.reinforce import Reinforce
+        cls = {'ppo': PPO, 'a2c': A2C, 'reinforce': Reinforce}[cfg.algorithm]
+        return cls(obs_dim, act_dim, PGConfig(hidden=tuple(cfg.hidden), lr=cfg.lr,
+                                              gamma=cfg.gamma, n_steps=cfg.n_steps,
+                                              epochs=cfg.epochs,
+                                              minibatch_size=cfg.minibatch_size),
+                   seed=cfg.seed)
     if cfg.algorithm == 'sac':
         return SAC(obs_dim, act_dim, SACConfig(hidden=tuple(cfg.hidden), actor_lr=cfg.lr,
                                                critic_lr=cfg.lr, alpha_lr=cfg.lr,
@@ -69,9 +86,8 @@ def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
         return DDPG(obs_dim, act_dim, DDPGConfig(hidden=tuple(cfg.hidden), gamma=cfg.gamma,
                                                  tau=cfg.tau, batch_size=cfg.batch_size),
                     seed=cfg.seed)
-    raise ValueError(f"parameter algorithm: '{cfg.algorithm}' is not available in the "
-                     'trainer (available: sac, td3, ddpg; ppo, a2c and reinforce are not '
-                     'implemented yet)')
+    raise ValueError(f"parameter algorithm: '{cfg.algorithm}' is not one of sac, td3, ddpg, "
+                     'ppo, a2c, reinforce')
 
 
 class Learner:
@@ -92,8 +108,10 @@ class Learner:
         return self.algo.updates
 
     def add(self, publisher: str, sequence: int, obs, act, reward: float, next_obs,
-            terminated: bool) -> bool:
-        """Store a transition; False (and counted) if its shape or values are unusable."""
+            terminated: bool, truncated: bool = False, policy_version: int = 0,
+            log_prob: float = float('nan')) -> bool:
+        """Store a transition; False (and counted) if its shape or values are unusable.
+        Off-policy learning ignores truncated (it bootstraps), the version and log-prob."""
         self.sequences.see(publisher, sequence)
         obs = np.asarray(obs, np.float32)
         next_obs = np.asarray(next_obs, np.float32)
@@ -150,8 +168,11 @@ class Learner:
     def policy_from_state(state: dict) -> PolicyBundle:
         """The actor stored in a checkpoint, as the bundle agents load."""
         tensors = {k: v.numpy().astype(np.float32) for k, v in state['algo']['actor'].items()}
+        rms = state['algo'].get('obs_rms')
         return PolicyBundle(int(state['version']), state['algorithm'], state['network'],
                             int(state['obs_dim']), int(state['act_dim']), tensors,
+                            obs_mean=None if not rms else np.asarray(rms['mean'], np.float32),
+                            obs_var=None if not rms else np.asarray(rms['var'], np.float32),
                             gradient_steps=int(state['algo']['updates']),
                             env_steps=int(state['env_steps']))
 
@@ -165,3 +186,88 @@ class Learner:
         self.env_steps = int(state['env_steps'])
         self.version = int(state['version'])
         self.sequences.lost = int(state.get('lost', 0))
+
+
+class OnPolicyLearner:
+    """PPO / A2C / REINFORCE: learns only from transitions of the current policy version
+    (others are dropped and counted), one update per `n_steps` transitions, after which
+    a new version is published."""
+
+    def __init__(self, cfg: LearnerConfig, obs_dim: int, act_dim: int):
+        from rl_nav_agent.rollout_buffer import RolloutBuffer
+        self.cfg, self.obs_dim, self.act_dim = cfg, obs_dim, act_dim
+        self.algo = make_algorithm(cfg, obs_dim, act_dim)
+        self.buffer = RolloutBuffer(cfg.n_steps)
+        self.sequences = SequenceTracker()
+        self.env_steps = 0
+        self.rejected = 0
+        self.dropped = 0
+        self.version = 0
+        self.last_stats = {}
+        self.updates_per_second = 0.0
+
+    @property
+    def updates(self) -> int:
+        return self.algo.updates
+
+    def add(self, publisher: str, sequence: int, obs, act, reward: float, next_obs,
+            terminated: bool, truncated: bool = False, policy_version: int = 0,
+            log_prob: float = float('nan')) -> bool:
+        self.sequences.see(publisher, sequence)
+        obs, next_obs = np.asarray(obs, np.float32), np.asarray(next_obs, np.float32)
+        act = np.asarray(act, np.float32)
+        if (obs.shape != (self.obs_dim,) or next_obs.shape != (self.obs_dim,)
+                or act.shape != (self.act_dim,) or not np.isfinite(reward)
+                or not np.isfinite(log_prob) or not np.all(np.isfinite(obs))
+                or not np.all(np.isfinite(next_obs)) or not np.all(np.isfinite(act))):
+            self.rejected += 1
+            return False
+        self.env_steps += 1
+        if policy_version != self.version:      # another policy's data: not usable here
+            self.dropped += 1
+            return True
+        self.buffer.add(publisher, obs, act, log_prob, reward, next_obs, terminated,
+                        truncated)
+        return True
+
+    def updates_due(self) -> int:
+        return 1 if self.buffer.full() else 0
+
+    def update(self, n: int = 1) -> int:
+        if not self.buffer.full():
+            return 0
+        start = time.monotonic()
+        before = self.algo.updates
+        self.last_stats = self.algo.update(list(self.buffer.segments()))
+        self.buffer.clear()
+        self.updates_per_second = (self.algo.updates - before) / max(
+            time.monotonic() - start, 1e-9)
+        return 1
+
+    def policy(self) -> PolicyBundle:
+        self.version += 1
+        self.buffer.clear()                     # data of older versions is now stale
+        actor = self.algo.actor
+        network = describe(actor, self.obs_dim, self.cfg.hidden, 'tanh')
+        rms = self.algo.obs_rms
+        return export_actor(actor, self.version, self.cfg.algorithm, network, self.obs_dim,
+                            self.act_dim, gradient_steps=self.updates,
+                            env_steps=self.env_steps,
+                            obs_mean=None if rms is None else rms.mean.astype(np.float32),
+                            obs_var=None if rms is None else rms.var.astype(np.float32),
+                            obs_clip=10.0 if rms is None else rms.clip)
+
+    def state(self) -> dict:
+        return {'format': CHECKPOINT_FORMAT, 'algorithm': self.cfg.algorithm,
+                'obs_dim': self.obs_dim, 'act_dim': self.act_dim,
+                'network': describe(self.algo.actor, self.obs_dim, self.cfg.hidden, 'tanh'),
+                'algo': self.algo.state_dict(), 'env_steps': self.env_steps,
+                'version': self.version, 'lost': self.sequences.lost}
+
+    restore = Learner.restore
+
+
+def make_learner(cfg: LearnerConfig, obs_dim: int, act_dim: int):
+    if cfg.algorithm in ON_POLICY:
+        return OnPolicyLearner(cfg, obs_dim, act_dim)
+    return Learner(cfg, obs_dim, act_dim)

@@ -7,7 +7,8 @@ import pathlib
 
 FIELDS = ['wall_time', 'env_steps', 'gradient_steps', 'policy_version', 'episodes',
           'success_rate', 'collision_rate', 'mean_return', 'updates_per_second',
-          'transitions_lost', 'critic_loss', 'actor_loss', 'alpha']
+          'transitions_lost', 'critic_loss', 'actor_loss', 'alpha', 'policy_loss',
+          'value_loss', 'entropy', 'approx_kl']
 
 
 class MetricsLog:

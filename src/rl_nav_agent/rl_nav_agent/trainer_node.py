@@ -27,7 +27,7 @@ from rl_nav_msgs.msg import (EpisodeResult, PolicyWeights, TrainingStats, Transi
                              TransitionBatch)
 from rl_nav_agent import shutdown
 from rl_nav_agent.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
-from rl_nav_agent.learner import Learner, LearnerConfig
+from rl_nav_agent.learner import LearnerConfig, make_learner
 from rl_nav_agent.messages import bundle_to_msg
 from rl_nav_agent.metrics import MetricsLog, plot_learning_curve
 from rl_nav_agent.ros_params import declare
@@ -37,7 +37,8 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 
 PARAMS = [
-    ('algorithm', 'sac', 'Learning algorithm (sac)'),
+    ('algorithm', 'sac', 'Learning algorithm: sac, td3, ddpg (off-policy, replay buffer) or '
+     'ppo, a2c, reinforce (on-policy, current policy version only)'),
     ('run_dir', 'runs/default', 'Folder for checkpoint.pt, metrics.csv, learning_curve.png'),
     ('resume', True, 'Resume from <run_dir>/checkpoint.pt when it exists'),
     ('seed', 0, 'Seed of network initialisation and replay sampling'),
@@ -49,6 +50,9 @@ PARAMS = [
     ('gamma', 0.99, 'Discount factor'),
     ('tau', 0.005, 'Polyak averaging factor of target networks'),
     ('learning_rate', 3e-4, 'Adam learning rate'),
+    ('n_steps', 2048, 'On-policy: transitions per update (all robots together)'),
+    ('epochs', 10, 'PPO: passes over each rollout'),
+    ('minibatch_size', 64, 'PPO: minibatch size'),
     ('publish_every', 200, 'Publish policy weights every this many updates'),
     ('checkpoint_every', 2_000, 'Write a checkpoint every this many updates'),
     ('stats_period', 2.0, 'Seconds (wall) between training statistics'),
@@ -66,7 +70,8 @@ class TrainerNode(Node):
             algorithm=p['algorithm'], buffer_size=p['buffer_size'],
             learning_starts=p['learning_starts'], updates_per_step=p['updates_per_step'],
             batch_size=p['batch_size'], hidden=tuple(p['hidden']), gamma=p['gamma'],
-            tau=p['tau'], lr=p['learning_rate'], seed=p['seed'])
+            tau=p['tau'], lr=p['learning_rate'], seed=p['seed'], n_steps=p['n_steps'],
+            epochs=p['epochs'], minibatch_size=p['minibatch_size'])
         self.run_dir = pathlib.Path(p['run_dir'])
         self.run_dir.mkdir(parents=True, exist_ok=True)
         self.checkpoint_path = self.run_dir / 'checkpoint.pt'
@@ -97,7 +102,9 @@ class TrainerNode(Node):
 
     # ---- learner ----------------------------------------------------------------------
     def _make_learner(self, obs_dim: int, act_dim: int):
-        self.learner = Learner(self.cfg, obs_dim, act_dim)
+        self.learner = make_learner(self.cfg, obs_dim, act_dim)
+        if not getattr(self.learner.algo, 'off_policy', True) and self.learner.version == 0:
+            self._publish_weights()       # on-policy: agents must act with version 1
 
     def _resume(self):
         try:
@@ -122,7 +129,8 @@ class TrainerNode(Node):
         if self.learner is None:
             self._make_learner(len(msg.observation), len(msg.action))
         ok = self.learner.add(msg.robot_id, msg.sequence, msg.observation, msg.action,
-                              msg.reward, msg.next_observation, msg.terminated)
+                              msg.reward, msg.next_observation, msg.terminated,
+                              msg.truncated, msg.policy_version, msg.log_prob)
         if not ok:
             self.get_logger().warning(
                 f'dropped a malformed transition from {msg.robot_id!r} (seq {msg.sequence})',
@@ -138,8 +146,11 @@ class TrainerNode(Node):
         n = min(self.learner.updates_due(), self.p['max_updates_per_tick'])
         if n:
             self.learner.update(n)
+            if not getattr(self.learner.algo, 'off_policy', True):
+                self._publish_weights()   # each on-policy update makes a new version
         u = self.learner.updates
-        if u and u - self.last_published >= self.p['publish_every']:
+        if u and u - self.last_published >= self.p['publish_every'] and \
+                getattr(self.learner.algo, 'off_policy', True):
             self._publish_weights()
         if u and u - self.last_checkpoint >= self.p['checkpoint_every']:
             self.save()
@@ -180,7 +191,7 @@ class TrainerNode(Node):
         msg.gradient_steps = self.learner.updates
         msg.env_steps = self.learner.env_steps
         msg.transitions_lost = self.learner.sequences.lost
-        msg.transitions_dropped = self.learner.rejected
+        msg.transitions_dropped = self.learner.rejected + getattr(self.learner, 'dropped', 0)
         msg.buffer_size = len(self.learner.buffer)
         msg.episodes = self.episodes
         msg.success_rate = float(row['success_rate'])
