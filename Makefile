@@ -11,13 +11,14 @@ SRC_FILES := $(shell find src -type f -not -path '*/__pycache__/*' -not -name '*
 ENV := source env.sh &&
 PYTEST_ARGS ?=
 
-.PHONY: help setup build test lint demo bench-sim clean distclean
+.PHONY: help setup build test lint demo bench-sim bench-learn clean distclean
 
 help:
 	@echo "make demo   - set up, train SAC through the ROS nodes, evaluate (runs/<name>/)"
 	@echo "make test   - set up, lint, run the test suite"
 	@echo "make setup  - virtualenv with ROS 2 Jazzy wheels + colcon build (idempotent)"
 	@echo "make bench-sim - simulator throughput figures (one JSON line)"
+	@echo "make bench-learn - learner figures vs stable-baselines3 (installs it; one JSON line)"
 	@echo "make clean  - remove the colcon build; distclean also removes $(VENV)"
 
 setup: $(BUILD_STAMP)
@@ -44,6 +45,10 @@ demo: setup
 
 bench-sim: setup
 	$(ENV) python benchmarks/bench_sim.py
+
+bench-learn: setup
+	$(ENV) python -m pip install --quiet stable-baselines3==2.9.2 -c constraints.txt
+	$(ENV) python benchmarks/bench_learn.py $(BENCH_ARGS)
 
 clean:
 	rm -rf ros_ws/build ros_ws/install ros_ws/log

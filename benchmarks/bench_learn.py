@@ -1,0 +1,227 @@
+#!/usr/bin/env python3
+"""make bench-learn: learner throughput and learning quality, printed as one JSON line.
+
+1. SAC gradient steps/s, networks [256, 256], batch 256, observation 25 / action 2, one
+   torch thread: rl_nav's SAC against stable-baselines3's SAC in the same process.
+2. End-to-end: env steps/s and updates/s while sim_node + agent_node + trainer_node train
+   (a short run through the launcher).
+3. Pendulum-v1 at rl-zoo budgets (SAC, TD3, DDPG 20k steps; PPO 100k): mean return of the
+   final policy over 10 episodes, rl_nav against stable-baselines3, for --seeds seeds.
+stable-baselines3 is needed only here: `pip install stable-baselines3` into .venv.
+"""
+
+import argparse
+import json
+import os
+import pathlib
+import random
+import sys
+import tempfile
+import time
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / 'src' / 'rl_nav_agent'))
+
+from rl_nav_agent.learner import LearnerConfig, make_learner  # noqa: E402
+from rl_nav_agent.policy import Policy  # noqa: E402
+from rl_nav_agent.replay_buffer import ReplayBuffer  # noqa: E402
+from rl_nav_agent.sac import SAC, SACConfig  # noqa: E402
+
+OBS, ACT = 25, 2
+
+
+def ours_sac_rate(seconds):
+    sac = SAC(OBS, ACT, SACConfig(hidden=(256, 256), batch_size=256))
+    buf = ReplayBuffer(OBS, ACT, 20_000)
+    rng = np.random.default_rng(0)
+    for _ in range(10_000):
+        buf.add(rng.normal(size=OBS), rng.uniform(-1, 1, ACT), rng.normal(),
+                rng.normal(size=OBS), False)
+    for _ in range(20):
+        sac.update(buf.sample(256))
+    n, t0 = 0, time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        sac.update(buf.sample(256))
+        n += 1
+    return n / (time.perf_counter() - t0)
+
+
+class DummyEnv(gym.Env):
+    observation_space = gym.spaces.Box(-10, 10, (OBS,), np.float32)
+    action_space = gym.spaces.Box(-1, 1, (ACT,), np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        return np.zeros(OBS, np.float32), {}
+
+    def step(self, action):
+        return np.zeros(OBS, np.float32), 0.0, False, False, {}
+
+
+def sb3_sac_rate(seconds):
+    from stable_baselines3 import SAC as SB3SAC
+    from stable_baselines3.common.logger import configure
+    model = SB3SAC('MlpPolicy', DummyEnv(), policy_kwargs={'net_arch': [256, 256]},
+                   batch_size=256, buffer_size=20_000, learning_starts=0, device='cpu')
+    model.set_logger(configure(None, []))
+    rng = np.random.default_rng(0)
+    for _ in range(10_000):
+        model.replay_buffer.add(rng.normal(size=(1, OBS)), rng.normal(size=(1, OBS)),
+                                rng.uniform(-1, 1, (1, ACT)), np.array([rng.normal()]),
+                                np.array([False]), [{}])
+    model._current_progress_remaining = 1.0
+    model.train(gradient_steps=20, batch_size=256)
+    n, t0 = 0, time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        model.train(gradient_steps=10, batch_size=256)
+        n += 10
+    return n / (time.perf_counter() - t0)
+
+
+def end_to_end(seconds):
+    import rclpy
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+    from rl_nav_agent.launcher import Launcher
+    from rl_nav_msgs.msg import TrainingStats
+    run = pathlib.Path(tempfile.mkdtemp(prefix='bench_learn_'))
+    launcher = Launcher(run / 'logs')
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node('bench_learn', context=ctx)
+    stats = []
+    node.create_subscription(TrainingStats, 'training_stats', stats.append,
+                             QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+    ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    try:
+        launcher.start('sim', 'rl_nav_sim', 'sim_node', ros_args=['--log-level', 'warn'])
+        launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=[
+            '-p', f'run_dir:={run}', '-p', 'hidden:=[256, 256]', '-p', 'stats_period:=1.0',
+            '-p', 'learning_starts:=1000'])
+        launcher.start('agent', 'rl_nav_agent', 'agent_node')
+        deadline = time.monotonic() + seconds + 30
+        while time.monotonic() < deadline:
+            ex.spin_once(timeout_sec=0.1)
+            if stats and stats[0].env_steps and len(stats) > seconds:
+                break
+    finally:
+        launcher.stop_all()
+        node.destroy_node()
+        rclpy.shutdown(context=ctx)
+    if len(stats) < 3:
+        return {'end_to_end_error': 'no training statistics received'}
+    a, b = stats[len(stats) // 3], stats[-1]
+    dt = (b.header.stamp.sec - a.header.stamp.sec) + (
+        b.header.stamp.nanosec - a.header.stamp.nanosec) * 1e-9
+    wall = len(stats) - len(stats) // 3 - 1          # one statistics message per second
+    return {'e2e_env_steps_per_s': round((b.env_steps - a.env_steps) / max(wall, 1), 1),
+            'e2e_updates_per_s': round((b.gradient_steps - a.gradient_steps) / max(wall, 1), 1),
+            'e2e_sim_seconds_per_wall_second': round(dt / max(wall, 1), 2)}
+
+
+# ---- Pendulum-v1 ------------------------------------------------------------------------
+BUDGETS = {'sac': 20_000, 'td3': 20_000, 'ddpg': 20_000, 'ppo': 100_000}
+
+
+def evaluate_gym(env, act, episodes=10, seed=10_000):
+    total = []
+    for k in range(episodes):
+        obs, _ = env.reset(seed=seed + k)
+        done, ret = False, 0.0
+        while not done:
+            obs, r, term, trunc, _ = env.step(act(obs))
+            ret += r
+            done = term or trunc
+        total.append(ret)
+    return float(np.mean(total))
+
+
+def ours_pendulum(algorithm, seed):
+    env = gym.make('Pendulum-v1')
+    scale = float(env.action_space.high[0])
+    on_policy = algorithm == 'ppo'
+    cfg = LearnerConfig(algorithm=algorithm, hidden=(64, 64) if on_policy else (256, 256),
+                        learning_starts=1000 if not on_policy else 0, seed=seed,
+                        lr=1e-3 if not on_policy else 3e-4, n_steps=1024, epochs=10,
+                        minibatch_size=64, gamma=0.98 if not on_policy else 0.9)
+    learner = make_learner(cfg, 3, 1)
+    policy = Policy(3, 1, seed=seed)
+    if on_policy:
+        policy.load(learner.policy())
+    rng = np.random.default_rng(seed)
+    obs, _ = env.reset(seed=seed)
+    for step in range(BUDGETS[algorithm]):
+        a, logp, raw = policy.act(obs.astype(np.float32))
+        if algorithm in ('td3', 'ddpg') and policy.actor is not None:
+            raw = a = np.clip(a + rng.normal(0, 0.1, 1), -1, 1).astype(np.float32)
+        nxt, r, term, trunc, _ = env.step(np.clip(a, -1, 1) * scale)
+        learner.add('p', step, obs, raw, r, nxt, term, trunc, policy.version, logp)
+        obs = env.reset()[0] if (term or trunc) else nxt
+        if on_policy:
+            if learner.updates_due():
+                learner.update(1)
+                policy.load(learner.policy())
+        else:
+            learner.update(learner.updates_due())
+            if step % 250 == 0 and learner.updates:
+                policy.load(learner.policy())
+    policy.load(learner.policy())
+    return evaluate_gym(env, lambda o: np.clip(policy.act(o.astype(np.float32), True)[0],
+                                               -1, 1) * scale)
+
+
+def sb3_pendulum(algorithm, seed):
+    import stable_baselines3 as sb3
+    env = gym.make('Pendulum-v1')
+    cls = {'sac': sb3.SAC, 'td3': sb3.TD3, 'ddpg': sb3.DDPG, 'ppo': sb3.PPO}[algorithm]
+    kwargs = {'seed': seed, 'device': 'cpu', 'verbose': 0}
+    if algorithm == 'ppo':       # rl-zoo hyperparameters for Pendulum-v1
+        kwargs.update(n_steps=1024, gae_lambda=0.95, gamma=0.9, n_epochs=10, ent_coef=0.0,
+                      learning_rate=1e-3, clip_range=0.2, use_sde=True, sde_sample_freq=4)
+    else:
+        kwargs.update(learning_rate=1e-3, learning_starts=1000, gamma=0.98)
+    model = cls('MlpPolicy', env, **kwargs)
+    model.learn(BUDGETS[algorithm])
+    return evaluate_gym(env, lambda o: model.predict(o, deterministic=True)[0])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--seconds', type=float, default=20.0, help='per throughput figure')
+    ap.add_argument('--seeds', type=int, default=2, help='Pendulum seeds per algorithm')
+    ap.add_argument('--algorithms', default='sac,td3,ddpg,ppo')
+    ap.add_argument('--skip-pendulum', action='store_true')
+    ap.add_argument('--skip-e2e', action='store_true')
+    args = ap.parse_args()
+    torch.set_num_threads(1)
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    os.environ.setdefault('ROS_DOMAIN_ID', str(random.randint(101, 200)))
+    out = {'machine': f'{os.cpu_count()} cpu, torch {torch.__version__}, 1 thread'}
+    ours = ours_sac_rate(args.seconds)
+    out['sac_updates_per_s'] = round(ours, 1)
+    try:
+        theirs = sb3_sac_rate(args.seconds)
+        out['sb3_sac_updates_per_s'] = round(theirs, 1)
+        out['sac_update_speedup_vs_sb3'] = round(ours / theirs, 2)
+    except ImportError:
+        out['sb3'] = 'not installed (pip install stable-baselines3)'
+    if not args.skip_e2e:
+        out.update(end_to_end(args.seconds))
+    if not args.skip_pendulum:
+        for algorithm in args.algorithms.split(','):
+            mine = [ours_pendulum(algorithm, s) for s in range(args.seeds)]
+            out[f'pendulum_{algorithm}_return'] = round(float(np.mean(mine)), 1)
+            if 'sb3' not in out:
+                base = [sb3_pendulum(algorithm, s) for s in range(args.seeds)]
+                out[f'pendulum_{algorithm}_sb3_return'] = round(float(np.mean(base)), 1)
+        out['pendulum_seeds'] = args.seeds
+        out['pendulum_budgets'] = {a: BUDGETS[a] for a in args.algorithms.split(',')}
+    print(json.dumps(out), flush=True)
+
+
+if __name__ == '__main__':
+    main()

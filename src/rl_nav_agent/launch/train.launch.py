@@ -1,0 +1,37 @@
+"""Train through the topics: sim_node + trainer_node + agent_node (ros2 launch rl_nav_agent
+train.launch.py). The same three executables `make demo` starts with its own launcher.
+
+    ros2 launch rl_nav_agent train.launch.py algorithm:=td3 world:=maze run_dir:=runs/maze
+    ros2 launch rl_nav_agent train.launch.py use_sim:=false   # your own simulator or robot
+"""
+
+import os
+
+from ament_index_python.packages import get_package_share_directory
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.conditions import IfCondition
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import Node
+
+
+def generate_launch_description():
+    sim_config = os.path.join(get_package_share_directory('rl_nav_sim'), 'config', 'sim.yaml')
+    arg = LaunchConfiguration
+    return LaunchDescription([
+        DeclareLaunchArgument('algorithm', default_value='sac',
+                              description='sac, td3, ddpg, ppo, a2c or reinforce'),
+        DeclareLaunchArgument('world', default_value='random_obstacles'),
+        DeclareLaunchArgument('run_dir', default_value='runs/launch',
+                              description='checkpoint, metrics and curve folder'),
+        DeclareLaunchArgument('use_sim', default_value='true',
+                              description='start rl_nav_sim (false: bring your own)'),
+        Node(package='rl_nav_sim', executable='sim_node', name='sim', output='screen',
+             parameters=[sim_config, {'world': arg('world')}],
+             condition=IfCondition(arg('use_sim'))),
+        Node(package='rl_nav_agent', executable='trainer_node', name='trainer',
+             output='screen', parameters=[{'algorithm': arg('algorithm'),
+                                           'run_dir': arg('run_dir'), 'use_sim_time': True}]),
+        Node(package='rl_nav_agent', executable='agent_node', name='agent', output='screen',
+             parameters=[{'use_sim_time': True}]),
+    ])
