@@ -1,0 +1,71 @@
+"""evaluate's summary (rates, SPL), the metrics CSV and curve, the process launcher."""
+
+import os
+import sys
+
+import pytest
+
+from rl_nav_msgs.msg import EpisodeResult
+from rl_nav_agent.evaluate import summarize, table
+from rl_nav_agent.launcher import Launcher, find_executable
+from rl_nav_agent.metrics import MetricsLog, plot_learning_curve, read_metrics
+
+
+def result(outcome, steps, path, straight, ret=1.0, seed=0):
+    return EpisodeResult(outcome=outcome, steps=steps, path_length=path,
+                         start_goal_distance=straight, episode_return=ret, world_seed=seed)
+
+
+def test_summary_rates_and_spl():
+    rs = [result(EpisodeResult.OUTCOME_GOAL_REACHED, 10, 4.0, 2.0, seed=1),
+          result(EpisodeResult.OUTCOME_GOAL_REACHED, 20, 3.0, 3.0, seed=2),
+          result(EpisodeResult.OUTCOME_COLLISION, 5, 1.0, 2.0, seed=3),
+          result(EpisodeResult.OUTCOME_TIMEOUT, 400, 9.0, 5.0, seed=4)]
+    s = summarize(rs)
+    assert s['success_rate'] == 0.5 and s['collision_rate'] == 0.25
+    assert s['timeout_rate'] == 0.25
+    assert s['spl'] == pytest.approx((2.0 / 4.0 + 3.0 / 3.0) / 4)
+    assert s['mean_steps'] == pytest.approx(108.75)
+    assert s['seeds'] == [1, 2, 3, 4] and s['outcomes'][2] == 'collision'
+    assert 'SPL' in table(s) and '50.0%' in table(s)
+    assert summarize([]) == {'episodes': 0}
+
+
+def test_metrics_append_across_restarts_and_plot(tmp_path):
+    path = tmp_path / 'metrics.csv'
+    log = MetricsLog(path)
+    log.write({'env_steps': 10, 'episodes': 1, 'success_rate': 0.0, 'mean_return': -3})
+    log.close()
+    log = MetricsLog(path)            # a resumed trainer appends, no second header
+    log.write({'env_steps': 20, 'episodes': 2, 'success_rate': 0.5, 'mean_return': 1})
+    log.close()
+    rows = read_metrics(path)
+    assert [r['env_steps'] for r in rows] == ['10', '20']
+    png = plot_learning_curve(path, tmp_path / 'curve.png')
+    assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+
+
+def test_launcher_escalates_to_sigkill_for_a_process_that_ignores_signals(tmp_path,
+                                                                       monkeypatch):
+    pkg = tmp_path / 'prefix' / 'lib' / 'fake_pkg'
+    pkg.mkdir(parents=True)
+    exe = pkg / 'stubborn'
+    exe.write_text(f'#!{sys.executable}\nimport signal, time\n'
+                   'signal.signal(signal.SIGINT, signal.SIG_IGN)\n'
+                   'signal.signal(signal.SIGTERM, signal.SIG_IGN)\n'
+                   'print("ready", flush=True)\ntime.sleep(60)\n')
+    exe.chmod(0o755)
+    monkeypatch.setenv('AMENT_PREFIX_PATH',
+                       f"{tmp_path / 'prefix'}:{os.environ.get('AMENT_PREFIX_PATH', '')}")
+    assert find_executable('fake_pkg', 'stubborn') == exe
+    launcher = Launcher(tmp_path / 'logs')
+    launcher.start('stubborn', 'fake_pkg', 'stubborn')
+    import time
+    deadline = time.monotonic() + 10
+    while b'ready' not in (tmp_path / 'logs' / 'stubborn.log').read_bytes():
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    code = launcher.stop('stubborn', timeout=0.5)
+    assert code == -9                  # SIGINT and SIGTERM ignored, SIGKILL worked
+    with pytest.raises(FileNotFoundError, match='no executable'):
+        find_executable('fake_pkg', 'missing')
