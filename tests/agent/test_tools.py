@@ -45,8 +45,7 @@ def test_metrics_append_across_restarts_and_plot(tmp_path):
     assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
 
 
-def test_launcher_escalates_to_sigkill_for_a_process_that_ignores_signals(tmp_path,
-                                                                       monkeypatch):
+def test_launcher_escalates_to_sigkill_when_signals_are_ignored(tmp_path, monkeypatch):
     pkg = tmp_path / 'prefix' / 'lib' / 'fake_pkg'
     pkg.mkdir(parents=True)
     exe = pkg / 'stubborn'
