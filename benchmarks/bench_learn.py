@@ -115,12 +115,10 @@ def end_to_end(seconds):
     if len(stats) < 3:
         return {'end_to_end_error': 'no training statistics received'}
     a, b = stats[len(stats) // 3], stats[-1]
-    dt = (b.header.stamp.sec - a.header.stamp.sec) + (
-        b.header.stamp.nanosec - a.header.stamp.nanosec) * 1e-9
     wall = len(stats) - len(stats) // 3 - 1          # one statistics message per second
     return {'e2e_env_steps_per_s': round((b.env_steps - a.env_steps) / max(wall, 1), 1),
-            'e2e_updates_per_s': round((b.gradient_steps - a.gradient_steps) / max(wall, 1), 1),
-            'e2e_sim_seconds_per_wall_second': round(dt / max(wall, 1), 2)}
+            'e2e_updates_per_s': round((b.gradient_steps - a.gradient_steps) / max(wall, 1),
+                                       1)}
 
 
 # ---- Pendulum-v1 ------------------------------------------------------------------------

@@ -88,6 +88,9 @@ def run_evaluation(checkpoint, episodes: int, timeout: float, overrides=None,
     obs_dim = probe.obs_cfg.dim
     try:
         probe.policy = policy_from_checkpoint(checkpoint, obs_dim)
+        probe.get_logger().info(f'evaluating policy v{probe.policy.version} '
+                                f'({probe.policy.algorithm}) from {checkpoint} on '
+                                f'{episodes} held-out seeds')
         executor = rclpy.executors.SingleThreadedExecutor(context=context)
         executor.add_node(probe)
         deadline = time.monotonic() + timeout
