@@ -109,3 +109,51 @@ def test_trainer_keeps_a_corrupt_checkpoint_and_starts_afresh(tmp_path):
         assert proc.stop() == 0
     kept = list(run_dir.glob('checkpoint.unreadable-*.pt'))
     assert len(kept) == 1 and kept[0].read_bytes().startswith(b'PK\x03\x04 this is not')
+
+
+def test_one_agent_serves_two_robots_with_batched_inference(ros_probe):
+    listen = Listener(ros_probe)
+    sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=['-p', 'world:=empty_room',
+                                                         '-p', 'n_robots:=2'])
+    agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+        '-p', 'robots:=[robot_0, robot_1]', '-p', 'max_steps:=30'])
+    try:
+        wait_for(lambda: {t.robot_id for t in list(listen.transitions)} ==
+                 {'robot_0', 'robot_1'} and len(listen.results) >= 4, 60.0,
+                 message='transitions and episode ends of both robots')
+        for robot in ('robot_0', 'robot_1'):
+            mine = [t for t in listen.transitions if t.robot_id == robot]
+            seqs = [t.sequence for t in mine]
+            assert seqs == list(range(seqs[0], seqs[0] + len(seqs)))   # per-robot sequence
+    finally:
+        codes = [agent.stop(), sim.stop()]
+    assert codes == [0, 0]
+
+
+def test_evaluate_executable_reports_held_out_episodes(tmp_path):
+    import json
+
+    from rl_nav_agent.checkpoint import save_checkpoint
+    from rl_nav_agent.learner import Learner, LearnerConfig
+    learner = Learner(LearnerConfig(hidden=(16, 16)), 25, 2)
+    learner.policy()
+    save_checkpoint(tmp_path / 'checkpoint.pt', learner.state())
+    sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=['-p', 'world:=empty_room'])
+    try:
+        ev = RosProcess('rl_nav_agent', 'evaluate', args=[
+            '--checkpoint', str(tmp_path / 'checkpoint.pt'), '--episodes', '3',
+            '--out', str(tmp_path / 'eval.json'), '--render', str(tmp_path / 'first.png'),
+            '--world', 'empty_room', '--timeout', '120'], ros_args=['-p', 'max_steps:=40'])
+        assert ev.wait(timeout=150) == 0, ev.output()
+    finally:
+        sim.stop()
+    summary = json.loads((tmp_path / 'eval.json').read_text())
+    assert summary['episodes'] == 3
+    assert summary['seeds'] == [1_000_000, 1_000_001, 1_000_002]        # held-out seeds
+    assert abs(summary['success_rate'] + summary['collision_rate'] + summary['timeout_rate']
+               - 1.0) < 1e-9
+    assert (tmp_path / 'first.png').read_bytes()[:4] == b'\x89PNG'
+    assert 'SPL' in ev.output()
+    missing = str(tmp_path / 'missing.pt')
+    bad = RosProcess('rl_nav_agent', 'evaluate', args=['--checkpoint', missing])
+    assert bad.wait(timeout=60) == 2 and 'missing.pt' in bad.output()

@@ -89,6 +89,7 @@ class _Robot:
         self.next_episode_id = 0
         self.contact_seen = False
         self.early = None            # a step that arrived before the reset response
+        self.ready = None            # a complete step waiting for the batch
         self.trajectory = []         # poses of the current episode
         self.last_stamp = -1         # of the last step; a jump back = simulator restarted
         self.reset_sent = 0.0        # wall time of the pending reset request
@@ -149,6 +150,7 @@ class AgentNode(Node):
             self.robots.append(r)
         self.create_timer(0.5, self._start_idle_robots)
         self.create_timer(0.5, self._flush)
+        self.create_timer(0.1, self._flush_ready)   # never wait long for a silent robot
         self.get_logger().info(
             f"{p['mode']}: {len(self.robots)} robot(s) {p['robots']}, observation "
             f'{self.obs_cfg.dim} values, policy version {self.policy.version}')
@@ -216,8 +218,8 @@ class AgentNode(Node):
         r.state = 'running'
         if r.early is not None and stamp_ns(r.early['scan'].header.stamp) >= stamp_ns(
                 response.stamp):
-            step, r.early = r.early, None
-            self._step(r, step)
+            r.ready, r.early = r.early, None
+            self._act_ready()
 
     def _on_goal(self, r: _Robot, msg):
         r.goal = (msg.pose.position.x, msg.pose.position.y)
@@ -242,21 +244,58 @@ class AgentNode(Node):
             for old in [k for k in r.pending if k <= t]:
                 del r.pending[old]
             if r.state == 'running':
-                self._step(r, entry)
+                if r.ready is not None:     # a newer step while waiting for the others
+                    self._act_ready(force=True)
+                r.ready = entry
+                self._act_ready()
             elif r.state == 'resetting':
                 r.early = entry
         elif len(r.pending) > 20:       # stale partial steps (lost messages)
             for old in sorted(r.pending)[:-10]:
                 del r.pending[old]
 
-    def _step(self, r: _Robot, entry):
+    def _act_ready(self, force: bool = False):
+        """Act for every robot with a complete step, in one batched policy call, once all
+        running robots have one (or when forced: a robot is a step ahead, or the timer)."""
+        running = [r for r in self.robots if r.state == 'running']
+        ready = [r for r in running if r.ready is not None]
+        if not ready or (not force and len(ready) < len(running)):
+            return
+        acting = []
+        for r in ready:
+            entry, r.ready = r.ready, None
+            step = self._observe(r, entry)
+            if step is not None:
+                acting.append((r, *step))
+        if not acting:
+            return
+        obs = np.stack([a[1] for a in acting])
+        actions, log_probs, raws = self.policy.act_batch(obs, deterministic=not self.training)
+        for (r, o, distance), action, log_prob, raw in zip(acting, actions, log_probs, raws):
+            if self.training and self.policy.actor is not None and \
+                    self.policy.actor.kind == 'deterministic':
+                raw = np.clip(raw + self.rng.normal(0, self.p['exploration_noise'], raw.shape),
+                              -1.0, 1.0).astype(np.float32)
+                action = raw
+            r.episode.act(o, distance, raw, float(log_prob), math.nan, self.policy.version)
+            v, w = action_to_command(self.task_cfg, action)
+            cmd = Twist()
+            cmd.linear.x, cmd.angular.z = v, w
+            r.cmd_pub.publish(cmd)
+
+    def _flush_ready(self):
+        self._act_ready(force=True)
+
+    def _observe(self, r: _Robot, entry):
+        """Close the step that ends at this observation; (obs, distance) if the episode
+        goes on, None if it ended."""
         scan, odom = entry['scan'], entry['odom']
         t = stamp_ns(scan.header.stamp)
         if t < r.last_stamp:            # the simulator was restarted under us
             self.get_logger().warning(f'{r.ns}time went back ({r.last_stamp * 1e-9:.2f} -> '
                                       f'{t * 1e-9:.2f} s): episode aborted')
             self._finish(r, ABORTED, scan.header.stamp)
-            return
+            return None
         r.last_stamp = t
         q = odom.pose.pose.orientation
         pose = (odom.pose.pose.position.x, odom.pose.pose.position.y,
@@ -265,7 +304,7 @@ class AgentNode(Node):
                   'angle_increment': scan.angle_increment, 'range_min': scan.range_min,
                   'range_max': scan.range_max}
         ep = r.episode
-        obs, distance = ep.observe(scan_d, pose, stamp_ns(scan.header.stamp))
+        obs, distance = ep.observe(scan_d, pose, t)
         r.trajectory.append(pose)
         if 'contact' in entry:
             contact = entry['contact'].in_contact
@@ -281,18 +320,8 @@ class AgentNode(Node):
                 r.sequence += 1
             if out.terminated or out.truncated:
                 self._finish(r, out.outcome, scan.header.stamp)
-                return
-        action, log_prob, raw = self.policy.act(obs, deterministic=not self.training)
-        if self.training and self.policy.actor is not None and \
-                self.policy.actor.kind == 'deterministic':
-            raw = np.clip(raw + self.rng.normal(0, self.p['exploration_noise'], raw.shape),
-                          -1.0, 1.0).astype(np.float32)
-            action = raw
-        ep.act(obs, distance, raw, log_prob, math.nan, self.policy.version)
-        v, w = action_to_command(self.task_cfg, action)
-        cmd = Twist()
-        cmd.linear.x, cmd.angular.z = v, w
-        r.cmd_pub.publish(cmd)
+                return None
+        return obs, distance
 
     def _send(self, msg: Transition):
         if self.p['transition_batch'] <= 1:
@@ -333,6 +362,7 @@ class AgentNode(Node):
         self.episodes_done += 1
         r.cmd_pub.publish(Twist())          # stop while the episode is reset
         r.state = 'idle'
+        r.ready = None
         self._request_reset(r)
 
     # ---- weights ----------------------------------------------------------------------
@@ -363,8 +393,7 @@ def main(args=None):
     node = None
     try:
         node = AgentNode()
-        while rclpy.ok() and not node.finished():
-            rclpy.spin_once(node, timeout_sec=0.5)
+        shutdown.spin(node, until=node.finished)
         node.get_logger().info(f'{node.episodes_done} episode(s) finished')
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

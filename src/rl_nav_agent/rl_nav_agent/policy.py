@@ -43,6 +43,30 @@ class Policy:
         return np.clip((obs - self.mean) / self.std, -self.clip, self.clip).astype(np.float32)
 
     @torch.no_grad()
+    def act_batch(self, obs: np.ndarray, deterministic: bool = False):
+        """act() for a batch (N, obs_dim) in one forward pass: (actions, log-probs, raw)."""
+        obs = np.asarray(obs, np.float32).reshape(-1, self.obs_dim)
+        n = len(obs)
+        if self.actor is None:
+            a = self.rng.uniform(-1.0, 1.0, (n, self.act_dim)).astype(np.float32)
+            return a, np.full(n, -self.act_dim * math.log(2.0)), a
+        x = torch.from_numpy(self.normalise(obs))
+        kind = self.actor.kind
+        if deterministic:
+            a = self.actor.deterministic(x).numpy()
+            return a, np.full(n, math.nan), a
+        if kind == 'squashed_gaussian':
+            a, logp = self.actor.sample(x)
+            return a.numpy(), logp.numpy(), a.numpy()
+        if kind == 'gaussian':
+            dist = self.actor.distribution(x)
+            raw = dist.sample()
+            return (np.clip(raw.numpy(), -1.0, 1.0), dist.log_prob(raw).sum(-1).numpy(),
+                    raw.numpy())
+        a = self.actor(x).numpy()
+        return a, np.full(n, math.nan), a
+
+    @torch.no_grad()
     def act(self, obs: np.ndarray, deterministic: bool = False):
         """(action in [-1, 1]^act_dim for the task, log-prob or NaN, raw action sample)."""
         if self.actor is None:

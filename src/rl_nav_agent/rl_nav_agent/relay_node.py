@@ -78,7 +78,7 @@ def main(args=None):
     node = None
     try:
         node = RelayNode()
-        rclpy.spin(node)
+        shutdown.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except ValueError as exc:

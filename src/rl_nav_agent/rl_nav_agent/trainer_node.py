@@ -223,7 +223,7 @@ def main(args=None):
     node = None
     try:
         node = TrainerNode()
-        rclpy.spin(node)
+        shutdown.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except ValueError as exc:

@@ -28,7 +28,7 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
                                 ParameterType)
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import PublisherEventCallbacks
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
@@ -317,20 +317,23 @@ class SimNode(Node):
                 f'{self.timeout_steps} after lockstep timeout, {rejected} command(s) rejected')
 
 
-def _interrupt(signum, frame):
-    raise KeyboardInterrupt
+_stop = []
 
 
 def main(args=None):
-    # SIGINT/SIGTERM end the spin with the context still valid (rclpy's handler would shut
-    # it down first, and the summary could not be logged)
+    # SIGINT/SIGTERM only set a flag, checked between callbacks: the spin ends with the
+    # context still valid (rclpy's handler would shut it down first, and the summary could
+    # not be logged; raising from the handler can surface inside rclpy's C++ code)
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    signal.signal(signal.SIGINT, _interrupt)
-    signal.signal(signal.SIGTERM, _interrupt)
+    signal.signal(signal.SIGINT, lambda signum, frame: _stop.append(signum))
+    signal.signal(signal.SIGTERM, lambda signum, frame: _stop.append(signum))
     node = None
     try:
         node = SimNode()
-        rclpy.spin(node)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while not _stop and rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ValueError, WorldError) as exc:   # bad parameters or world: say so, exit 2
