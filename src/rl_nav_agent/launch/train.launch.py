@@ -17,6 +17,9 @@ from launch_ros.actions import Node
 
 def generate_launch_description():
     sim_config = os.path.join(get_package_share_directory('rl_nav_sim'), 'config', 'sim.yaml')
+    share = get_package_share_directory('rl_nav_agent')
+    trainer_config = os.path.join(share, 'config', 'trainer.yaml')
+    agent_config = os.path.join(share, 'config', 'agent.yaml')
     arg = LaunchConfiguration
     return LaunchDescription([
         DeclareLaunchArgument('algorithm', default_value='sac',
@@ -30,8 +33,9 @@ def generate_launch_description():
              parameters=[sim_config, {'world': arg('world')}],
              condition=IfCondition(arg('use_sim'))),
         Node(package='rl_nav_agent', executable='trainer_node', name='trainer',
-             output='screen', parameters=[{'algorithm': arg('algorithm'),
-                                           'run_dir': arg('run_dir'), 'use_sim_time': True}]),
+             output='screen', parameters=[trainer_config, {'algorithm': arg('algorithm'),
+                                                           'run_dir': arg('run_dir'),
+                                                           'use_sim_time': True}]),
         Node(package='rl_nav_agent', executable='agent_node', name='agent', output='screen',
-             parameters=[{'use_sim_time': True}]),
+             parameters=[agent_config, {'use_sim_time': True}]),
     ])

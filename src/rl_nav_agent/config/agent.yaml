@@ -1,0 +1,27 @@
+# Defaults of every agent_node parameter (--ros-args --params-file config/agent.yaml);
+# tests/agent/test_config_files.py keeps them equal to the node's table.
+/**:
+  ros__parameters:
+    robots: [""]
+    mode: "train"
+    seed: 0
+    episodes: 0
+    episode_seeds: [0]
+    use_reset: true
+    use_contact: "auto"
+    sectors: 20
+    sector_fov: 6.283185307179586
+    max_range: 3.5
+    max_goal_distance: 10.0
+    goal_tolerance: 0.3
+    progress_weight: 1.0
+    goal_reward: 10.0
+    collision_penalty: 10.0
+    step_cost: 0.01
+    max_steps: 400
+    collision_distance: 0.2
+    max_linear_velocity: 0.5
+    min_linear_velocity: 0.0
+    max_angular_velocity: 2.0
+    transition_batch: 16
+    exploration_noise: 0.1

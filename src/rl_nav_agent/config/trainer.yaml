@@ -1,0 +1,24 @@
+# Defaults of every trainer_node parameter (--ros-args --params-file config/trainer.yaml);
+# tests/agent/test_config_files.py keeps them equal to the node's table.
+/**:
+  ros__parameters:
+    algorithm: "sac"
+    run_dir: "runs/default"
+    resume: true
+    seed: 0
+    buffer_size: 300000
+    learning_starts: 2000
+    updates_per_step: 1.0
+    batch_size: 256
+    hidden: [256, 256]
+    gamma: 0.99
+    tau: 0.005
+    learning_rate: 0.0003
+    n_steps: 2048
+    epochs: 10
+    minibatch_size: 64
+    publish_every: 200
+    checkpoint_every: 2000
+    stats_period: 2.0
+    max_updates_per_tick: 4
+    torch_threads: 1
