@@ -22,3 +22,4 @@
     stats_period: 2.0
     max_updates_per_tick: 4
     torch_threads: 1
+    tensorboard: true

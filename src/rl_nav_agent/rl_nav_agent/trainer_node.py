@@ -58,6 +58,7 @@ PARAMS = [
     ('stats_period', 2.0, 'Seconds (wall) between training statistics'),
     ('max_updates_per_tick', 4, 'Updates per timer tick; transitions are taken between ticks'),
     ('torch_threads', 1, 'torch intra-op threads'),
+    ('tensorboard', True, 'Also log to <run_dir>/tensorboard when tensorboard is installed'),
 ]
 
 
@@ -82,6 +83,13 @@ class TrainerNode(Node):
         self.last_published = 0
         self.last_checkpoint = 0
         self.metrics = MetricsLog(self.run_dir / 'metrics.csv')
+        self.tensorboard = None
+        if p['tensorboard']:
+            try:   # optional: only where the tensorboard package is installed
+                from torch.utils.tensorboard import SummaryWriter
+                self.tensorboard = SummaryWriter(str(self.run_dir / 'tensorboard'))
+            except ImportError:
+                self.get_logger().info('tensorboard not installed: CSV and PNG only')
         self.weights_pub = self.create_publisher(PolicyWeights, 'policy_weights', LATCHED)
         self.stats_pub = self.create_publisher(TrainingStats, 'training_stats', STREAM)
         # Agents send batches (TransitionBatch on transition_batches) or single transitions;
@@ -184,6 +192,10 @@ class TrainerNode(Node):
             'transitions_lost': self.learner.sequences.lost}
         row.update({k: round(v, 5) for k, v in self.learner.last_stats.items()})
         self.metrics.write(row)
+        if self.tensorboard is not None:
+            for key, value in row.items():
+                if key not in ('wall_time', 'env_steps'):
+                    self.tensorboard.add_scalar(key, float(value), self.learner.env_steps)
         msg = TrainingStats()
         msg.header.stamp = self.get_clock().now().to_msg()
         msg.algorithm = self.cfg.algorithm
@@ -212,6 +224,8 @@ class TrainerNode(Node):
     def close(self):
         self.save()
         self.metrics.close()
+        if self.tensorboard is not None:
+            self.tensorboard.close()
         try:
             plot_learning_curve(self.run_dir / 'metrics.csv', self.run_dir / 'learning_curve.png')
         except Exception as exc:   # a plot must never cost the checkpoint
