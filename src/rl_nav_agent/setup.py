@@ -27,6 +27,8 @@ setup(
             'trainer_node = rl_nav_agent.trainer_node:main',
             'evaluate = rl_nav_agent.evaluate:main',
             'demo = rl_nav_agent.demo:main',
+            'recorder_node = rl_nav_agent.recorder_node:main',
+            'bag_summary = rl_nav_agent.bag_tool:main',
         ],
     },
 )

@@ -45,6 +45,7 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 EVAL_SEED_BASE = 1_000_000
 RESET_TIMEOUT = 5.0           # wall s before a reset request is sent again
+START_TOLERANCE = 0.05        # m: the first observation of an episode is at its start
 
 PARAMS = [
     ('robots', [''], "Robot namespaces served by this process ([''] = the node's own)"),
@@ -90,6 +91,7 @@ class _Robot:
         self.contact_seen = False
         self.early = None            # a step that arrived before the reset response
         self.ready = None            # a complete step waiting for the batch
+        self.start = None            # where the simulator says the episode starts
         self.trajectory = []         # poses of the current episode
         self.last_stamp = -1         # of the last step; a jump back = simulator restarted
         self.reset_sent = 0.0        # wall time of the pending reset request
@@ -211,6 +213,8 @@ class AgentNode(Node):
             return
         goal = response.goal_pose.pose.position
         r.goal = (goal.x, goal.y)
+        start = response.start_pose.pose.position
+        r.start = (start.x, start.y)
         r.seed = seed
         r.episode.start(response.episode_id, r.goal, stamp_ns(response.stamp))
         r.last_stamp = stamp_ns(response.stamp)
@@ -300,6 +304,11 @@ class AgentNode(Node):
         q = odom.pose.pose.orientation
         pose = (odom.pose.pose.position.x, odom.pose.pose.position.y,
                 yaw_from_quaternion(q.x, q.y, q.z, q.w))
+        if r.episode.prev is None and r.start is not None and math.hypot(
+                pose[0] - r.start[0], pose[1] - r.start[1]) > START_TOLERANCE:
+            # a step of the previous episode with the reset's stamp (the simulator stepped
+            # on its lockstep timeout before the reset): the episode has not begun yet
+            return None
         scan_d = {'ranges': scan.ranges, 'angle_min': scan.angle_min,
                   'angle_increment': scan.angle_increment, 'range_min': scan.range_min,
                   'range_max': scan.range_max}
@@ -360,8 +369,9 @@ class AgentNode(Node):
         self.trajectories.append((msg.world_seed, r.goal, list(r.trajectory), outcome))
         del self.trajectories[:-self.keep_trajectories]
         self.episodes_done += 1
-        r.cmd_pub.publish(Twist())          # stop while the episode is reset
-        r.state = 'idle'
+        if r.reset_client is None:
+            r.cmd_pub.publish(Twist())      # no reset: stop; with one, the reset does it (a
+        r.state = 'idle'                    # command now would make the simulator step)
         r.ready = None
         self._request_reset(r)
 
