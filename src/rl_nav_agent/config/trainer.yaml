@@ -21,5 +21,6 @@
     checkpoint_every: 2000
     stats_period: 2.0
     max_updates_per_tick: 4
+    warm_start_bags: [""]
     torch_threads: 1
     tensorboard: true

@@ -5,7 +5,7 @@ stops at a rolling success target or a time budget, evaluates the checkpoint on 
 seeds, and leaves a run folder:
 
     runs/<name>/checkpoint.pt  metrics.csv  learning_curve.png  eval.json
-                trajectory.png  summary.json  logs/<process>.log
+                trajectory.png  summary.json  eval_bag/ (rosbag2, MCAP)  logs/<process>.log
 """
 
 from __future__ import annotations
@@ -66,6 +66,8 @@ class Monitor:
                                       STREAM)
         self.node.create_subscription(TrainingStats, 'training_stats',
                                       lambda m: setattr(self, 'stats', m), STREAM)
+        from nav_msgs.msg import Odometry
+        self.node.create_subscription(Odometry, '/odom', lambda m: None, STREAM)
 
     def _on_result(self, msg):
         if not msg.deterministic:
@@ -79,6 +81,14 @@ class Monitor:
         deadline = time.monotonic() + seconds
         while time.monotonic() < deadline:
             self.executor.spin_once(timeout_sec=min(0.1, max(deadline - time.monotonic(), 0)))
+
+    def wait_for_subscriber(self, topic: str, count: int, timeout: float) -> bool:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if self.node.count_subscribers(topic) >= count:   # us + them
+                return True
+            self.spin_for(0.1)
+        return False
 
     def close(self):
         self.node.destroy_node()
@@ -148,8 +158,16 @@ def main(argv=None):
         print(f"demo: training stopped after {summary['train_wall_s']:.0f} s "
               f"({'target reached' if reached else 'time budget'}); evaluating on "
               f'{args.eval_episodes} held-out seeds', flush=True)
+        bag = run / 'eval_bag'
+        if bag.exists():
+            import shutil
+            shutil.rmtree(bag)
+        launcher.start('recorder', 'rl_nav_agent', 'recorder_node', ros_args=[
+            '-p', f'output:={bag}', '-p', 'use_sim_time:=true'])
+        monitor.wait_for_subscriber('/odom', 2, timeout=20.0)   # sim's odom: recorder
         result, agent = run_evaluation(run / 'checkpoint.pt', args.eval_episodes,
                                        timeout=max(300.0, args.eval_episodes * 10.0))
+        launcher.stop('recorder')
         (run / 'eval.json').write_text(json.dumps(result, indent=2))
         render_first(agent, args.world, run / 'trajectory.png')
         summary['eval'] = {k: v for k, v in result.items() if k not in ('seeds', 'outcomes')}

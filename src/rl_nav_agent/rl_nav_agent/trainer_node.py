@@ -57,6 +57,8 @@ PARAMS = [
     ('checkpoint_every', 2_000, 'Write a checkpoint every this many updates'),
     ('stats_period', 2.0, 'Seconds (wall) between training statistics'),
     ('max_updates_per_tick', 4, 'Updates per timer tick; transitions are taken between ticks'),
+    ('warm_start_bags', [''], 'Recordings (bags or folders of splits) whose transitions '
+     'pre-fill the replay buffer of an off-policy learner ([\'\'] = none)'),
     ('torch_threads', 1, 'torch intra-op threads'),
     ('tensorboard', True, 'Also log to <run_dir>/tensorboard when tensorboard is installed'),
 ]
@@ -111,6 +113,15 @@ class TrainerNode(Node):
     # ---- learner ----------------------------------------------------------------------
     def _make_learner(self, obs_dim: int, act_dim: int):
         self.learner = make_learner(self.cfg, obs_dim, act_dim)
+        bags = [b for b in self.p['warm_start_bags'] if b]
+        if bags and hasattr(self.learner.buffer, 'obs'):
+            from rl_nav_agent.bag_replay import fill_replay_buffer
+            n = fill_replay_buffer(self.learner.buffer, bags)
+            self.get_logger().info(f'replay buffer warm-started with {n} transitions from '
+                                   f'{bags}')
+        elif bags:
+            self.get_logger().warning('warm_start_bags ignored: on-policy learners use only '
+                                      'their own current data')
         if not getattr(self.learner.algo, 'off_policy', True) and self.learner.version == 0:
             self._publish_weights()       # on-policy: agents must act with version 1
 

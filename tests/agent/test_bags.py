@@ -1,0 +1,88 @@
+"""Bags written with rosbags: splits, metadata, MCAP read by the independent `mcap` reader,
+sqlite3, and replay into a buffer."""
+
+import numpy as np
+import pytest
+import yaml
+from mcap.reader import make_reader
+from rosbags.rosbag2 import Reader
+
+from rl_nav_agent.bag_replay import fill_replay_buffer, iter_transitions
+from rl_nav_agent.bag_types import make_typestore
+from rl_nav_agent.bag_writer import SplitBagWriter, split_paths
+from rl_nav_agent.replay_buffer import ReplayBuffer
+
+STORE = make_typestore()
+T = 'rl_nav_msgs/msg/Transition'
+
+
+def transition(i):
+    Transition = STORE.types[T]
+    Header = STORE.types['std_msgs/msg/Header']
+    Time = STORE.types['builtin_interfaces/msg/Time']
+    return Transition(
+        header=Header(stamp=Time(sec=i, nanosec=0), frame_id=''), robot_id='r', episode_id=0,
+        step=i, sequence=i, observation=np.full(25, i, np.float32),
+        action=np.array([0.5, -0.5], np.float32), reward=float(i), terminated=i % 7 == 6,
+        next_observation=np.full(25, i + 1, np.float32), truncated=False, policy_version=1,
+        log_prob=-1.0, value=float('nan'))
+
+
+def write(tmp_path, storage, n=25, max_messages=10):
+    writer = SplitBagWriter(tmp_path / 'rec', STORE, storage, max_messages=max_messages)
+    writer.add_topic('/transitions', T)
+    for i in range(n):
+        writer.write('/transitions', (i + 1) * 100_000_000,
+                     bytes(STORE.serialize_cdr(transition(i), T)))
+    return writer.close()
+
+
+@pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
+def test_split_bags_are_complete_and_read_back(tmp_path, storage):
+    splits = write(tmp_path, storage)
+    assert [p.name for p in splits] == ['rec_0', 'rec_1', 'rec_2']
+    assert split_paths(tmp_path / 'rec') == splits
+    counts = []
+    for bag in splits:
+        meta = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+        counts.append(meta['message_count'])
+        assert meta['storage_identifier'] == storage
+        with Reader(bag) as reader:
+            assert reader.message_count == meta['message_count']
+    assert counts == [10, 10, 5]
+    back = list(iter_transitions([tmp_path / 'rec']))
+    assert [t.step for t in back] == list(range(25))
+    np.testing.assert_array_equal(back[3].observation, np.full(25, 3, np.float32))
+
+
+def test_mcap_files_are_readable_by_the_mcap_library(tmp_path):
+    splits = write(tmp_path, 'mcap')
+    seen = 0
+    for bag in splits:
+        with open(bag / f'{bag.name}.mcap', 'rb') as f:
+            reader = make_reader(f)
+            for schema, channel, message in reader.iter_messages():
+                assert schema.name == T and schema.encoding == 'ros2msg'
+                assert channel.topic == '/transitions' and channel.message_encoding == 'cdr'
+                seen += 1
+    assert seen == 25
+
+
+def test_replay_fills_the_buffer_with_exactly_the_recorded_transitions(tmp_path):
+    write(tmp_path, 'mcap')
+    buf = ReplayBuffer(25, 2, 100)
+    assert fill_replay_buffer(buf, [tmp_path / 'rec']) == 25
+    assert len(buf) == 25
+    np.testing.assert_array_equal(buf.obs[:25, 0], np.arange(25))
+    np.testing.assert_array_equal(buf.rew[:25], np.arange(25))
+    np.testing.assert_array_equal(buf.terminated[:25], [float(i % 7 == 6) for i in range(25)])
+    small = ReplayBuffer(24, 2, 100)          # shapes that do not fit are skipped
+    assert fill_replay_buffer(small, [tmp_path / 'rec']) == 0
+
+
+def test_refuses_to_overwrite_and_unknown_storage(tmp_path):
+    write(tmp_path, 'mcap')
+    with pytest.raises(FileExistsError):
+        SplitBagWriter(tmp_path / 'rec', STORE)
+    with pytest.raises(ValueError, match='storage'):
+        SplitBagWriter(tmp_path / 'other', STORE, 'rosbag1')
