@@ -59,6 +59,18 @@ class SequenceTracker:
 ON_POLICY = {'ppo', 'a2c', 'reinforce'}
 
 
+def usable(obs_dim: int, act_dim: int, obs, act, reward, next_obs, log_prob=0.0):
+    """Arrays of a transition if their shapes fit and every value is finite, else None."""
+    obs, next_obs = np.asarray(obs, np.float32), np.asarray(next_obs, np.float32)
+    act = np.asarray(act, np.float32)
+    if (obs.shape != (obs_dim,) or next_obs.shape != (obs_dim,) or act.shape != (act_dim,)
+            or not np.isfinite(reward) or not np.isfinite(log_prob)
+            or not (np.all(np.isfinite(obs)) and np.all(np.isfinite(next_obs))
+                    and np.all(np.isfinite(act)))):
+        return None
+    return obs, act, next_obs
+
+
 def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
     if cfg.algorithm in ON_POLICY:
         from rl_nav_agent.a2c import A2C
@@ -113,15 +125,11 @@ class Learner:
         """Store a transition; False (and counted) if its shape or values are unusable.
         Off-policy learning ignores truncated (it bootstraps), the version and log-prob."""
         self.sequences.see(publisher, sequence)
-        obs = np.asarray(obs, np.float32)
-        next_obs = np.asarray(next_obs, np.float32)
-        act = np.asarray(act, np.float32)
-        if (obs.shape != (self.obs_dim,) or next_obs.shape != (self.obs_dim,)
-                or act.shape != (self.act_dim,) or not np.isfinite(reward)
-                or not (np.all(np.isfinite(obs)) and np.all(np.isfinite(next_obs))
-                        and np.all(np.isfinite(act)))):
+        arrays = usable(self.obs_dim, self.act_dim, obs, act, reward, next_obs)
+        if arrays is None:
             self.rejected += 1
             return False
+        obs, act, next_obs = arrays
         self.buffer.add(obs, act, reward, next_obs, terminated)
         self.env_steps += 1
         return True
@@ -214,14 +222,11 @@ class OnPolicyLearner:
             terminated: bool, truncated: bool = False, policy_version: int = 0,
             log_prob: float = float('nan')) -> bool:
         self.sequences.see(publisher, sequence)
-        obs, next_obs = np.asarray(obs, np.float32), np.asarray(next_obs, np.float32)
-        act = np.asarray(act, np.float32)
-        if (obs.shape != (self.obs_dim,) or next_obs.shape != (self.obs_dim,)
-                or act.shape != (self.act_dim,) or not np.isfinite(reward)
-                or not np.isfinite(log_prob) or not np.all(np.isfinite(obs))
-                or not np.all(np.isfinite(next_obs)) or not np.all(np.isfinite(act))):
+        arrays = usable(self.obs_dim, self.act_dim, obs, act, reward, next_obs, log_prob)
+        if arrays is None:
             self.rejected += 1
             return False
+        obs, act, next_obs = arrays
         self.env_steps += 1
         if policy_version != self.version:      # another policy's data: not usable here
             self.dropped += 1
