@@ -93,6 +93,21 @@ def test_recording_matches_what_was_published(world, ros_probe, tmp_path):
     assert buf.obs[0].tolist() == list(first.observation)
     assert buf.rew[0] == pytest.approx(first.reward)
 
+    # the summary tool, and a trainer warm-started from the recording
+    tool = RosProcess('rl_nav_agent', 'bag_summary', args=[
+        str(out), '--render', str(tmp_path / 'png'), '--world', 'empty_room'])
+    assert tool.wait(timeout=120) == 0, tool.output()
+    assert f'{len(recorded)} episodes' in tool.output()
+    assert list((tmp_path / 'png').glob('episode_*.png'))
+    trainer = RosProcess('rl_nav_agent', 'trainer_node', ros_args=[
+        '-p', f'run_dir:={tmp_path / "run"}', '-p', f'warm_start_bags:=[{out}]',
+        '-p', 'hidden:=[16]'])
+    try:
+        wait_for(lambda: 'warm-started with' in trainer.output(), 60.0, message='warm start')
+    finally:
+        assert trainer.stop() == 0
+    assert f'warm-started with {len(recorded_transitions)} transitions' in trainer.output()
+
 
 def test_a_crash_loses_at_most_the_current_split(world, tmp_path):
     out = tmp_path / 'bag'

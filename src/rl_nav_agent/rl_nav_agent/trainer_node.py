@@ -106,6 +106,14 @@ class TrainerNode(Node):
         self._started = time.monotonic()
         if p['resume'] and self.checkpoint_path.exists():
             self._resume()
+        bags = [b for b in p['warm_start_bags'] if b]
+        if bags and self.learner is None:   # the bag's transitions tell the dimensions
+            from rl_nav_agent.bag_replay import iter_transitions
+            first = next(iter_transitions(bags), None)
+            if first is None:
+                self.get_logger().warning(f'warm_start_bags {bags}: no transition recorded')
+            else:
+                self._make_learner(len(first.observation), len(first.action))
         self.get_logger().info(f"{p['algorithm']} trainer, run folder {self.run_dir}"
                                + (f', resumed at {self.learner.updates} updates'
                                   if self.learner else ''))
