@@ -8,6 +8,7 @@
     episodes: 0
     episode_seeds: [0]
     use_reset: true
+    sensor_qos: "reliable"
     use_contact: "auto"
     sectors: 20
     sector_fov: 6.283185307179586

@@ -24,7 +24,8 @@ from nav_msgs.msg import Odometry
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import (DurabilityPolicy, QoSProfile, ReliabilityPolicy,
+                       qos_profile_sensor_data)
 from sensor_msgs.msg import LaserScan
 
 from rl_nav_msgs.msg import (Contact, EpisodeResult, PolicyWeights, Transition,
@@ -55,6 +56,9 @@ PARAMS = [
     ('episodes', 0, 'Stop after this many finished episodes (0 = run until stopped)'),
     ('episode_seeds', [0], 'Reset seeds used in order (evaluation); [0] = draw training seeds'),
     ('use_reset', True, 'Start episodes through the simulator reset service'),
+    ('sensor_qos', 'reliable', "QoS of the scan/odom/contact subscriptions: 'reliable' "
+     "(lockstep simulators; loses nothing) or 'best_effort' (matches sensor-QoS publishers "
+     'of other simulators and robots)'),
     ('use_contact', 'auto', "Collision signal: 'auto' (contact topic when published, else "
      "scan), 'contact', or 'scan'"),
     ('sectors', 20, 'Lidar sectors in the observation'),
@@ -107,6 +111,10 @@ class AgentNode(Node):
         p = self.p
         if p['mode'] not in ('train', 'evaluate'):
             raise ValueError(f"parameter mode: {p['mode']!r} is not 'train' or 'evaluate'")
+        if p['sensor_qos'] not in ('reliable', 'best_effort'):
+            raise ValueError(f"parameter sensor_qos: {p['sensor_qos']!r} is not 'reliable' or "
+                             "'best_effort'")
+        sensor = SENSOR if p['sensor_qos'] == 'reliable' else qos_profile_sensor_data
         if p['use_contact'] not in ('auto', 'contact', 'scan'):
             raise ValueError(f"parameter use_contact: {p['use_contact']!r} is not one of "
                              "'auto', 'contact', 'scan'")
@@ -139,11 +147,11 @@ class AgentNode(Node):
             r.cmd_pub = self.create_publisher(Twist, r.ns + 'cmd_vel', SENSOR)
             r.contact_topic = self.resolve_topic_name(r.ns + 'contact')
             self.create_subscription(LaserScan, r.ns + 'scan',
-                                     lambda m, r=r: self._on_part(r, 'scan', m), SENSOR)
+                                     lambda m, r=r: self._on_part(r, 'scan', m), sensor)
             self.create_subscription(Odometry, r.ns + 'odom',
-                                     lambda m, r=r: self._on_part(r, 'odom', m), SENSOR)
+                                     lambda m, r=r: self._on_part(r, 'odom', m), sensor)
             self.create_subscription(Contact, r.ns + 'contact',
-                                     lambda m, r=r: self._on_part(r, 'contact', m), SENSOR)
+                                     lambda m, r=r: self._on_part(r, 'contact', m), sensor)
             self.create_subscription(PoseStamped, r.ns + 'goal_pose',
                                      lambda m, r=r: self._on_goal(r, m), LATCHED)
             r.reset_client = (self.create_client(ResetEpisode, r.ns + 'reset',
