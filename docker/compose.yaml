@@ -1,0 +1,31 @@
+# sim, trainer and agent as three containers on one DDS domain (the actor/learner split),
+# from the image docker/Dockerfile builds:
+#   docker build -f docker/Dockerfile -t rl_nav .
+#   docker compose -f docker/compose.yaml up
+# Containers share the host network so DDS discovery works as between processes; on
+# several machines, run the trainer service on one and sim + agent on another with the
+# same ROS_DOMAIN_ID and ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET.
+# Not built or run on our development machines (no Docker engine there).
+x-ros: &ros
+  image: rl_nav
+  network_mode: host
+  ipc: host
+  environment:
+    ROS_DOMAIN_ID: "${ROS_DOMAIN_ID:-42}"
+    ROS_AUTOMATIC_DISCOVERY_RANGE: "${ROS_AUTOMATIC_DISCOVERY_RANGE:-SUBNET}"
+
+services:
+  sim:
+    <<: *ros
+    command: ["ros2", "run", "rl_nav_sim", "sim_node"]
+  trainer:
+    <<: *ros
+    command: ["ros2", "run", "rl_nav_agent", "trainer_node", "--ros-args",
+              "-p", "run_dir:=/runs/compose", "-p", "use_sim_time:=true"]
+    volumes:
+      - ../runs:/runs
+  agent:
+    <<: *ros
+    command: ["ros2", "run", "rl_nav_agent", "agent_node", "--ros-args",
+              "-p", "use_sim_time:=true"]
+    depends_on: [sim, trainer]
