@@ -93,6 +93,8 @@ class _Robot:
         self.state = 'idle'          # idle -> resetting -> running
         self.next_episode_id = 0
         self.contact_seen = False
+        self.contact_published = False   # a contact publisher exists (graph, cached)
+        self.contact_checked = -1e9
         self.early = None            # a step that arrived before the reset response
         self.ready = None            # a complete step waiting for the batch
         self.start = None            # where the simulator says the episode starts
@@ -243,7 +245,13 @@ class AgentNode(Node):
         mode = self.p['use_contact']
         if mode != 'auto':
             return mode == 'contact'
-        return r.contact_seen or self.count_publishers(r.contact_topic) > 0
+        if r.contact_seen:
+            return True
+        now = time.monotonic()
+        if now - r.contact_checked > 1.0:   # a graph query: not on every step
+            r.contact_checked = now
+            r.contact_published = self.count_publishers(r.contact_topic) > 0
+        return r.contact_published
 
     def _on_part(self, r: _Robot, kind: str, msg):
         if kind == 'contact':

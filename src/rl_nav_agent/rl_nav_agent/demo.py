@@ -66,8 +66,6 @@ class Monitor:
                                       STREAM)
         self.node.create_subscription(TrainingStats, 'training_stats',
                                       lambda m: setattr(self, 'stats', m), STREAM)
-        from nav_msgs.msg import Odometry
-        self.node.create_subscription(Odometry, '/odom', lambda m: None, STREAM)
 
     def _on_result(self, msg):
         if not msg.deterministic:
@@ -85,7 +83,7 @@ class Monitor:
     def wait_for_subscriber(self, topic: str, count: int, timeout: float) -> bool:
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            if self.node.count_subscribers(topic) >= count:   # us + them
+            if self.node.count_subscribers(topic) >= count:
                 return True
             self.spin_for(0.1)
         return False
@@ -164,7 +162,7 @@ def main(argv=None):
             shutil.rmtree(bag)
         launcher.start('recorder', 'rl_nav_agent', 'recorder_node', ros_args=[
             '-p', f'output:={bag}', '-p', 'use_sim_time:=true'])
-        monitor.wait_for_subscriber('/odom', 2, timeout=20.0)   # sim's odom: recorder
+        monitor.wait_for_subscriber('/odom', 1, timeout=20.0)   # the recorder (agent stopped)
         result, agent = run_evaluation(run / 'checkpoint.pt', args.eval_episodes,
                                        timeout=max(300.0, args.eval_episodes * 10.0))
         launcher.stop('recorder')

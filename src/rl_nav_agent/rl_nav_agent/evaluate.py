@@ -108,8 +108,8 @@ def render_first(agent: AgentNode, world: str, path) -> pathlib.Path | None:
     from rl_nav_sim.render import render_episode
     from rl_nav_sim.world import resolve_world
     seed, goal, poses, _ = agent.trajectories[0]
-    return render_episode(resolve_world(world, seed=seed), np.asarray(poses), goal, 0.18,
-                          path=path) and pathlib.Path(path)
+    render_episode(resolve_world(world, seed=seed), np.asarray(poses), goal, 0.18, path=path)
+    return pathlib.Path(path)
 
 
 def main(argv=None):
