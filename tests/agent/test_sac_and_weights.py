@@ -105,16 +105,21 @@ def run_episode(env, act):
     return total
 
 
-def test_sac_learns_to_reach_a_goal():
-    """Fixed seeds and a 4,000-step budget: the learned return beats random by far."""
+def train_point_goal(algorithm: str, noise: float = 0.0, steps: int = 4000) -> Policy:
+    """Off-policy learning on PointGoal with fixed seeds; returns the final policy.
+    noise: the agent's Gaussian exploration noise for deterministic actors."""
     torch.manual_seed(0)
     env = PointGoal(seed=0)
-    learner = Learner(LearnerConfig(hidden=(64, 64), batch_size=64, learning_starts=500,
-                                    buffer_size=10_000, seed=0), obs_dim=2, act_dim=2)
+    learner = Learner(LearnerConfig(algorithm=algorithm, hidden=(64, 64), batch_size=64,
+                                    learning_starts=500, buffer_size=10_000, seed=0),
+                      obs_dim=2, act_dim=2)
     policy = Policy(2, 2, seed=0)
+    rng = np.random.default_rng(0)
     obs, seq = env.reset(), 0
-    for step in range(4000):
+    for step in range(steps):
         a, _, _ = policy.act(obs)
+        if noise and policy.actor is not None:
+            a = np.clip(a + rng.normal(0, noise, 2), -1, 1).astype(np.float32)
         nxt, r, term, trunc = env.step(a)
         learner.add('p', seq, obs, a, r, nxt, term)
         seq += 1
@@ -122,10 +127,21 @@ def test_sac_learns_to_reach_a_goal():
         learner.update(learner.updates_due())
         if step % 500 == 499:
             policy.load(learner.policy())
+    return policy
+
+
+def learned_return(policy: Policy) -> float:
     eval_env = PointGoal(seed=123)
-    learned = np.mean([run_episode(eval_env, lambda o: policy.act(o, deterministic=True)[0])
-                       for _ in range(20)])
+    return float(np.mean([run_episode(eval_env,
+                                      lambda o: policy.act(o, deterministic=True)[0])
+                          for _ in range(20)]))
+
+
+def test_sac_learns_to_reach_a_goal():
+    """Fixed seeds and a 4,000-step budget: the learned return beats random by far."""
+    learned = learned_return(train_point_goal('sac'))
     rng = np.random.default_rng(1)
+    eval_env = PointGoal(seed=123)
     random = np.mean([run_episode(eval_env, lambda o: rng.uniform(-1, 1, 2))
                       for _ in range(20)])
     # moving straight to the origin from |p| ~ 0.77 costs about -4.5; random is about -25

@@ -5,11 +5,9 @@ import pytest
 import torch
 
 from rl_nav_agent.ddpg import DDPG, DDPGConfig
-from rl_nav_agent.learner import Learner, LearnerConfig
-from rl_nav_agent.policy import Policy
 from rl_nav_agent.td3 import TD3, TD3Config
 
-from test_sac_and_weights import PointGoal, run_episode
+from test_sac_and_weights import learned_return, train_point_goal
 
 
 def constant_critic(q_module, values):
@@ -51,26 +49,5 @@ def test_td3_delays_the_actor_and_smooths_within_bounds():
 
 @pytest.mark.parametrize('algorithm', ['td3', 'ddpg'])
 def test_learns_to_reach_a_goal(algorithm):
-    torch.manual_seed(0)
-    env = PointGoal(seed=0)
-    learner = Learner(LearnerConfig(algorithm=algorithm, hidden=(64, 64), batch_size=64,
-                                    learning_starts=500, buffer_size=10_000, seed=0),
-                      obs_dim=2, act_dim=2)
-    policy = Policy(2, 2, seed=0)
-    rng = np.random.default_rng(0)
-    obs, seq = env.reset(), 0
-    for step in range(4000):
-        a, _, _ = policy.act(obs)
-        if policy.actor is not None:           # the agent's Gaussian exploration noise
-            a = np.clip(a + rng.normal(0, 0.1, 2), -1, 1).astype(np.float32)
-        nxt, r, term, trunc = env.step(a)
-        learner.add('p', seq, obs, a, r, nxt, term)
-        seq += 1
-        obs = env.reset() if (term or trunc) else nxt
-        learner.update(learner.updates_due())
-        if step % 500 == 499:
-            policy.load(learner.policy())
-    eval_env = PointGoal(seed=123)
-    learned = np.mean([run_episode(eval_env, lambda o: policy.act(o, deterministic=True)[0])
-                       for _ in range(20)])
+    learned = learned_return(train_point_goal(algorithm, noise=0.1))
     assert learned > -6.0, learned
