@@ -44,6 +44,10 @@ def core_figures(seconds: float) -> dict:
     sim.reset(0, seed=1)
     cmd = np.array([[0.2, 0.3]])
     ours = rate(lambda: sim.step(cmd), seconds)
+    segs, _, circles, _ = sim._static_geometry()
+    pose = sim.arenas[0].poses()
+    scans = rate(lambda: sim.lidar.cast(pose[:, :2], pose[:, 2], segs, circles=circles),
+                 seconds)
 
     # the same step, with the lidar done beam by beam with pymunk's segment query
     naive = Simulator('random_obstacles', n_robots=1, seed=1)
@@ -70,7 +74,8 @@ def core_figures(seconds: float) -> dict:
     four = Simulator('random_obstacles', n_robots=4, seed=1)
     cmd4 = np.tile(cmd, (4, 1))
     four_rate = rate(lambda: four.step(cmd4), seconds) * 4
-    return {'core_steps_per_s': round(ours), 'per_beam_loop_steps_per_s': round(per_beam),
+    return {'core_steps_per_s': round(ours), 'lidar_us_per_scan': round(1e6 / scans, 1),
+            'per_beam_loop_steps_per_s': round(per_beam),
             'core_speedup_vs_per_beam': round(ours / per_beam, 2),
             'core_4_robots_robot_steps_per_s': round(four_rate),
             'core_4_vs_1_robot': round(four_rate / ours, 2),
