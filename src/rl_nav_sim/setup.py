@@ -24,6 +24,7 @@ setup(
     entry_points={
         'console_scripts': [
             'sim_node = rl_nav_sim.sim_node:main',
+            'kinematic_sim = rl_nav_sim.kinematic_node:main',
         ],
     },
 )

@@ -7,23 +7,11 @@ carry exactly these defaults) and turned into the core's config objects.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from rl_nav_sim.lidar import LidarConfig
+from rl_nav_sim.param_table import Param, check_values
 from rl_nav_sim.robot import RobotConfig
 from rl_nav_sim.simulator import SimConfig
-
-
-@dataclass(frozen=True)
-class Param:
-    name: str
-    default: object
-    description: str
-    read_only: bool = True
-    low: float | None = None       # inclusive numeric range, when given
-    high: float | None = None
-    choices: tuple = ()
-
 
 R, L, S = RobotConfig(), LidarConfig(), SimConfig()
 
@@ -81,22 +69,10 @@ PARAMS = [
     Param('publish_tf', True, 'Publish /tf and /tf_static (when tf2_msgs is installed)'),
 ]
 
-BY_NAME = {p.name: p for p in PARAMS}
-
 
 def check(values: dict) -> None:
     """ValueError naming the parameter if a value is out of its range or choices."""
-    for name, value in values.items():
-        p = BY_NAME[name]
-        if p.choices and value not in p.choices:
-            raise ValueError(f"parameter {name}: {value!r} is not one of {list(p.choices)}")
-        if isinstance(p.default, (int, float)) and not isinstance(p.default, bool):
-            if not math.isfinite(float(value)):
-                raise ValueError(f'parameter {name}: must be finite, got {value}')
-            if p.low is not None and value < p.low:
-                raise ValueError(f'parameter {name}: {value} < minimum {p.low}')
-            if p.high is not None and value > p.high:
-                raise ValueError(f'parameter {name}: {value} > maximum {p.high}')
+    check_values(values, PARAMS)
 
 
 def robot_config(v: dict) -> RobotConfig:

@@ -17,28 +17,26 @@ from __future__ import annotations
 
 import array
 import math
-import signal
 
 import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
 from nav_msgs.msg import Odometry
-from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
-                                ParameterType)
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import PublisherEventCallbacks
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import LaserScan
 
 from rl_nav_msgs.msg import Contact
 from rl_nav_msgs.srv import ResetEpisode
 from rl_nav_sim import params as P
+from rl_nav_sim import shutdown
 from rl_nav_sim.robot import valid_command
+from rl_nav_sim.ros_params import declare_table
 from rl_nav_sim.simulator import ResetError, Simulator
 from rl_nav_sim.world import WorldError
 
@@ -52,25 +50,6 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 SENSOR_PUB = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 COMMAND_SUB = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
-
-
-def _descriptor(p: P.Param) -> ParameterDescriptor:
-    d = ParameterDescriptor(description=p.description, read_only=p.read_only)
-    if p.choices:
-        d.additional_constraints = f'one of {list(p.choices)}'
-    if isinstance(p.default, bool) or p.low is None:
-        return d
-    if isinstance(p.default, int):
-        d.type = ParameterType.PARAMETER_INTEGER
-        d.integer_range = [IntegerRange(from_value=int(p.low),
-                                        to_value=int(p.high if p.high is not None else 2**62),
-                                        step=1)]
-    elif isinstance(p.default, float):
-        d.type = ParameterType.PARAMETER_DOUBLE
-        d.floating_point_range = [FloatingPointRange(
-            from_value=float(p.low), to_value=float(p.high if p.high is not None else 1e300),
-            step=0.0)]
-    return d
 
 
 def yaw_quaternion(theta: float):
@@ -95,11 +74,7 @@ class SimNode(Node):
         # No per-publisher QoS-event handlers: each is one more entity the executor waits on
         # every step; subscribers still report incompatible QoS on their side.
         self._pub_events = PublisherEventCallbacks(use_default_callbacks=False)
-        for p in P.PARAMS:
-            self.declare_parameter(p.name, p.default, _descriptor(p))
-        v = {p.name: self.get_parameter(p.name).value for p in P.PARAMS}
-        P.check(v)
-        self.v = v
+        self.v = v = declare_table(self, P.PARAMS)
         self.sim = Simulator(v['world'], v['n_robots'], P.robot_config(v), P.lidar_config(v),
                              P.sim_config(v), seed=v['seed'])
         self.period_ns = int(round(v['control_period'] * 1e9))
@@ -317,23 +292,12 @@ class SimNode(Node):
                 f'{self.timeout_steps} after lockstep timeout, {rejected} command(s) rejected')
 
 
-_stop = []
-
-
 def main(args=None):
-    # SIGINT/SIGTERM only set a flag, checked between callbacks: the spin ends with the
-    # context still valid (rclpy's handler would shut it down first, and the summary could
-    # not be logged; raising from the handler can surface inside rclpy's C++ code)
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    signal.signal(signal.SIGINT, lambda signum, frame: _stop.append(signum))
-    signal.signal(signal.SIGTERM, lambda signum, frame: _stop.append(signum))
+    shutdown.init(args)
     node = None
     try:
         node = SimNode()
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        while not _stop and rclpy.ok():
-            executor.spin_once(timeout_sec=0.1)
+        shutdown.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ValueError, WorldError) as exc:   # bad parameters or world: say so, exit 2

@@ -1,0 +1,36 @@
+"""Declaring a parameter table (param_table.Param) on a node, with full descriptors."""
+
+from __future__ import annotations
+
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                ParameterType)
+
+from rl_nav_sim.param_table import Param, check_values
+
+
+def descriptor(p: Param) -> ParameterDescriptor:
+    d = ParameterDescriptor(description=p.description, read_only=p.read_only)
+    if p.choices:
+        d.additional_constraints = f'one of {list(p.choices)}'
+    if isinstance(p.default, bool) or p.low is None:
+        return d
+    if isinstance(p.default, int):
+        d.type = ParameterType.PARAMETER_INTEGER
+        d.integer_range = [IntegerRange(from_value=int(p.low),
+                                        to_value=int(p.high if p.high is not None else 2**62),
+                                        step=1)]
+    elif isinstance(p.default, float):
+        d.type = ParameterType.PARAMETER_DOUBLE
+        d.floating_point_range = [FloatingPointRange(
+            from_value=float(p.low), to_value=float(p.high if p.high is not None else 1e300),
+            step=0.0)]
+    return d
+
+
+def declare_table(node, table: list[Param]) -> dict:
+    """Declare every parameter of table on node; {name: value}, checked (ValueError)."""
+    for p in table:
+        node.declare_parameter(p.name, p.default, descriptor(p))
+    values = {p.name: node.get_parameter(p.name).value for p in table}
+    check_values(values, table)
+    return values
