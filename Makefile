@@ -11,12 +11,15 @@ SRC_FILES := $(shell find src -type f -not -path '*/__pycache__/*' -not -name '*
 ENV := source env.sh &&
 PYTEST_ARGS ?=
 
-.PHONY: help setup build test lint demo bench-sim bench-learn clean distclean
+.PHONY: help setup build test lint demo conformance bench-sim bench-learn clean distclean
 
 help:
 	@echo "make demo   - set up, train SAC through the ROS nodes, evaluate (runs/<name>/)"
 	@echo "make test   - set up, lint, run the test suite"
 	@echo "make setup  - virtualenv with ROS 2 Jazzy wheels + colcon build (idempotent)"
+	@echo "make conformance SIM=\"<command>\" - check a simulator against docs/CONTRACT.md"
+	@echo "               (SIM_NS=<robot namespace>, SIM_REQUIRE=reset,goal_pose,contact,clock;"
+	@echo "                without SIM: both rl_nav_sim simulators)"
 	@echo "make bench-sim - simulator throughput figures (one JSON line)"
 	@echo "make bench-learn - learner figures vs stable-baselines3 (installs it; one JSON line)"
 	@echo "make clean  - remove the colcon build; distclean also removes $(VENV)"
@@ -42,6 +45,14 @@ test: setup lint
 DEMO_ARGS ?=
 demo: setup
 	$(ENV) ros_ws/install/rl_nav_agent/lib/rl_nav_agent/demo $(DEMO_ARGS)
+
+SIM ?=
+SIM_NS ?=
+SIM_REQUIRE ?=
+conformance: setup
+	$(ENV) RL_NAV_CONFORMANCE_SIM='$(SIM)' RL_NAV_CONFORMANCE_NS='$(SIM_NS)' \
+	  RL_NAV_CONFORMANCE_REQUIRE='$(SIM_REQUIRE)' \
+	  scripts/run_tests.sh tests/conformance/test_contract.py -v $(PYTEST_ARGS)
 
 bench-sim: setup
 	$(ENV) python benchmarks/bench_sim.py

@@ -131,7 +131,7 @@ def nearest_return(scan) -> tuple[float, float]:
 def rotation_shift(before, after, max_shift: int) -> tuple[int, float]:
     """The beam shift k (|k| <= max_shift) best explaining after[j] = before[j + k], with
     the median absolute difference (m) over beams valid in both; ranges capped at
-    range_max so 'no return' compares equal."""
+    range_max, comparing only beams with a return in at least one of the scans."""
     a = np.asarray(before.ranges, dtype=np.float64)
     b = np.asarray(after.ranges, dtype=np.float64)
     cap = min(before.range_max, after.range_max)
@@ -143,8 +143,9 @@ def rotation_shift(before, after, max_shift: int) -> tuple[int, float]:
         j = np.arange(max(0, -k), min(n, n - k))
         if len(j) < n // 3:
             continue
-        d = np.abs(b[j] - a[j + k])
-        d = d[np.isfinite(d)]
+        aj, bj = a[j + k], b[j]
+        informative = np.isfinite(aj) & np.isfinite(bj) & (np.minimum(aj, bj) < cap)
+        d = np.abs(bj - aj)[informative]        # beams with a return in at least one
         if len(d) and np.median(d) < best[1]:
             best = (k, float(np.median(d)))
     return best

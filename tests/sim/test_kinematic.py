@@ -82,8 +82,8 @@ def test_arc_is_exact_and_closes_a_full_circle():
     assert math.cos(th - 0.5) == pytest.approx(1.0)
     x, y, th = arc(pose, 0.4, 0.8, math.pi / 0.8)     # half a circle of radius 0.5
     assert math.hypot(x - 1.0, y - 2.0) == pytest.approx(1.0)
-    assert arc(pose, 0.3, 0.0, 2.0)[:2] == (pytest.approx(1.0 + 0.6 * math.cos(0.5)),
-                                           pytest.approx(2.0 + 0.6 * math.sin(0.5)))
+    expected = (1.0 + 0.6 * math.cos(0.5), 2.0 + 0.6 * math.sin(0.5))
+    assert arc(pose, 0.3, 0.0, 2.0)[:2] == pytest.approx(expected)
 
 
 def test_velocity_lag_distance_is_the_closed_form():
