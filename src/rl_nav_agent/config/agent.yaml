@@ -8,6 +8,8 @@
     episodes: 0
     episode_seeds: [0]
     use_reset: true
+    goal_source: "auto"
+    fixed_goal: [0.0, 0.0]
     sensor_qos: "reliable"
     use_contact: "auto"
     sectors: 20

@@ -55,7 +55,13 @@ PARAMS = [
     ('seed', 0, 'Seed of action sampling and of training episode seeds'),
     ('episodes', 0, 'Stop after this many finished episodes (0 = run until stopped)'),
     ('episode_seeds', [0], 'Reset seeds used in order (evaluation); [0] = draw training seeds'),
-    ('use_reset', True, 'Start episodes through the simulator reset service'),
+    ('use_reset', True, 'Start episodes through the simulator reset service; false: the '
+     'next episode starts where the robot is (see docs/CONTRACT.md)'),
+    ('goal_source', 'auto', "Episode goals: 'auto' (the reset response, updated by "
+     "goal_pose; goal_pose alone without a reset service), 'topic' (goal_pose only), "
+     "'parameter' (fixed_goal)"),
+    ('fixed_goal', [0.0, 0.0], "Goal x, y in the odometry frame, m, with goal_source "
+     "'parameter'"),
     ('sensor_qos', 'reliable', "QoS of the scan/odom/contact subscriptions: 'reliable' "
      "(lockstep simulators; loses nothing) or 'best_effort' (matches sensor-QoS publishers "
      'of other simulators and robots)'),
@@ -89,6 +95,7 @@ class _Robot:
         self.ns = f'{name}/' if name else ''
         self.pending = {}            # stamp -> {'scan': msg, 'odom': msg, 'contact': msg}
         self.goal = None
+        self.goal_fresh = False      # a goal not yet ended by reaching it or colliding
         self.sequence = 0
         self.state = 'idle'          # idle -> resetting -> running
         self.next_episode_id = 0
@@ -120,6 +127,14 @@ class AgentNode(Node):
         if p['use_contact'] not in ('auto', 'contact', 'scan'):
             raise ValueError(f"parameter use_contact: {p['use_contact']!r} is not one of "
                              "'auto', 'contact', 'scan'")
+        if p['goal_source'] not in ('auto', 'topic', 'parameter'):
+            raise ValueError(f"parameter goal_source: {p['goal_source']!r} is not one of "
+                             "'auto', 'topic', 'parameter'")
+        fixed = [float(v) for v in p['fixed_goal']]
+        if p['goal_source'] == 'parameter' and (
+                len(fixed) != 2 or not all(math.isfinite(v) for v in fixed)):
+            raise ValueError(f"parameter fixed_goal: need two finite numbers [x, y], got "
+                             f"{p['fixed_goal']}")
         self.training = p['mode'] == 'train'
         self.obs_cfg = ObservationConfig(p['sectors'], p['max_range'], p['max_goal_distance'],
                                          p['sector_fov'])
@@ -159,6 +174,8 @@ class AgentNode(Node):
             r.reset_client = (self.create_client(ResetEpisode, r.ns + 'reset',
                                                  callback_group=group)
                               if p['use_reset'] else None)
+            if p['goal_source'] == 'parameter':
+                r.goal, r.goal_fresh = (fixed[0], fixed[1]), True
             self.robots.append(r)
         self.create_timer(0.5, self._start_idle_robots)
         self.create_timer(0.5, self._flush)
@@ -190,12 +207,21 @@ class AgentNode(Node):
         if self.p['episodes'] and self.episodes_started >= self.p['episodes']:
             r.state = 'done'
             return
-        if r.reset_client is None:      # no reset service: episodes by time limit only
-            if r.goal is not None:
+        if r.reset_client is None:      # no reset service: start where the robot is
+            if r.goal is not None and r.goal_fresh:
                 r.state = 'running'
                 r.episode.start(r.next_episode_id, r.goal, 0)
                 r.next_episode_id += 1
+                r.start = None
+                r.trajectory = []
                 self.episodes_started += 1
+            elif self.p['goal_source'] == 'parameter':
+                r.state = 'done'            # fixed_goal reached (or a collision): finished
+            else:
+                self.get_logger().info(
+                    f"{r.ns}waiting for a{' new' if r.goal else ''} goal on "
+                    f"{self.resolve_topic_name(r.ns + 'goal_pose')} (no reset service)",
+                    throttle_duration_sec=10.0)
             return
         if not r.reset_client.service_is_ready():
             return                      # retried by the timer
@@ -221,8 +247,9 @@ class AgentNode(Node):
             self.episodes_started -= 1
             r.state = 'idle'
             return
-        goal = response.goal_pose.pose.position
-        r.goal = (goal.x, goal.y)
+        if self.p['goal_source'] == 'auto' or r.goal is None:
+            goal = response.goal_pose.pose.position
+            r.goal = (goal.x, goal.y)
         start = response.start_pose.pose.position
         r.start = (start.x, start.y)
         r.seed = seed
@@ -236,7 +263,9 @@ class AgentNode(Node):
             self._act_ready()
 
     def _on_goal(self, r: _Robot, msg):
-        r.goal = (msg.pose.position.x, msg.pose.position.y)
+        if self.p['goal_source'] == 'parameter':
+            return
+        r.goal, r.goal_fresh = (msg.pose.position.x, msg.pose.position.y), True
         if r.state == 'running':
             r.episode.goal = r.goal
 
@@ -387,7 +416,9 @@ class AgentNode(Node):
         self.episodes_done += 1
         if r.reset_client is None:
             r.cmd_pub.publish(Twist())      # no reset: stop; with one, the reset does it (a
-        r.state = 'idle'                    # command now would make the simulator step)
+            if outcome != EpisodeResult.OUTCOME_TIMEOUT:   # command now would make the
+                r.goal_fresh = False        # simulator step); after the goal or a collision
+        r.state = 'idle'                    # wait for a new goal, after a timeout go on
         r.ready = None
         self._request_reset(r)
 
@@ -405,6 +436,14 @@ class AgentNode(Node):
         self.get_logger().info(f'policy v{msg.version} ({msg.algorithm}, '
                                f'{msg.gradient_steps} updates)', throttle_duration_sec=10.0)
 
+    def flush_before_exit(self, timeout: float = 2.0):
+        """Send what is batched and wait (bounded) until subscribers have the results and
+        transitions: a process that exits right after publishing can lose them."""
+        from rclpy.duration import Duration
+        self._flush()
+        for pub in (self.result_pub, self.batch_pub, self.transition_pub):
+            pub.wait_for_all_acked(Duration(seconds=timeout))
+
     def finished(self) -> bool:
         return all(r.state == 'done' for r in self.robots)
 
@@ -420,6 +459,7 @@ def main(args=None):
     try:
         node = AgentNode()
         shutdown.spin(node, until=node.finished)
+        node.flush_before_exit()
         node.get_logger().info(f'{node.episodes_done} episode(s) finished')
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

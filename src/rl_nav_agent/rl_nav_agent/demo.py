@@ -1,10 +1,11 @@
-"""demo (make demo): train SAC through sim_node + agent_node + trainer_node, then evaluate.
+"""demo (make demo): train SAC through a simulator + agent_node + trainer_node, then evaluate.
 
 Starts the three executables with the launcher, prints a progress line every few seconds,
 stops at a rolling success target or a time budget, evaluates the checkpoint on held-out
-seeds, and leaves a run folder:
+seeds in the training simulator and then, unchanged, in the other one (sim_node <->
+kinematic_sim: other physics, other lidar), and leaves a run folder:
 
-    runs/<name>/checkpoint.pt  metrics.csv  learning_curve.png  eval.json
+    runs/<name>/checkpoint.pt  metrics.csv  learning_curve.png  eval.json  cross_eval.json
                 trajectory.png  summary.json  eval_bag/ (rosbag2, MCAP)  logs/<process>.log
 """
 
@@ -27,6 +28,7 @@ from rl_nav_agent.evaluate import render_first, run_evaluation, table
 from rl_nav_agent.launcher import Launcher
 
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+SIMULATORS = ('sim_node', 'kinematic_sim')
 
 
 def parse(argv):
@@ -34,6 +36,10 @@ def parse(argv):
     ap.add_argument('--name', default='demo', help='run folder name under --runs')
     ap.add_argument('--runs', default='runs', help='parent folder of run folders')
     ap.add_argument('--world', default='random_obstacles')
+    ap.add_argument('--sim', default='sim_node', choices=SIMULATORS,
+                    help='simulator to train in (both are in rl_nav_sim)')
+    ap.add_argument('--cross-eval', default='other', choices=('other', 'none'),
+                    help="also evaluate in the other simulator ('none' to skip)")
     ap.add_argument('--budget', type=float, default=600.0, help='training wall seconds')
     ap.add_argument('--target-success', type=float, default=0.95,
                     help='stop early when the success rate of the last --window episodes '
@@ -93,6 +99,19 @@ class Monitor:
         rclpy.shutdown(context=self.context)
 
 
+def cross_evaluate(launcher, simulator: str, args, run: pathlib.Path) -> dict:
+    """Swap the simulator for `simulator` and evaluate the checkpoint there, on the same
+    held-out seeds (both simulators build the same room, start and goal from a seed)."""
+    launcher.stop('sim')
+    launcher.start('sim', 'rl_nav_sim', simulator, ros_args=[
+        '-p', f'world:={args.world}', '-p', f'seed:={args.seed}'], nice=args.nice)
+    result, _ = run_evaluation(run / 'checkpoint.pt', args.eval_episodes,
+                               timeout=max(300.0, args.eval_episodes * 10.0))
+    result['simulator'] = simulator
+    (run / 'cross_eval.json').write_text(json.dumps(result, indent=2))
+    return result
+
+
 def main(argv=None):
     args = parse(sys.argv[1:] if argv is None else argv)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = os.environ.get(
@@ -107,7 +126,8 @@ def main(argv=None):
     launcher = Launcher(run / 'logs')
     launcher.forward_signals()
     monitor = Monitor(args.window)
-    summary = {'world': args.world, 'algorithm': 'sac', 'budget_s': args.budget,
+    summary = {'world': args.world, 'simulator': args.sim, 'algorithm': 'sac',
+               'budget_s': args.budget,
                'target_success': args.target_success, 'ros_domain_id':
                int(os.environ['ROS_DOMAIN_ID'])}
     print(f'demo: run folder {run}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, '
@@ -115,7 +135,7 @@ def main(argv=None):
           f'last {args.window} episodes', flush=True)
     code = 1
     try:
-        launcher.start('sim', 'rl_nav_sim', 'sim_node', ros_args=[
+        launcher.start('sim', 'rl_nav_sim', args.sim, ros_args=[
             '-p', f'world:={args.world}', '-p', f'seed:={args.seed}'], nice=args.nice)
         launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=[
             '-p', f'run_dir:={run}', '-p', f'seed:={args.seed}', '-p', f'hidden:={hidden}',
@@ -171,6 +191,15 @@ def main(argv=None):
         summary['eval'] = {k: v for k, v in result.items() if k not in ('seeds', 'outcomes')}
         print(table(result) if result.get('episodes') else 'no evaluation episode finished')
         code = 0 if result.get('episodes') == args.eval_episodes else 1
+        if args.cross_eval == 'other':
+            other = next(name for name in SIMULATORS if name != args.sim)
+            cross = cross_evaluate(launcher, other, args, run)
+            summary['cross_eval'] = {'simulator': other, **{
+                k: v for k, v in cross.items() if k not in ('seeds', 'outcomes')}}
+            print(f'demo: the same policy, unchanged, in {other}:')
+            print(table(cross) if cross.get('episodes') else 'no evaluation episode finished')
+            if cross.get('episodes') != args.eval_episodes:
+                code = 1
     except KeyboardInterrupt:
         print('demo: interrupted, stopping', flush=True)
         code = 130

@@ -1,0 +1,120 @@
+"""The agent and trainer, unchanged, against the second simulator (kinematic_sim: no
+physics engine, a 270-degree lidar, no contact topic), and the agent's behaviour when the
+simulator offers no reset service (docs/CONTRACT.md, "Optional parts")."""
+
+import math
+
+import pytest
+from geometry_msgs.msg import Point, Pose2D
+from nav_msgs.msg import Odometry
+from rosharness import RosProcess, wait_for
+from simclient import RELIABLE, SimClient, stamp_ns
+from test_agent_nodes import Listener, trainer
+
+from rl_nav_msgs.msg import EpisodeResult
+
+pytestmark = pytest.mark.ros
+
+
+def test_agent_and_trainer_learn_in_the_kinematic_simulator_unchanged(ros_probe, tmp_path):
+    listen = Listener(ros_probe)
+    sim = RosProcess('rl_nav_sim', 'kinematic_sim')      # random_obstacles, no contact topic
+    train = trainer(tmp_path / 'run')
+    agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=['-p', 'max_steps:=100'])
+    procs = [sim, train, agent]
+    try:
+        wait_for(lambda: listen.version_seen() >= 2 and len(listen.results) >= 5, 120.0,
+                 message='transitions from policy v2+ and five finished episodes')
+        outcomes = {r.outcome for r in listen.results}
+        # collisions can only come from the scan here: nothing publishes contact
+        assert EpisodeResult.OUTCOME_COLLISION in outcomes, outcomes
+        assert ros_probe.node.count_publishers('/contact') == 0
+        t = listen.transitions[-1]
+        assert len(t.observation) == 25        # 216 beams over 270 deg -> the same 20 sectors
+        rear = [tr.observation[k] for tr in listen.transitions for k in (0, 19)]
+        assert all(v == 1.0 for v in rear), 'the rear sectors the lidar cannot see read free'
+    finally:
+        codes = [p.stop() for p in reversed(procs)]
+    assert codes == [0, 0, 0], [p.output()[-2000:] for p in procs]
+
+
+def _placed_kinematic_sim(ros_probe, start=(2.0, 2.0, 0.0)):
+    """kinematic_sim in the empty room with the robot put at start (by the test, once)."""
+    sim = RosProcess('rl_nav_sim', 'kinematic_sim', ros_args=['-p', 'world:=empty_room'])
+    client = SimClient(ros_probe)
+    client.wait_ready()
+    res = client.reset(use_start=True, start=Pose2D(x=start[0], y=start[1], theta=start[2]),
+                       use_goal=True)
+    assert res.success, res.message
+    return sim, client
+
+
+def test_without_reset_episodes_are_truncated_and_go_on_from_where_the_robot_is(
+        ros_probe, tmp_path):
+    sim, client = _placed_kinematic_sim(ros_probe)
+    listen = Listener(ros_probe)
+    odoms = []
+    ros_probe.node.create_subscription(Odometry, 'odom', odoms.append, RELIABLE)
+    goal = (6.0, 6.0)
+    agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+        '-p', 'use_reset:=false', '-p', 'goal_source:=parameter',
+        '-p', f'fixed_goal:=[{goal[0]}, {goal[1]}]', '-p', 'mode:=evaluate',
+        '-p', 'max_steps:=20', '-p', 'max_linear_velocity:=0.2'])
+    try:
+        wait_for(lambda: len(listen.results) >= 3, 60.0, message='three episodes')
+        results = list(listen.results)[:3]
+        assert [r.episode_id for r in results] == [0, 1, 2]
+        first = results[0]
+        assert first.start_goal_distance == pytest.approx(math.hypot(4.0, 4.0), abs=0.05)
+        for prev, nxt in zip(results, results[1:]):
+            if prev.outcome != EpisodeResult.OUTCOME_TIMEOUT:
+                break
+            assert prev.steps == 20
+            # the next episode starts where the last one ended (one stop command later)
+            end = next(o for o in odoms if stamp_ns(o.header.stamp) ==
+                       stamp_ns(prev.header.stamp))
+            d = math.hypot(goal[0] - end.pose.pose.position.x,
+                           goal[1] - end.pose.pose.position.y)
+            assert nxt.start_goal_distance == pytest.approx(d, abs=0.05)
+        path = [(o.pose.pose.position.x, o.pose.pose.position.y) for o in odoms]
+        jumps = [math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(path[1:], path[2:])]
+        assert max(jumps) < 0.05, 'the robot jumped: something reset the simulator'
+    finally:
+        codes = [agent.stop(), sim.stop()]
+    assert codes == [0, 0]
+
+
+def test_a_fixed_goal_reached_ends_the_run(ros_probe):
+    """goal_source:=parameter without reset: drive to fixed_goal, stop, exit."""
+    sim, client = _placed_kinematic_sim(ros_probe)
+    listen = Listener(ros_probe)
+    agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+        '-p', 'use_reset:=false', '-p', 'goal_source:=parameter',
+        '-p', 'fixed_goal:=[2.1, 2.0]', '-p', 'mode:=evaluate'])
+    try:
+        assert agent.wait(timeout=60) == 0, agent.output()
+        assert [r.outcome for r in listen.results] == [EpisodeResult.OUTCOME_GOAL_REACHED]
+        assert '1 episode(s) finished' in agent.output()
+    finally:
+        agent.stop()
+        sim.stop()
+
+
+def test_goal_from_the_topic_without_reset_and_bad_goal_parameters(ros_probe):
+    sim, client = _placed_kinematic_sim(ros_probe)
+    listen = Listener(ros_probe)
+    # no reset service: the goal comes from the simulator's latched goal_pose
+    res = client.reset(use_start=True, start=Pose2D(x=2.0, y=2.0, theta=0.0), use_goal=True,
+                       goal=Point(x=5.0, y=2.0))
+    assert res.success
+    agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+        '-p', 'use_reset:=false', '-p', 'mode:=evaluate', '-p', 'max_steps:=10'])
+    try:
+        wait_for(lambda: listen.results, 60.0, message='an episode')
+        assert listen.results[0].start_goal_distance == pytest.approx(3.0, abs=0.05)
+    finally:
+        codes = [agent.stop(), sim.stop()]
+    assert codes == [0, 0]
+    bad = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+        '-p', 'goal_source:=parameter', '-p', 'fixed_goal:=[1.0]'])
+    assert bad.wait(timeout=30) == 2 and 'fixed_goal' in bad.output()
