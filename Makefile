@@ -18,7 +18,8 @@ help:
 	@echo "make test   - set up, lint, run the test suite"
 	@echo "make setup  - virtualenv with ROS 2 Jazzy wheels + colcon build (idempotent)"
 	@echo "make conformance SIM=\"<command>\" - check a simulator against docs/CONTRACT.md"
-	@echo "               (SIM_NS=<robot namespace>, SIM_REQUIRE=reset,goal_pose,contact,clock;"
+	@echo "               (SIM_NS=<robot namespace>, SIM_REQUIRE=reset,goal_pose,contact,clock,"
+	@echo "                SIM_SYNC=latest for sources whose scan and odom stamps differ;"
 	@echo "                without SIM: both rl_nav_sim simulators)"
 	@echo "make bench-sim - simulator throughput figures (one JSON line)"
 	@echo "make bench-learn - learner figures vs stable-baselines3 (installs it; one JSON line)"
@@ -49,9 +50,10 @@ demo: setup
 SIM ?=
 SIM_NS ?=
 SIM_REQUIRE ?=
+SIM_SYNC ?=
 conformance: setup
 	$(ENV) RL_NAV_CONFORMANCE_SIM='$(SIM)' RL_NAV_CONFORMANCE_NS='$(SIM_NS)' \
-	  RL_NAV_CONFORMANCE_REQUIRE='$(SIM_REQUIRE)' \
+	  RL_NAV_CONFORMANCE_REQUIRE='$(SIM_REQUIRE)' RL_NAV_CONFORMANCE_SYNC='$(SIM_SYNC)' \
 	  scripts/run_tests.sh tests/conformance/test_contract.py -v $(PYTEST_ARGS)
 
 bench-sim: setup

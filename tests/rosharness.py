@@ -44,9 +44,11 @@ def wait_for(condition, timeout: float, interval: float = 0.02, message: str = '
 class RosProcess:
     """One node executable running as a child process."""
 
-    def __init__(self, package: str, name: str, ros_args=(), args=(), env=None):
+    def __init__(self, package: str, name: str, ros_args=(), args=(), env=None,
+                 program=None):
+        """program: run this argv instead of the package's executable (a test node)."""
         self.package, self.name = package, name
-        cmd = [str(executable(package, name)), *args]
+        cmd = [*(program or [str(executable(package, name))]), *args]
         if ros_args:
             cmd += ['--ros-args', *ros_args]
         self.cmd = cmd

@@ -14,13 +14,14 @@ pytestmark = pytest.mark.ros
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
-def run_suite(tmp_path, faults: str) -> dict:
+def run_suite(tmp_path, faults: str, sync: str = '') -> dict:
     """{test name: 'passed' | 'failed' | 'skipped'} of the suite against broken_sim."""
     report = tmp_path / f'{faults}.xml'
     env = dict(os.environ)
     env['RL_NAV_CONFORMANCE_SIM'] = (f'{sys.executable} {ROOT}/tests/conformance/broken_sim.py '
                                      f'{faults} --ros-args -p lockstep_timeout:=0.1')
     env['RL_NAV_CONFORMANCE_REQUIRE'] = 'reset'
+    env['RL_NAV_CONFORMANCE_SYNC'] = sync
     env['ROS_DOMAIN_ID'] = str((int(os.environ['ROS_DOMAIN_ID']) + 49) % 100 + 1)  # another
     subprocess.run([sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider',
                     f'--junitxml={report}', 'tests/conformance/test_contract.py'],
@@ -54,3 +55,10 @@ def test_suite_fails_a_simulator_with_clockwise_yaw(tmp_path):
                  'test_each_step_has_one_stamp_and_time_moves_forward',
                  'test_stops_cleanly_on_sigint'):
         assert result[name] == 'passed', result
+
+
+def test_suite_passes_odometry_of_other_stamps_when_checking_for_sync_latest(tmp_path):
+    """odom stamped 3 ms before its scan breaks the one-stamp rule, not sync:=latest."""
+    result = run_suite(tmp_path, 'odom_offset', sync='latest')
+    assert {v for k, v in result.items() if k != 'test_contact_messages_pair_with_scans'} \
+        == {'passed'}, result

@@ -3,10 +3,13 @@ physics engine, a 270-degree lidar, no contact topic), and the agent's behaviour
 simulator offers no reset service (docs/CONTRACT.md, "Optional parts")."""
 
 import math
+import pathlib
+import sys
 
 import pytest
 from geometry_msgs.msg import Point, Pose2D
 from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
 from rosharness import RosProcess, wait_for
 from simclient import RELIABLE, SimClient, stamp_ns
 from test_agent_nodes import Listener, trainer
@@ -14,6 +17,7 @@ from test_agent_nodes import Listener, trainer
 from rl_nav_msgs.msg import EpisodeResult
 
 pytestmark = pytest.mark.ros
+ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def test_agent_and_trainer_learn_in_the_kinematic_simulator_unchanged(ros_probe, tmp_path):
@@ -118,3 +122,34 @@ def test_goal_from_the_topic_without_reset_and_bad_goal_parameters(ros_probe):
     bad = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
         '-p', 'goal_source:=parameter', '-p', 'fixed_goal:=[1.0]'])
     assert bad.wait(timeout=30) == 2 and 'fixed_goal' in bad.output()
+
+
+def test_sync_latest_pairs_scans_with_odometry_of_other_stamps(ros_probe):
+    """A driver stamping odometry 3 ms before its scans: no step matches with the default
+    sync:=stamp, every scan makes one with sync:=latest."""
+    sim = RosProcess('broken_sim', 'broken_sim', program=[
+        sys.executable, str(ROOT / 'tests' / 'conformance' / 'broken_sim.py'), 'odom_offset'],
+        ros_args=['-p', 'world:=empty_room', '-p', 'lockstep_timeout:=0.05'])
+    listen = Listener(ros_probe)
+    clock = []
+    ros_probe.node.create_subscription(Clock, '/clock', clock.append, RELIABLE)
+    agents = []
+    try:
+        strict = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+            '-p', 'max_steps:=10', '-p', 'mode:=evaluate'])
+        agents.append(strict)
+        wait_for(lambda: 'policy version' in strict.output(), 30.0, message='the agent')
+        t0 = stamp_ns(wait_for(lambda: clock, 30.0, message='/clock')[-1].clock)
+        wait_for(lambda: stamp_ns(clock[-1].clock) > t0 + 3_000_000_000, 60.0,
+                 message='3 s of simulator time')       # time for 3 episodes of 10 steps
+        assert listen.results == [], 'steps matched although no stamps are equal'
+        assert strict.stop() == 0
+        latest = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+            '-p', 'sync:=latest', '-p', 'max_steps:=10', '-p', 'mode:=evaluate'])
+        agents.append(latest)
+        wait_for(lambda: len(listen.results) >= 2, 60.0,
+                 message='episodes of the sync:=latest agent')
+        assert all(r.steps > 0 for r in listen.results)
+    finally:
+        codes = [a.stop() for a in agents] + [sim.stop()]
+    assert codes == [0] * len(codes)

@@ -7,6 +7,8 @@ range_lie    scans claim range_max 2 m but carry returns up to 6 m
 no_watchdog  the last command is executed forever
 tunnels      no collisions: the robot drives through walls
 yaw_flipped  odometry reports the yaw with the wrong sign (clockwise positive)
+odom_offset  odometry stamped 3 ms before its scan (a driver with its own timing): breaks
+             the contract's one-stamp-per-step rule, which agent_node's sync:=latest allows
 """
 
 import sys
@@ -16,12 +18,14 @@ from rl_nav_sim.kinematic import arc
 from rl_nav_sim.kinematic_node import KinematicSimNode
 from rl_nav_sim.ray_lidar import RayLidarConfig
 
-FAULTS = ('range_lie', 'no_watchdog', 'tunnels', 'yaw_flipped')
+FAULTS = ('range_lie', 'no_watchdog', 'tunnels', 'yaw_flipped', 'odom_offset')
+OFFSET_NS = 3_000_000
 
 
 class BrokenSim(KinematicSimNode):
     def __init__(self, faults):
         self.yaw_flipped = 'yaw_flipped' in faults     # used from the first publish on
+        self.odom_offset = 'odom_offset' in faults
         super().__init__()
         if 'range_lie' in faults:
             self.sim.lidar_cfg = RayLidarConfig(range_max=2.0)   # what the messages claim
@@ -35,6 +39,9 @@ class BrokenSim(KinematicSimNode):
         odom = super()._odometry(obs, stamp)
         if self.yaw_flipped:
             odom.pose.pose.orientation.z *= -1.0
+        if self.odom_offset:
+            t = stamp.sec * 1_000_000_000 + stamp.nanosec - OFFSET_NS
+            odom.header.stamp.sec, odom.header.stamp.nanosec = divmod(max(t, 0), 1_000_000_000)
         return odom
 
 

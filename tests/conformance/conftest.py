@@ -1,9 +1,11 @@
 """Which simulator the conformance suite runs against, and the client it talks through.
 
     make conformance SIM="<command that starts a simulator>" [SIM_NS=robot_0]
-                     [SIM_REQUIRE=reset,goal_pose,contact,clock]
+                     [SIM_REQUIRE=reset,goal_pose,contact,clock] [SIM_SYNC=latest]
 
-sets RL_NAV_CONFORMANCE_SIM / _NS / _REQUIRE. Without a command the suite runs against
+sets RL_NAV_CONFORMANCE_SIM / _NS / _REQUIRE / _SYNC. SIM_SYNC=latest checks a simulator
+for agent_node's sync:=latest (scan and odometry stamps may differ by up to 0.1 s)
+instead of the default one stamp per step. Without a command the suite runs against
 both simulators of this project (that is what `make test` does), each required to offer
 every optional part. An optional part a simulator does not offer is skipped, with the
 reason, unless it is listed in RL_NAV_CONFORMANCE_REQUIRE (then its absence fails).
@@ -49,6 +51,10 @@ class SimulatorUnderTest:
     def __init__(self, name, argv, required):
         self.name, self.argv, self.required = name, argv, required
         self.ns = os.environ.get('RL_NAV_CONFORMANCE_NS', '').strip().strip('/')
+        self.sync = os.environ.get('RL_NAV_CONFORMANCE_SYNC', '').strip() or 'stamp'
+        if self.sync not in ('stamp', 'latest'):
+            raise pytest.UsageError(f"RL_NAV_CONFORMANCE_SYNC: {self.sync!r} is not 'stamp' "
+                                    "or 'latest'")
         self._log = tempfile.TemporaryFile(mode='w+b')
         env = dict(os.environ, PYTHONUNBUFFERED='1', RCUTILS_LOGGING_BUFFERED_STREAM='0')
         self.proc = subprocess.Popen(argv, stdout=self._log, stderr=subprocess.STDOUT,
@@ -110,7 +116,7 @@ def probe(simulator):
 @pytest.fixture(scope='module')
 def client(simulator, probe):
     try:
-        c = ContractClient(probe, simulator.ns)
+        c = ContractClient(probe, simulator.ns, sync=simulator.sync)
     except AssertionError as exc:
         raise AssertionError(f'{exc}\n--- simulator output ({shlex.join(simulator.argv)}) '
                              f'---\n{simulator.output()}') from None

@@ -31,7 +31,10 @@ SETTLE = 2.0                  # wall s more for optional parts after the require
 
 
 class ContractClient:
-    def __init__(self, probe, ns: str = ''):
+    def __init__(self, probe, ns: str = '', sync: str = 'stamp', max_age: float = 0.1):
+        """sync 'stamp': a step's scan and odometry carry one stamp (the contract's rule);
+        'latest': they may differ by up to max_age s (agent_node's sync:=latest)."""
+        self.sync, self.max_age_ns = sync, int(max_age * 1e9)
         self.node = node = probe.node
         self.prefix = f'/{ns}/' if ns else '/'
         self.lock = threading.Lock()
@@ -190,24 +193,34 @@ class ContractClient:
         self.drive(lambda s: (0.0, w), sim_seconds, until=condition)
         return condition(self.latest_scan())
 
+    def _match(self, odoms, t_ns: int):
+        """The odometry of the step stamped t_ns: the same stamp, or with sync 'latest'
+        the nearest within max_age once one at or after t_ns is in."""
+        if self.sync == 'stamp':
+            return next((m for m in reversed(odoms) if stamp_ns(m.header.stamp) == t_ns),
+                        None)
+        near = [m for m in odoms if abs(stamp_ns(m.header.stamp) - t_ns) <= self.max_age_ns]
+        if not near or max(stamp_ns(m.header.stamp) for m in odoms) < t_ns:
+            return None
+        return min(reversed(near), key=lambda m: abs(stamp_ns(m.header.stamp) - t_ns))
+
     def odom_at(self, t_ns: int, timeout: float = 10.0):
         def find():
             with self.lock:
-                for m in reversed(self.odoms):
-                    if stamp_ns(m.header.stamp) == t_ns:
-                        return m
-        return wait_for(find, timeout, message=f'odometry stamped {t_ns * 1e-9:.3f} s')
+                return self._match(self.odoms[-200:], t_ns)
+        return wait_for(find, timeout, message=f'odometry stamped {t_ns * 1e-9:.3f} s'
+                        + (' (+- max_age)' if self.sync == 'latest' else ''))
 
     def latest_pair(self, timeout: float = 10.0):
-        """The newest (scan, odom) with one stamp."""
+        """The newest scan with its step's odometry."""
         def find():
             with self.lock:
-                stamps = {stamp_ns(o.header.stamp): o for o in self.odoms[-50:]}
+                odoms = self.odoms[-200:]
                 for s in reversed(self.scans[-50:]):
-                    o = stamps.get(stamp_ns(s.header.stamp))
+                    o = self._match(odoms, stamp_ns(s.header.stamp))
                     if o is not None:
                         return s, o
-        return wait_for(find, timeout, message='a scan and odometry with the same stamp')
+        return wait_for(find, timeout, message='a scan and the odometry of its step')
 
     def since(self, store, t_ns: int) -> list:
         with self.lock:

@@ -77,6 +77,11 @@ def test_each_step_has_one_stamp_and_time_moves_forward(sim):
     sim.odom_at(scans[-1])
     odoms = [stamp_ns(m.header.stamp) for m in sim.since(sim.odoms, start)]
     assert len(scans) >= 5
+    if sim.sync == 'latest':
+        far = [s for s in scans[:-2] if not any(abs(o - s) <= sim.max_age_ns for o in odoms)]
+        assert not far, f'{len(far)} scans have no odometry within {sim.max_age_ns} ns'
+        assert all(b > a for a, b in zip(scans, scans[1:])), 'scan stamps do not increase'
+        return
     problems = stamp_problems(scans, odoms)
     assert not problems, '; '.join(problems)
 

@@ -65,6 +65,11 @@ PARAMS = [
     ('sensor_qos', 'reliable', "QoS of the scan/odom/contact subscriptions: 'reliable' "
      "(lockstep simulators; loses nothing) or 'best_effort' (matches sensor-QoS publishers "
      'of other simulators and robots)'),
+    ('sync', 'stamp', "How a step's messages are matched: 'stamp' (scan, odom and contact "
+     "with one stamp: lockstep simulators) or 'latest' (each scan with the newest odometry "
+     'and contact within max_odom_age: drivers and free-running simulators)'),
+    ('max_odom_age', 0.1, "With sync 'latest': odometry or contact older than this, "
+     'relative to the scan stamp, s, does not make a step'),
     ('use_contact', 'auto', "Collision signal: 'auto' (contact topic when published, else "
      "scan), 'contact', or 'scan'"),
     ('sectors', 20, 'Lidar sectors in the observation'),
@@ -102,6 +107,9 @@ class _Robot:
         self.contact_seen = False
         self.contact_published = False   # a contact publisher exists (graph, cached)
         self.contact_checked = -1e9
+        self.latest = {}             # sync latest: newest scan/odom/contact, arrival no.
+        self.latest_used = {'odom'}
+        self.arrivals = 0
         self.early = None            # a step that arrived before the reset response
         self.ready = None            # a complete step waiting for the batch
         self.start = None            # where the simulator says the episode starts
@@ -124,6 +132,9 @@ class AgentNode(Node):
             raise ValueError(f"parameter sensor_qos: {p['sensor_qos']!r} is not 'reliable' or "
                              "'best_effort'")
         sensor = SENSOR if p['sensor_qos'] == 'reliable' else qos_profile_sensor_data
+        if p['sync'] not in ('stamp', 'latest'):
+            raise ValueError(f"parameter sync: {p['sync']!r} is not 'stamp' or 'latest'")
+        self.max_age_ns = int(p['max_odom_age'] * 1e9)
         if p['use_contact'] not in ('auto', 'contact', 'scan'):
             raise ValueError(f"parameter use_contact: {p['use_contact']!r} is not one of "
                              "'auto', 'contact', 'scan'")
@@ -282,9 +293,44 @@ class AgentNode(Node):
             r.contact_published = self.count_publishers(r.contact_topic) > 0
         return r.contact_published
 
+    def _latest_entry(self, r: _Robot, kind: str, msg):
+        """sync latest: one step per scan, completed by the first odometry (and contact)
+        that is at most max_odom_age from the scan and not older than it, or else arrived
+        after it; None while the scan waits (a newer scan replaces it)."""
+        r.arrivals += 1
+        if kind == 'scan':
+            if r.latest.get('scan') is not None and 'odom' not in r.latest_used:
+                self.get_logger().warning(
+                    f"{r.ns}no odometry within max_odom_age ({self.p['max_odom_age']} s) of "
+                    'a scan: step skipped', throttle_duration_sec=5.0)
+            r.latest_used = set()
+        r.latest[kind] = (msg, r.arrivals)
+        scan = r.latest.get('scan')
+        if scan is None:
+            return None
+        t_scan = stamp_ns(scan[0].header.stamp)
+        parts = ['odom'] + (['contact'] if self._expects_contact(r) else [])
+        entry = {'scan': scan[0]}
+        for part in parts:
+            got = r.latest.get(part)
+            if got is None:
+                return None
+            t = stamp_ns(got[0].header.stamp)
+            if abs(t - t_scan) > self.max_age_ns or (t < t_scan and got[1] < scan[1]):
+                return None
+            entry[part] = got[0]
+        r.latest['scan'] = None             # this scan's step is made
+        r.latest_used = set(entry)
+        return entry
+
     def _on_part(self, r: _Robot, kind: str, msg):
         if kind == 'contact':
             r.contact_seen = True
+        if self.p['sync'] == 'latest':
+            entry = self._latest_entry(r, kind, msg)
+            if entry is not None:
+                self._step_ready(r, entry)
+            return
         t = stamp_ns(msg.header.stamp)
         entry = r.pending.setdefault(t, {})
         entry[kind] = msg
@@ -292,16 +338,20 @@ class AgentNode(Node):
                 'contact' in entry or not self._expects_contact(r)):
             for old in [k for k in r.pending if k <= t]:
                 del r.pending[old]
-            if r.state == 'running':
-                if r.ready is not None:     # a newer step while waiting for the others
-                    self._act_ready(force=True)
-                r.ready = entry
-                self._act_ready()
-            elif r.state == 'resetting':
-                r.early = entry
+            self._step_ready(r, entry)
         elif len(r.pending) > 20:       # stale partial steps (lost messages)
             for old in sorted(r.pending)[:-10]:
                 del r.pending[old]
+
+    def _step_ready(self, r: _Robot, entry):
+        """A complete step (scan, odom, contact) for robot r."""
+        if r.state == 'running':
+            if r.ready is not None:     # a newer step while waiting for the others
+                self._act_ready(force=True)
+            r.ready = entry
+            self._act_ready()
+        elif r.state == 'resetting':
+            r.early = entry
 
     def _act_ready(self, force: bool = False):
         """Act for every robot with a complete step, in one batched policy call, once all
