@@ -1,23 +1,26 @@
 # sim, trainer and agent as three containers on one DDS domain (the actor/learner split),
 # from the image docker/Dockerfile builds:
 #   docker build -f docker/Dockerfile -t rl_nav .
-#   docker compose -f docker/compose.yaml up
-# Containers share the host network so DDS discovery works as between processes; on
-# several machines, run the trainer service on one and sim + agent on another with the
-# same ROS_DOMAIN_ID and ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET.
+#   docker compose -f docker/compose.yaml up            # RL_NAV_SIM=kinematic_sim for the other
+# The containers share the host's network, so DDS discovery works as between processes,
+# and by default stays on this host (LOCALHOST). To split across machines, run the trainer
+# service on one and sim + agent on another, both with the same ROS_DOMAIN_ID and
+# ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET:
+#   ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET docker compose -f docker/compose.yaml up trainer
+#   ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET docker compose -f docker/compose.yaml up sim agent
 # Not built or run on our development machines (no Docker engine there).
 x-ros: &ros
   image: rl_nav
   network_mode: host
-  ipc: host
+  ipc: host                     # lets DDS use shared memory between the containers
   environment:
     ROS_DOMAIN_ID: "${ROS_DOMAIN_ID:-42}"
-    ROS_AUTOMATIC_DISCOVERY_RANGE: "${ROS_AUTOMATIC_DISCOVERY_RANGE:-SUBNET}"
+    ROS_AUTOMATIC_DISCOVERY_RANGE: "${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 
 services:
   sim:
     <<: *ros
-    command: ["ros2", "run", "rl_nav_sim", "sim_node"]
+    command: ["ros2", "run", "rl_nav_sim", "${RL_NAV_SIM:-sim_node}"]
   trainer:
     <<: *ros
     command: ["ros2", "run", "rl_nav_agent", "trainer_node", "--ros-args",

@@ -9,7 +9,10 @@ depth 1000; or single rl_nav_msgs/Transition on transitions with transition_batc
 episode_results (rl_nav_msgs/EpisodeResult); subscribes policy_weights (latched).
 
 Each control step starts when a robot's scan and odometry of the same stamp (and its
-contact message, when the simulator publishes one) have arrived.
+contact message, when the simulator publishes one) have arrived; with sync:=latest, at each
+scan, with the odometry nearest after it (docs/CONTRACT.md). Without a reset service
+(use_reset:=false) episodes start where the robot is, with a goal from goal_pose or the
+fixed_goal parameter.
 """
 
 from __future__ import annotations
@@ -68,8 +71,8 @@ PARAMS = [
     ('sync', 'stamp', "How a step's messages are matched: 'stamp' (scan, odom and contact "
      "with one stamp: lockstep simulators) or 'latest' (each scan with the newest odometry "
      'and contact within max_odom_age: drivers and free-running simulators)'),
-    ('max_odom_age', 0.1, "With sync 'latest': odometry or contact older than this, "
-     'relative to the scan stamp, s, does not make a step'),
+    ('max_odom_age', 0.1, "With sync 'latest': odometry (or contact) stamped more than "
+     'this from the scan, s, cannot complete its step'),
     ('use_contact', 'auto', "Collision signal: 'auto' (contact topic when published, else "
      "scan), 'contact', or 'scan'"),
     ('sectors', 20, 'Lidar sectors in the observation'),

@@ -52,7 +52,7 @@ PARAMS = [
     Param('sensor_qos', 'reliable', "QoS of scan and odom: 'reliable' (depth 10) or "
           "'best_effort' (ROS sensor-data QoS, as many drivers publish)",
           choices=('reliable', 'best_effort')),
-    Param('publish_contact', False, 'Also publish rl_nav_msgs/Contact on contact (an '
+    Param('publish_contact', False, 'Also publish rl_nav_msgs/Contact on `contact` (an '
           'optional part of the contract; without it the agent detects collisions from '
           'the scan)'),
     Param('odom_frame', 'odom', 'Odometry (world) frame id'),
