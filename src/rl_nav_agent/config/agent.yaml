@@ -11,6 +11,8 @@
     goal_source: "auto"
     fixed_goal: [0.0, 0.0]
     sensor_qos: "reliable"
+    sync: "stamp"
+    max_odom_age: 0.1
     use_contact: "auto"
     sectors: 20
     sector_fov: 6.283185307179586
