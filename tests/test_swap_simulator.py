@@ -20,7 +20,7 @@ pytestmark = pytest.mark.ros
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
-def test_agent_and_trainer_learn_in_the_kinematic_simulator_unchanged(ros_probe, tmp_path):
+def test_agent_and_trainer_train_in_the_kinematic_simulator_unchanged(ros_probe, tmp_path):
     listen = Listener(ros_probe)
     sim = RosProcess('rl_nav_sim', 'kinematic_sim')      # random_obstacles, no contact topic
     train = trainer(tmp_path / 'run')
