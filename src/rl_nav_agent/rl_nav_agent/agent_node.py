@@ -471,6 +471,13 @@ class AgentNode(Node):
             r.cmd_pub.publish(Twist())      # no reset: stop; with one, the reset does it (a
             if outcome != EpisodeResult.OUTCOME_TIMEOUT:   # command now would make the
                 r.goal_fresh = False        # simulator step); after the goal or a collision
+                what = ('goal reached' if outcome == EpisodeResult.OUTCOME_GOAL_REACHED
+                        else 'collision' if outcome == EpisodeResult.OUTCOME_COLLISION
+                        else 'episode aborted')
+                then = ('done (goal_source parameter)' if self.p['goal_source'] == 'parameter'
+                        else 'robot stopped, waiting for a new goal')
+                self.get_logger().info(f'{r.ns}{what} after {msg.steps} steps; no reset '
+                                       f'service: {then}')
         r.state = 'idle'                    # wait for a new goal, after a timeout go on
         r.ready = None
         self._request_reset(r)
