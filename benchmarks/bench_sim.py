@@ -6,7 +6,9 @@
 - core with 4 robots (separate arenas) stepped together, aggregate robot-steps/s;
 - ROS lockstep: sim_node + a trivial controller process (benchmarks/controller.py),
   against a raw two-process rclpy LaserScan <-> Twist ping-pong (benchmarks/pingpong.py);
-  1 robot and 4 robots in one sim_node.
+  1 robot and 4 robots in one sim_node;
+- the second simulator (kinematic_sim: no physics engine, 216-beam 270-degree lidar): its
+  core step and scan, and its node in lockstep with the same controller.
 """
 
 import argparse
@@ -27,6 +29,7 @@ sys.path.insert(0, str(ROOT / 'src' / 'rl_nav_sim'))
 import numpy as np  # noqa: E402
 import pymunk  # noqa: E402
 
+from rl_nav_sim.kinematic import KinematicSim  # noqa: E402
 from rl_nav_sim.simulator import Simulator  # noqa: E402
 
 
@@ -79,7 +82,19 @@ def core_figures(seconds: float) -> dict:
             'core_speedup_vs_per_beam': round(ours / per_beam, 2),
             'core_4_robots_robot_steps_per_s': round(four_rate),
             'core_4_vs_1_robot': round(four_rate / ours, 2),
-            'obstacles': len(sim.arenas[0].world.obstacles), 'beams': len(angles)}
+            'obstacles': len(sim.arenas[0].world.obstacles), 'beams': len(angles),
+            **kinematic_figures(seconds)}
+
+
+def kinematic_figures(seconds: float) -> dict:
+    kin = KinematicSim('random_obstacles', seed=1)
+    kin.reset(seed=1)
+    steps = rate(lambda: kin.step(0.2, 0.3), seconds)
+    circles = kin.circles_now()
+    scans = rate(lambda: kin.lidar.scan(kin.pose, kin._segments, circles), seconds)
+    return {'kinematic_core_steps_per_s': round(steps),
+            'kinematic_lidar_us_per_scan': round(1e6 / scans, 1),
+            'kinematic_beams': kin.lidar_cfg.beams}
 
 
 def executable(pkg, name):
@@ -118,7 +133,12 @@ def ros_figures(seconds: float) -> dict:
     four = run_pair(sim + ['-p', 'n_robots:=4'],
                     [py, str(here / 'controller.py'), '--robots', '4',
                      '--duration', str(seconds)], timeout)
+    kin = [executable('rl_nav_sim', 'kinematic_sim'), '--ros-args', '-p',
+           'world:=random_obstacles', '-p', 'lockstep_timeout:=1.0', '--log-level', 'warn']
+    kin_one = run_pair(kin, [py, str(here / 'controller.py'), '--duration', str(seconds)],
+                       timeout)
     return {'pingpong_round_trips_per_s': round(pp['rate']),
+            'ros_kinematic_lockstep_steps_per_s': round(kin_one['rate']),
             'ros_lockstep_steps_per_s': round(one['rate']),
             'ros_lockstep_vs_pingpong': round(one['rate'] / pp['rate'], 2),
             'ros_4_robots_robot_steps_per_s': round(four['rate']),
