@@ -3,8 +3,9 @@
 <package format="3">
   <name>rl_nav_sim</name>
   <version>0.1.0</version>
-  <description>Fast pymunk 2D simulator of differential-drive robots with lidar: the reference
-    simulator of the rl_nav simulator contract (scan, odom, goal, contact, /clock, reset).</description>
+  <description>Fast 2D simulators of differential-drive robots with lidar for rl_nav: sim_node
+    (pymunk physics), the reference implementation of the rl_nav simulator contract (scan, odom,
+    goal, contact, /clock, reset), and kinematic_sim (no physics engine, another lidar model).</description>
   <maintainer email="maintainers@rl-nav.dev">rl_nav maintainers</maintainer>
   <license>Apache-2.0</license>
 

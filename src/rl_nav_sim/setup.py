@@ -19,7 +19,8 @@ setup(
     zip_safe=True,
     maintainer='rl_nav maintainers',
     maintainer_email='maintainers@rl-nav.dev',
-    description='Fast pymunk 2D simulator of differential-drive robots with lidar for rl_nav.',
+    description='Fast 2D simulators (pymunk and kinematic) of differential-drive robots with '
+                'lidar for rl_nav.',
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
