@@ -53,6 +53,8 @@ def parse(argv):
     ap.add_argument('--learning-starts', type=int, default=2000)
     ap.add_argument('--progress-every', type=float, default=5.0, help='seconds')
     ap.add_argument('--fresh', action='store_true', help='ignore an existing checkpoint')
+    ap.add_argument('--eval-only', action='store_true', help='no training: evaluate the '
+                    "run folder's checkpoint (in --sim, then the other simulator)")
     return ap.parse_args(argv)
 
 
@@ -112,6 +114,51 @@ def cross_evaluate(launcher, simulator: str, args, run: pathlib.Path) -> dict:
     return result
 
 
+def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
+    """Trainer and agent against the running simulator until the success target or the
+    budget; the trainer writes checkpoint.pt as it stops."""
+    hidden = '[' + args.hidden + ']'
+    launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=[
+        '-p', f'run_dir:={run}', '-p', f'seed:={args.seed}', '-p', f'hidden:={hidden}',
+        '-p', f'learning_starts:={args.learning_starts}', '-p', 'use_sim_time:=true'])
+    launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=[
+        '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true'], nice=args.nice)
+    start = time.monotonic()
+    last = (start, 0)
+    reached = False
+    while time.monotonic() - start < args.budget:
+        monitor.spin_for(args.progress_every)
+        for name in ('sim', 'trainer', 'agent'):
+            if not launcher.running(name):
+                raise RuntimeError(f'{name} exited early; see {run}/logs/{name}.log')
+        s = monitor.stats
+        steps = s.env_steps if s else 0
+        now = time.monotonic()
+        rate = (steps - last[1]) / max(now - last[0], 1e-9)
+        last = (now, steps)
+        success = monitor.rate(EpisodeResult.OUTCOME_GOAL_REACHED)
+        print(f'[{now - start:6.0f} s] steps {steps:7d} ({rate:5.0f}/s)  episodes '
+              f'{monitor.episodes:5d}  success {success:6.1%}  collision '
+              f'{monitor.rate(EpisodeResult.OUTCOME_COLLISION):6.1%}  policy v'
+              f'{s.policy_version if s else 0}  updates {s.gradient_steps if s else 0} '
+              f'({s.updates_per_second if s else 0:.0f}/s)', flush=True)
+        if len(monitor.results) >= args.window and success >= args.target_success:
+            reached = True
+            break
+    summary.update({'train_wall_s': round(time.monotonic() - start, 1),
+                    'target_reached': reached,
+                    'train_episodes': monitor.episodes,
+                    'train_success_last_window': monitor.rate(
+                        EpisodeResult.OUTCOME_GOAL_REACHED),
+                    'env_steps': monitor.stats.env_steps if monitor.stats else 0,
+                    'gradient_steps': monitor.stats.gradient_steps if monitor.stats else 0})
+    launcher.stop('agent')
+    launcher.stop('trainer')          # writes checkpoint.pt and learning_curve.png
+    print(f"demo: training stopped after {summary['train_wall_s']:.0f} s "
+          f"({'target reached' if reached else 'time budget'}); evaluating on "
+          f'{args.eval_episodes} held-out seeds', flush=True)
+
+
 def main(argv=None):
     args = parse(sys.argv[1:] if argv is None else argv)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = os.environ.get(
@@ -122,60 +169,32 @@ def main(argv=None):
     if args.fresh:
         for name in ('checkpoint.pt', 'metrics.csv'):
             (run / name).unlink(missing_ok=True)
-    hidden = '[' + args.hidden + ']'
     launcher = Launcher(run / 'logs')
     launcher.forward_signals()
     monitor = Monitor(args.window)
-    summary = {'world': args.world, 'simulator': args.sim, 'algorithm': 'sac',
-               'budget_s': args.budget,
-               'target_success': args.target_success, 'ros_domain_id':
-               int(os.environ['ROS_DOMAIN_ID'])}
-    print(f'demo: run folder {run}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, '
-          f'budget {args.budget:.0f} s, target {args.target_success:.0%} success over the '
-          f'last {args.window} episodes', flush=True)
+    summary = {}
+    if args.eval_only and (run / 'summary.json').exists():   # keep the training figures
+        summary = json.loads((run / 'summary.json').read_text())
+    summary.update({'world': args.world, 'algorithm': 'sac', 'eval_simulator': args.sim,
+                    'ros_domain_id': int(os.environ['ROS_DOMAIN_ID'])})
+    if not args.eval_only:
+        summary.update({'simulator': args.sim, 'budget_s': args.budget,
+                        'target_success': args.target_success})
+    print(f'demo: run folder {run}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, ' + (
+        'evaluation only' if args.eval_only else
+        f'budget {args.budget:.0f} s, target {args.target_success:.0%} success over the '
+        f'last {args.window} episodes'), flush=True)
     code = 1
     try:
         launcher.start('sim', 'rl_nav_sim', args.sim, ros_args=[
             '-p', f'world:={args.world}', '-p', f'seed:={args.seed}'], nice=args.nice)
-        launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=[
-            '-p', f'run_dir:={run}', '-p', f'seed:={args.seed}', '-p', f'hidden:={hidden}',
-            '-p', f'learning_starts:={args.learning_starts}', '-p', 'use_sim_time:=true'])
-        launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=[
-            '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true'], nice=args.nice)
-        start = time.monotonic()
-        last = (start, 0)
-        reached = False
-        while time.monotonic() - start < args.budget:
-            monitor.spin_for(args.progress_every)
-            for name in ('sim', 'trainer', 'agent'):
-                if not launcher.running(name):
-                    raise RuntimeError(f'{name} exited early; see {run}/logs/{name}.log')
-            s = monitor.stats
-            steps = s.env_steps if s else 0
-            now = time.monotonic()
-            rate = (steps - last[1]) / max(now - last[0], 1e-9)
-            last = (now, steps)
-            success = monitor.rate(EpisodeResult.OUTCOME_GOAL_REACHED)
-            print(f'[{now - start:6.0f} s] steps {steps:7d} ({rate:5.0f}/s)  episodes '
-                  f'{monitor.episodes:5d}  success {success:6.1%}  collision '
-                  f'{monitor.rate(EpisodeResult.OUTCOME_COLLISION):6.1%}  policy v'
-                  f'{s.policy_version if s else 0}  updates {s.gradient_steps if s else 0} '
-                  f'({s.updates_per_second if s else 0:.0f}/s)', flush=True)
-            if len(monitor.results) >= args.window and success >= args.target_success:
-                reached = True
-                break
-        summary.update({'train_wall_s': round(time.monotonic() - start, 1),
-                        'target_reached': reached,
-                        'train_episodes': monitor.episodes,
-                        'train_success_last_window': monitor.rate(
-                            EpisodeResult.OUTCOME_GOAL_REACHED),
-                        'env_steps': monitor.stats.env_steps if monitor.stats else 0,
-                        'gradient_steps': monitor.stats.gradient_steps if monitor.stats else 0})
-        launcher.stop('agent')
-        launcher.stop('trainer')          # writes checkpoint.pt and learning_curve.png
-        print(f"demo: training stopped after {summary['train_wall_s']:.0f} s "
-              f"({'target reached' if reached else 'time budget'}); evaluating on "
-              f'{args.eval_episodes} held-out seeds', flush=True)
+        if args.eval_only:
+            if not (run / 'checkpoint.pt').exists():
+                raise SystemExit(f'demo --eval-only: no {run}/checkpoint.pt to evaluate')
+            print(f'demo: evaluating {run}/checkpoint.pt on {args.eval_episodes} held-out '
+                  'seeds (no training)', flush=True)
+        else:
+            train(launcher, monitor, args, run, summary)
         bag = run / 'eval_bag'
         if bag.exists():
             import shutil
