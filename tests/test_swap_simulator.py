@@ -134,9 +134,13 @@ def test_goal_from_the_topic_without_reset_and_bad_goal_parameters(ros_probe):
     finally:
         codes = [agent.stop(), sim.stop()]
     assert codes == [0, 0]
-    bad = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
-        '-p', 'goal_source:=parameter', '-p', 'fixed_goal:=[1.0]'])
-    assert bad.wait(timeout=30) == 2 and 'fixed_goal' in bad.output()
+    for args, name in ((['-p', 'goal_source:=parameter', '-p', 'fixed_goal:=[1.0]'],
+                        'fixed_goal'),
+                       (['-p', 'sync:=sometimes'], 'sync'),
+                       (['-p', 'max_odom_age:=-1.0'], 'max_odom_age')):
+        bad = RosProcess('rl_nav_agent', 'agent_node', ros_args=args)
+        assert bad.wait(timeout=30) == 2 and f'parameter {name}' in bad.output(), \
+            bad.output()
 
 
 def test_sync_latest_pairs_scans_with_odometry_of_other_stamps(ros_probe):

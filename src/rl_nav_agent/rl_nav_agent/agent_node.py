@@ -137,6 +137,9 @@ class AgentNode(Node):
         sensor = SENSOR if p['sensor_qos'] == 'reliable' else qos_profile_sensor_data
         if p['sync'] not in ('stamp', 'latest'):
             raise ValueError(f"parameter sync: {p['sync']!r} is not 'stamp' or 'latest'")
+        if not (math.isfinite(p['max_odom_age']) and p['max_odom_age'] >= 0):
+            raise ValueError(f"parameter max_odom_age: must be a finite number >= 0, got "
+                             f"{p['max_odom_age']}")
         self.max_age_ns = int(p['max_odom_age'] * 1e9)
         if p['use_contact'] not in ('auto', 'contact', 'scan'):
             raise ValueError(f"parameter use_contact: {p['use_contact']!r} is not one of "
@@ -467,10 +470,13 @@ class AgentNode(Node):
         self.trajectories.append((msg.world_seed, r.goal, list(r.trajectory), outcome))
         del self.trajectories[:-self.keep_trajectories]
         self.episodes_done += 1
+        # Without a reset service: stop the robot (with one, the reset does that, and a
+        # command now would make a lockstep simulator step). After a timeout the next
+        # episode goes on at once; after the goal or a collision it needs a new goal.
         if r.reset_client is None:
-            r.cmd_pub.publish(Twist())      # no reset: stop; with one, the reset does it (a
-            if outcome != EpisodeResult.OUTCOME_TIMEOUT:   # command now would make the
-                r.goal_fresh = False        # simulator step); after the goal or a collision
+            r.cmd_pub.publish(Twist())
+            if outcome != EpisodeResult.OUTCOME_TIMEOUT:
+                r.goal_fresh = False
                 what = ('goal reached' if outcome == EpisodeResult.OUTCOME_GOAL_REACHED
                         else 'collision' if outcome == EpisodeResult.OUTCOME_COLLISION
                         else 'episode aborted')
@@ -478,7 +484,7 @@ class AgentNode(Node):
                         else 'robot stopped, waiting for a new goal')
                 self.get_logger().info(f'{r.ns}{what} after {msg.steps} steps; no reset '
                                        f'service: {then}')
-        r.state = 'idle'                    # wait for a new goal, after a timeout go on
+        r.state = 'idle'
         r.ready = None
         self._request_reset(r)
 

@@ -4,8 +4,9 @@ A deliberately different model from Simulator (pymunk): it exists to show that t
 depends on the simulator contract, not on rl_nav_sim's physics or sensor.
 
 - Motion: the body velocity follows the command through a first-order lag (time constant
-  `velocity_time_constant`) instead of acceleration limits, and the pose is integrated
-  exactly along the resulting arc.
+  `velocity_time_constant`) instead of acceleration limits. Each step the pose moves along
+  the exact unicycle arc of the step's mean velocity (the lag's exact integral), so
+  straight-line distances are exact and turns are exact once the lag has settled.
 - Collisions: a bumper model, not a contact solver. The motion of each step is checked in
   sub-moves of at most `max_move` metres; at the first sub-move where the circular
   footprint would overlap an obstacle, the move is bisected to the contact point and the
