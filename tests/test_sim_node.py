@@ -162,6 +162,9 @@ def test_invalid_configuration_exits_with_a_clear_error():
     proc = RosProcess('rl_nav_sim', 'sim_node', ros_args=['-p', 'mode:=fast'])
     assert proc.wait(timeout=30) == 2
     assert 'parameter mode' in proc.output()
+    proc = RosProcess('rl_nav_sim', 'sim_node', ros_args=['-p', 'lidar_beams:=0'])
+    assert proc.wait(timeout=30) == 2                # outside the descriptor's range
+    assert 'parameter lidar_beams' in proc.output() and 'Traceback' not in proc.output()
 
 
 def _pose2d(x, y, theta):

@@ -172,3 +172,14 @@ def test_sync_latest_pairs_scans_with_odometry_of_other_stamps(ros_probe):
     finally:
         codes = [a.stop() for a in agents] + [sim.stop()]
     assert codes == [0] * len(codes)
+
+
+@pytest.mark.parametrize('args, reason', [
+    (['-p', 'world:=no_such_world'], 'no_such_world'),
+    (['-p', 'lidar_beams:=1'], 'lidar_beams'),
+    (['-p', 'max_move:=0.5'], 'max_move'),
+])
+def test_kinematic_sim_refuses_bad_parameters_with_the_reason(args, reason):
+    proc = RosProcess('rl_nav_sim', 'kinematic_sim', ros_args=args)
+    assert proc.wait(timeout=30) == 2, proc.output()
+    assert reason in proc.output()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 ParameterType)
+from rclpy.exceptions import InvalidParameterValueException
 
 from rl_nav_sim.param_table import Param, check_values
 
@@ -30,7 +31,10 @@ def descriptor(p: Param) -> ParameterDescriptor:
 def declare_table(node, table: list[Param]) -> dict:
     """Declare every parameter of table on node; {name: value}, checked (ValueError)."""
     for p in table:
-        node.declare_parameter(p.name, p.default, descriptor(p))
+        try:
+            node.declare_parameter(p.name, p.default, descriptor(p))
+        except InvalidParameterValueException as exc:   # outside the descriptor's range
+            raise ValueError(f'parameter {p.name}: {exc}') from None
     values = {p.name: node.get_parameter(p.name).value for p in table}
     check_values(values, table)
     return values
