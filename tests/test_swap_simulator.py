@@ -168,7 +168,8 @@ def test_sync_latest_pairs_scans_with_odometry_of_other_stamps(ros_probe):
         agents.append(latest)
         wait_for(lambda: len(listen.results) >= 2, 60.0,
                  message='episodes of the sync:=latest agent')
-        assert all(r.steps > 0 for r in listen.results)
+        assert all(r.steps > 0 for r in listen.results), \
+            [(r.outcome, r.steps, r.episode_id) for r in listen.results]
     finally:
         codes = [a.stop() for a in agents] + [sim.stop()]
     assert codes == [0] * len(codes)

@@ -50,6 +50,9 @@ STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 EVAL_SEED_BASE = 1_000_000
 RESET_TIMEOUT = 5.0           # wall s before a reset request is sent again
 START_TOLERANCE = 0.05        # m: the first observation of an episode is at its start
+# A first observation older than its reset by less than this was delivered late; by more,
+# the simulator restarted.
+STALE_STEP_NS = 1_000_000_000
 
 PARAMS = [
     ('robots', [''], "Robot namespaces served by this process ([''] = the node's own)"),
@@ -250,6 +253,7 @@ class AgentNode(Node):
         r.reset_sent = time.monotonic()
         r.early = None
         r.pending.clear()
+        r.latest.pop('scan', None)      # sync latest: a scan still waiting is the old episode's
         self.episodes_started += 1
         future = r.reset_client.call_async(ResetEpisode.Request(use_seed=True, seed=seed))
         future.add_done_callback(lambda f, r=r, seed=seed: self._on_reset(r, f, seed))
@@ -272,6 +276,9 @@ class AgentNode(Node):
         r.seed = seed
         r.episode.start(response.episode_id, r.goal, stamp_ns(response.stamp))
         r.last_stamp = stamp_ns(response.stamp)
+        waiting = r.latest.get('scan')
+        if waiting is not None and stamp_ns(waiting[0].header.stamp) < r.last_stamp:
+            r.latest.pop('scan')        # sync latest: stepped before the reset, not a restart
         r.trajectory = []
         r.state = 'running'
         if r.early is not None and stamp_ns(r.early['scan'].header.stamp) >= stamp_ns(
@@ -396,6 +403,9 @@ class AgentNode(Node):
         goes on, None if it ended."""
         scan, odom = entry['scan'], entry['odom']
         t = stamp_ns(scan.header.stamp)
+        if t < r.last_stamp and r.episode.prev is None and \
+                r.last_stamp - t < STALE_STEP_NS:
+            return None                 # a step from before the reset, delivered after it
         if t < r.last_stamp:            # the simulator was restarted under us
             self.get_logger().warning(f'{r.ns}time went back ({r.last_stamp * 1e-9:.2f} -> '
                                       f'{t * 1e-9:.2f} s): episode aborted')
