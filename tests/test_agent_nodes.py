@@ -52,6 +52,8 @@ def test_learning_loop_restarts_and_bad_weights(ros_probe, tmp_path):
         t = listen.transitions[-1]
         assert len(t.observation) == 25 and len(t.action) == 2
         assert any(r.steps > 0 for r in listen.results)
+        # the weights reach the agent and us by different paths: ours may come later
+        wait_for(lambda: listen.weights, 30.0, message='the latched policy weights')
         assert listen.weights[-1].algorithm == 'sac'
         seqs = [m.sequence for m in listen.transitions]
         assert seqs == list(range(seqs[0], seqs[0] + len(seqs)))      # nothing lost here

@@ -129,7 +129,11 @@ def test_goal_from_the_topic_without_reset_and_bad_goal_parameters(ros_probe):
     agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
         '-p', 'use_reset:=false', '-p', 'mode:=evaluate', '-p', 'max_steps:=10'])
     try:
-        wait_for(lambda: listen.results, 60.0, message='an episode')
+        try:
+            wait_for(lambda: listen.results, 60.0, message='an episode')
+        except AssertionError as exc:
+            raise AssertionError(f'{exc}\nagent:\n{agent.output()[-3000:]}\nsim:\n'
+                                 f'{sim.output()[-2000:]}') from None
         assert listen.results[0].start_goal_distance == pytest.approx(3.0, abs=0.05)
     finally:
         codes = [agent.stop(), sim.stop()]
