@@ -51,7 +51,9 @@ def test_learning_loop_restarts_and_bad_weights(ros_probe, tmp_path):
                  message='transitions produced by policy v2 or later')
         t = listen.transitions[-1]
         assert len(t.observation) == 25 and len(t.action) == 2
-        assert any(r.steps > 0 for r in listen.results)
+        # results of the first episodes can predate our subscription's discovery
+        wait_for(lambda: any(r.steps > 0 for r in listen.results), 30.0,
+                 message='an episode result with steps')
         # the weights reach the agent and us by different paths: ours may come later
         wait_for(lambda: listen.weights, 30.0, message='the latched policy weights')
         assert listen.weights[-1].algorithm == 'sac'

@@ -66,10 +66,14 @@ def test_without_reset_episodes_are_truncated_and_go_on_from_where_the_robot_is(
         '-p', 'max_steps:=20', '-p', 'max_linear_velocity:=0.2'])
     try:
         wait_for(lambda: len(listen.results) >= 3, 60.0, message='three episodes')
+        # DDS discovery can take a few seconds: the first results may have gone before
+        # our subscription matched, so the ids need not start at 0 (but must follow on)
         results = list(listen.results)[:3]
-        assert [r.episode_id for r in results] == [0, 1, 2]
-        first = results[0]
-        assert first.start_goal_distance == pytest.approx(math.hypot(4.0, 4.0), abs=0.05)
+        first_id = results[0].episode_id
+        assert [r.episode_id for r in results] == [first_id, first_id + 1, first_id + 2]
+        if first_id == 0:       # the first episode starts where the test put the robot
+            assert results[0].start_goal_distance == pytest.approx(math.hypot(4.0, 4.0),
+                                                                   abs=0.05)
         checked = 0
         by_stamp = {stamp_ns(o.header.stamp): o for o in list(odoms)}
         for prev, nxt in zip(results, results[1:]):
@@ -122,6 +126,8 @@ def test_a_fixed_goal_reached_ends_the_run(ros_probe):
 def test_goal_from_the_topic_without_reset_and_bad_goal_parameters(ros_probe):
     sim, client = _placed_kinematic_sim(ros_probe)
     listen = Listener(ros_probe)
+    odoms = []
+    ros_probe.node.create_subscription(Odometry, 'odom', odoms.append, RELIABLE)
     # no reset service: the goal comes from the simulator's latched goal_pose
     res = client.reset(use_start=True, start=Pose2D(x=2.0, y=2.0, theta=0.0), use_goal=True,
                        goal=Point(x=5.0, y=2.0))
@@ -134,7 +140,23 @@ def test_goal_from_the_topic_without_reset_and_bad_goal_parameters(ros_probe):
         except AssertionError as exc:
             raise AssertionError(f'{exc}\nagent:\n{agent.output()[-3000:]}\nsim:\n'
                                  f'{sim.output()[-2000:]}') from None
-        assert listen.results[0].start_goal_distance == pytest.approx(3.0, abs=0.05)
+        wait_for(lambda: len(listen.results) >= 2, 30.0, message='two episodes')
+        by_stamp = {stamp_ns(o.header.stamp): o for o in list(odoms)}
+        checked = 0
+        for r in list(listen.results):      # the first may have gone before we matched
+            assert r.steps == 10 and r.outcome == EpisodeResult.OUTCOME_TIMEOUT
+            # an episode without reset starts at its first step: its duration says when
+            start = stamp_ns(r.header.stamp) - (r.sim_duration.sec * 1_000_000_000
+                                                + r.sim_duration.nanosec)
+            assert r.sim_duration.sec * 10 + r.sim_duration.nanosec // 100_000_000 == 10
+            o = by_stamp.get(start)
+            if o is not None:
+                d = math.hypot(5.0 - o.pose.pose.position.x, 2.0 - o.pose.pose.position.y)
+                assert r.start_goal_distance == pytest.approx(d, abs=1e-3)
+                checked += 1
+        assert checked, 'no episode start found among the recorded odometry'
+        if listen.results[0].episode_id == 0:
+            assert listen.results[0].start_goal_distance == pytest.approx(3.0, abs=0.05)
     finally:
         codes = [agent.stop(), sim.stop()]
     assert codes == [0, 0]

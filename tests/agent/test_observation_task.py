@@ -99,3 +99,19 @@ def test_action_mapping():
     assert action_to_command(cfg, [0.0, 0.5]) == (0.25, 1.0)
     assert action_to_command(cfg, [7.0, -9.0]) == (0.5, -2.0)
     assert action_to_command(cfg, [math.nan, 0.0]) == (0.0, 0.0)
+
+
+def test_episode_duration_counts_from_its_start_or_its_first_step():
+    from rl_nav_agent.episode import Episode
+    scan = {'ranges': [2.0] * 8, 'angle_min': -math.pi, 'angle_increment': math.pi / 4,
+            'range_min': 0.1, 'range_max': 5.0}
+    for start, expected in ((0, 3_000_000_000), (1_000_000_000, 2_000_000_000),
+                            (None, 1_000_000_000)):        # None: at its first observation
+        ep = Episode(ObservationConfig(sectors=4), TaskConfig())
+        ep.start(7, (5.0, 0.0), start)
+        ep.observe(scan, (0.0, 0.0, 0.0), 2_000_000_000)
+        ep.observe(scan, (1.0, 0.0, 0.0), 3_000_000_000)
+        summary = ep.finish(TIMEOUT, 3_000_000_000, 1)
+        assert summary.duration_ns == expected
+        assert summary.start_goal_distance == pytest.approx(5.0)
+        assert summary.path_length == pytest.approx(1.0)

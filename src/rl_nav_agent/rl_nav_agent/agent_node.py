@@ -230,7 +230,7 @@ class AgentNode(Node):
         if r.reset_client is None:      # no reset service: start where the robot is
             if r.goal is not None and r.goal_fresh:
                 r.state = 'running'
-                r.episode.start(r.next_episode_id, r.goal, 0)
+                r.episode.start(r.next_episode_id, r.goal, None)   # at its first step
                 r.next_episode_id += 1
                 r.start = None
                 r.trajectory = []

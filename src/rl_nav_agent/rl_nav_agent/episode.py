@@ -50,7 +50,8 @@ class Episode:
         self.active = False
         self.episode_id = -1
 
-    def start(self, episode_id: int, goal, stamp_ns: int):
+    def start(self, episode_id: int, goal, stamp_ns: int | None):
+        """stamp_ns: sim time the episode starts at; None = at its first observation."""
         self.episode_id = episode_id
         self.goal = (float(goal[0]), float(goal[1]))
         self.start_ns = stamp_ns
@@ -73,6 +74,8 @@ class Episode:
             self.path += math.hypot(pose[0] - self.last_pose[0], pose[1] - self.last_pose[1])
         else:
             self.start_distance = distance
+            if self.start_ns is None:
+                self.start_ns = stamp_ns
         self.last_pose = pose
         return obs, distance
 
@@ -95,5 +98,7 @@ class Episode:
     def finish(self, outcome: int, stamp_ns: int, version: int) -> EpisodeSummary:
         self.active = False
         return EpisodeSummary(self.episode_id, outcome, self.steps, self.ret, self.path,
-                              self.start_distance or 0.0, max(stamp_ns - self.start_ns, 0),
+                              self.start_distance or 0.0,
+                              max(stamp_ns - (stamp_ns if self.start_ns is None
+                                              else self.start_ns), 0),
                               version)
