@@ -51,13 +51,7 @@ def main():
     unknown = faults - set(FAULTS)
     if unknown:
         raise SystemExit(f'unknown fault(s) {sorted(unknown)}; choose from {FAULTS}')
-    shutdown.init(sys.argv)
-    node = BrokenSim(faults)
-    try:
-        shutdown.spin(node)
-    finally:
-        node.destroy_node()
-        shutdown.rclpy.try_shutdown()
+    shutdown.run(lambda: BrokenSim(faults), 'broken_sim', sys.argv)
 
 
 if __name__ == '__main__':

@@ -18,12 +18,10 @@ from __future__ import annotations
 import array
 import math
 
-import rclpy
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, QoSProfile, ReliabilityPolicy,
                        qos_profile_sensor_data)
@@ -215,21 +213,7 @@ class KinematicSimNode(Node):
 
 
 def main(args=None):
-    shutdown.init(args)
-    node = None
-    try:
-        node = KinematicSimNode()
-        shutdown.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (ValueError, WorldError) as exc:    # bad parameters or world: say so, exit 2
-        rclpy.logging.get_logger('kinematic_sim').fatal(str(exc))
-        raise SystemExit(2)
-    finally:
-        if node is not None:
-            node.get_logger().info(node.summary())
-            node.destroy_node()
-        rclpy.try_shutdown()
+    shutdown.run(KinematicSimNode, 'kinematic_sim', args)
 
 
 if __name__ == '__main__':

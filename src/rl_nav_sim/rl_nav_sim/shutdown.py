@@ -13,7 +13,7 @@ from __future__ import annotations
 import signal
 
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
 _requested = []
@@ -42,3 +42,24 @@ def spin(node, executor=None, until=None):
             executor.spin_once(timeout_sec=0.1)
     finally:
         executor.remove_node(node)
+
+
+def run(make_node, name: str, args=None):
+    """A simulator executable's main: init, build the node, spin until a signal, log its
+    summary() and shut down. A ValueError while building (bad parameters or world) is
+    logged as fatal and exits with code 2."""
+    init(args)
+    node = None
+    try:
+        node = make_node()
+        spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as exc:       # includes WorldError
+        rclpy.logging.get_logger(name).fatal(str(exc))
+        raise SystemExit(2)
+    finally:
+        if node is not None:
+            node.get_logger().info(node.summary())
+            node.destroy_node()
+        rclpy.try_shutdown()

@@ -19,13 +19,11 @@ import array
 import math
 
 import numpy as np
-import rclpy
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import PublisherEventCallbacks
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
@@ -293,21 +291,7 @@ class SimNode(Node):
 
 
 def main(args=None):
-    shutdown.init(args)
-    node = None
-    try:
-        node = SimNode()
-        shutdown.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (ValueError, WorldError) as exc:   # bad parameters or world: say so, exit 2
-        rclpy.logging.get_logger('sim').fatal(str(exc))
-        raise SystemExit(2)
-    finally:
-        if node is not None:
-            node.get_logger().info(node.summary())
-            node.destroy_node()
-        rclpy.try_shutdown()
+    shutdown.run(SimNode, 'sim', args)
 
 
 if __name__ == '__main__':
