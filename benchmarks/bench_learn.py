@@ -26,10 +26,10 @@ import torch
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / 'src' / 'rl_nav_agent'))
 
-from rl_nav_agent.learner import LearnerConfig, make_learner  # noqa: E402
-from rl_nav_agent.policy import Policy  # noqa: E402
-from rl_nav_agent.replay_buffer import ReplayBuffer  # noqa: E402
-from rl_nav_agent.sac import SAC, SACConfig  # noqa: E402
+from rl_nav_agent.training.learner import LearnerConfig, make_learner  # noqa: E402
+from rl_nav_agent.core.policy import Policy  # noqa: E402
+from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer  # noqa: E402
+from rl_nav_agent.algorithms.sac import SAC, SACConfig  # noqa: E402
 
 OBS, ACT = 25, 2
 
@@ -85,7 +85,7 @@ def end_to_end(seconds):
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-    from rl_nav_agent.launcher import Launcher
+    from rl_nav_tools.launcher import Launcher
     from rl_nav_msgs.msg import TrainingStats
     run = pathlib.Path(tempfile.mkdtemp(prefix='bench_learn_'))
     launcher = Launcher(run / 'logs')
@@ -149,7 +149,7 @@ def ours_pendulum(algorithm, seed):
     learner = make_learner(cfg, 3, 1)
     policy = Policy(3, 1, seed=seed)
     if on_policy:
-        policy.load(learner.policy())
+        policy.load(learner.new_policy_version())
     rng = np.random.default_rng(seed)
     obs, _ = env.reset(seed=seed)
     for step in range(BUDGETS[algorithm]):
@@ -162,12 +162,12 @@ def ours_pendulum(algorithm, seed):
         if on_policy:
             if learner.updates_due():
                 learner.update(1)
-                policy.load(learner.policy())
+                policy.load(learner.new_policy_version())
         else:
             learner.update(learner.updates_due())
             if step % 250 == 0 and learner.updates:
-                policy.load(learner.policy())
-    policy.load(learner.policy())
+                policy.load(learner.new_policy_version())
+    policy.load(learner.new_policy_version())
     return evaluate_gym(env, lambda o: np.clip(policy.act(o.astype(np.float32), True)[0],
                                                -1, 1) * scale)
 

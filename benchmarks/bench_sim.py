@@ -29,8 +29,8 @@ sys.path.insert(0, str(ROOT / 'src' / 'rl_nav_sim'))
 import numpy as np  # noqa: E402
 import pymunk  # noqa: E402
 
-from rl_nav_sim.kinematic import KinematicSim  # noqa: E402
-from rl_nav_sim.simulator import Simulator  # noqa: E402
+from rl_nav_sim.kinematic.simulator import KinematicSim  # noqa: E402
+from rl_nav_sim.physics.simulator import Simulator  # noqa: E402
 
 
 def rate(fn, seconds: float) -> float:

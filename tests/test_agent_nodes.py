@@ -137,14 +137,14 @@ def test_one_agent_serves_two_robots_with_batched_inference(ros_probe):
 def test_evaluate_executable_reports_held_out_episodes(tmp_path):
     import json
 
-    from rl_nav_agent.checkpoint import save_checkpoint
-    from rl_nav_agent.learner import Learner, LearnerConfig
-    learner = Learner(LearnerConfig(hidden=(16, 16)), 25, 2)
-    learner.policy()
+    from rl_nav_agent.training.checkpoint import save_checkpoint
+    from rl_nav_agent.training.learner import LearnerConfig, OffPolicyLearner
+    learner = OffPolicyLearner(LearnerConfig(hidden=(16, 16)), 25, 2)
+    learner.new_policy_version()
     save_checkpoint(tmp_path / 'checkpoint.pt', learner.state())
     sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=['-p', 'world:=empty_room'])
     try:
-        ev = RosProcess('rl_nav_agent', 'evaluate', args=[
+        ev = RosProcess('rl_nav_tools', 'evaluate', args=[
             '--checkpoint', str(tmp_path / 'checkpoint.pt'), '--episodes', '3',
             '--out', str(tmp_path / 'eval.json'), '--render', str(tmp_path / 'first.png'),
             '--world', 'empty_room', '--timeout', '120'], ros_args=['-p', 'max_steps:=40'])
@@ -159,5 +159,5 @@ def test_evaluate_executable_reports_held_out_episodes(tmp_path):
     assert (tmp_path / 'first.png').read_bytes()[:4] == b'\x89PNG'
     assert 'SPL' in ev.output()
     missing = str(tmp_path / 'missing.pt')
-    bad = RosProcess('rl_nav_agent', 'evaluate', args=['--checkpoint', missing])
+    bad = RosProcess('rl_nav_tools', 'evaluate', args=['--checkpoint', missing])
     assert bad.wait(timeout=60) == 2 and 'missing.pt' in bad.output()

@@ -13,7 +13,7 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
     short = ['--runs', str(tmp_path), '--name', 'short', '--budget', '20',
              '--eval-episodes', '2', '--learning-starts', '200', '--hidden', '32,32',
              '--window', '10', '--progress-every', '2']
-    demo = RosProcess('rl_nav_agent', 'demo', args=short)
+    demo = RosProcess('rl_nav_tools', 'demo', args=short)
     assert demo.wait(timeout=400) == 0, demo.output()[-3000:]
     run = tmp_path / 'short'
     summary = json.loads((run / 'summary.json').read_text())
@@ -30,14 +30,14 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
     assert list((run / 'eval_bag').glob('*/metadata.yaml'))
     assert 'the same policy, unchanged, in kinematic_sim' in demo.output()
 
-    again = RosProcess('rl_nav_agent', 'demo', args=[
+    again = RosProcess('rl_nav_tools', 'demo', args=[
         '--runs', str(tmp_path), '--name', 'short', '--eval-only', '--eval-episodes', '2',
         '--sim', 'kinematic_sim', '--cross-eval', 'none'])
     assert again.wait(timeout=300) == 0, again.output()[-3000:]
     after = json.loads((run / 'summary.json').read_text())
     assert after['env_steps'] == summary['env_steps']          # training figures kept
     assert after['eval_simulator'] == 'kinematic_sim' and after['eval']['episodes'] == 2
-    missing = RosProcess('rl_nav_agent', 'demo', args=[
+    missing = RosProcess('rl_nav_tools', 'demo', args=[
         '--runs', str(tmp_path), '--name', 'nothing_here', '--eval-only'])
     assert missing.wait(timeout=120) != 0
     assert 'nothing_here/checkpoint.pt to evaluate' in missing.output()

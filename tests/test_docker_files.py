@@ -11,7 +11,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 def console_scripts(package: str) -> set:
     text = (ROOT / 'src' / package / 'setup.py').read_text()
-    return set(re.findall(r"'(\w+) = " + package + r"\.\w+:main'", text))
+    return set(re.findall(r"'(\w+) = " + package + r"\.[\w.]+:main'", text))
 
 
 def test_dockerfile_builds_with_colcon_on_the_official_image_without_ros_wheels():
@@ -31,7 +31,7 @@ def test_compose_runs_sim_trainer_and_agent_from_real_executables():
     compose = yaml.safe_load((ROOT / 'docker' / 'compose.yaml').read_text())
     services = compose['services']
     assert set(services) == {'sim', 'trainer', 'agent'}
-    scripts = {p: console_scripts(p) for p in ('rl_nav_sim', 'rl_nav_agent')}
+    scripts = {p: console_scripts(p) for p in ('rl_nav_sim', 'rl_nav_agent', 'rl_nav_tools')}
     for name, service in services.items():
         cmd = service['command']
         assert cmd[:2] == ['ros2', 'run'], cmd

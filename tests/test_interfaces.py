@@ -104,7 +104,7 @@ def test_every_message_type_crosses_two_real_processes(ros_probe):
             msg_type = f'rl_nav_msgs/msg/{name}'
             base = f'/interfaces_test/{name.lower()}'
             for hop_in, hop_out in (('in', 'mid'), ('mid', 'out')):
-                relays.append(RosProcess('rl_nav_agent', 'relay_node', ros_args=[
+                relays.append(RosProcess('rl_nav_tools', 'relay_node', ros_args=[
                     '-p', f'message_type:={msg_type}', '-p', 'depth:=10',
                     '-r', f'__node:=relay_{name.lower()}_{hop_in}',
                     '-r', f'input:={base}/{hop_in}', '-r', f'output:={base}/{hop_out}']))
@@ -133,7 +133,7 @@ def test_every_message_type_crosses_two_real_processes(ros_probe):
 
 @pytest.mark.ros
 def test_relay_rejects_unknown_message_type_with_clear_error():
-    proc = RosProcess('rl_nav_agent', 'relay_node',
+    proc = RosProcess('rl_nav_tools', 'relay_node',
                       ros_args=['-p', 'message_type:=rl_nav_msgs/msg/NoSuchThing'])
     code = proc.wait(timeout=30)
     assert code == 2

@@ -14,7 +14,7 @@ PYTHON_PACKAGES = [p for p in PACKAGES if (p / 'setup.py').exists()]
 
 # Keys of the upstream rosdistro database (rosdep/python.yaml) that we use.
 UPSTREAM_ROSDEP_KEYS = {'python3-numpy', 'python3-yaml', 'python3-pil', 'python3-pytest',
-                        'python3-matplotlib'}
+                        'python3-matplotlib', 'python3-flake8'}
 OWN_ROSDEP_KEYS = set(yaml.safe_load((ROOT / 'rosdep' / 'rl_nav.yaml').read_text()))
 
 
@@ -59,8 +59,9 @@ def declared(package_dir):
     return pkg, {d.name for d in deps}
 
 
-def test_all_three_packages_exist():
-    assert {p.name for p in PACKAGES} == {'rl_nav_msgs', 'rl_nav_sim', 'rl_nav_agent'}
+def test_all_packages_exist():
+    assert {p.name for p in PACKAGES} == {'rl_nav_msgs', 'rl_nav_common', 'rl_nav_sim',
+                                          'rl_nav_agent', 'rl_nav_tools'}
 
 
 @pytest.mark.parametrize('package_dir', PACKAGES, ids=lambda p: p.name)

@@ -28,8 +28,8 @@ def world(ros_processes):
 
 
 def test_recording_matches_what_was_published(world, ros_probe, tmp_path):
-    from rl_nav_agent.bag_replay import fill_replay_buffer, iter_messages, iter_transitions
-    from rl_nav_agent.replay_buffer import ReplayBuffer
+    from rl_nav_agent.bags.replay import fill_replay_buffer, iter_messages, iter_transitions
+    from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer
     results, batches = [], []
     ros_probe.node.create_subscription(EpisodeResult, 'episode_results', results.append,
                                        STREAM)
@@ -38,7 +38,7 @@ def test_recording_matches_what_was_published(world, ros_probe, tmp_path):
     from nav_msgs.msg import Odometry
     ros_probe.node.create_subscription(Odometry, 'odom', lambda m: None, STREAM)
     out = tmp_path / 'bag'
-    rec = RosProcess('rl_nav_agent', 'recorder_node', ros_args=[
+    rec = RosProcess('rl_nav_tools', 'recorder_node', ros_args=[
         '-p', f'output:={out}', '-p', 'split_max_messages:=3000'])
     node = ros_probe.node
     wait_for(lambda: node.count_subscribers('/episode_results') >= 2
@@ -94,7 +94,7 @@ def test_recording_matches_what_was_published(world, ros_probe, tmp_path):
     assert buf.rew[0] == pytest.approx(first.reward)
 
     # the summary tool, and a trainer warm-started from the recording
-    tool = RosProcess('rl_nav_agent', 'bag_summary', args=[
+    tool = RosProcess('rl_nav_tools', 'bag_summary', args=[
         str(out), '--render', str(tmp_path / 'png'), '--world', 'empty_room'])
     assert tool.wait(timeout=120) == 0, tool.output()
     assert f'{len(recorded)} episodes' in tool.output()
@@ -111,13 +111,13 @@ def test_recording_matches_what_was_published(world, ros_probe, tmp_path):
 
 def test_a_crash_loses_at_most_the_current_split(world, tmp_path):
     out = tmp_path / 'bag'
-    rec = RosProcess('rl_nav_agent', 'recorder_node', ros_args=[
+    rec = RosProcess('rl_nav_tools', 'recorder_node', ros_args=[
         '-p', f'output:={out}', '-p', 'split_max_messages:=400'])
     wait_for(lambda: sum((d / 'metadata.yaml').exists() for d in split_dirs(out)) >= 2,
              90.0, message='two closed splits')
     os.killpg(rec.proc.pid, signal.SIGKILL)
     rec.proc.wait(10)
-    from rl_nav_agent.bag_replay import iter_messages
+    from rl_nav_agent.bags.replay import iter_messages
     closed = [d for d in split_dirs(out) if (d / 'metadata.yaml').exists()]
     assert len(closed) >= 2
     assert sum(1 for _ in iter_messages(closed)) == 400 * len(closed)

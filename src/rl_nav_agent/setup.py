@@ -18,17 +18,12 @@ setup(
     zip_safe=True,
     maintainer='rl_nav maintainers',
     maintainer_email='maintainers@rl-nav.dev',
-    description='Online deep-RL navigation agent, trainer and tools for rl_nav.',
+    description='Online deep-RL navigation agent and trainer for rl_nav.',
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'relay_node = rl_nav_agent.relay_node:main',
-            'agent_node = rl_nav_agent.agent_node:main',
-            'trainer_node = rl_nav_agent.trainer_node:main',
-            'evaluate = rl_nav_agent.evaluate:main',
-            'demo = rl_nav_agent.demo:main',
-            'recorder_node = rl_nav_agent.recorder_node:main',
-            'bag_summary = rl_nav_agent.bag_tool:main',
+            'agent_node = rl_nav_agent.nodes.agent_node:main',
+            'trainer_node = rl_nav_agent.nodes.trainer_node:main',
         ],
     },
 )

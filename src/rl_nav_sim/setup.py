@@ -24,8 +24,8 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'sim_node = rl_nav_sim.sim_node:main',
-            'kinematic_sim = rl_nav_sim.kinematic_node:main',
+            'sim_node = rl_nav_sim.nodes.sim_node:main',
+            'kinematic_sim = rl_nav_sim.nodes.kinematic_node:main',
         ],
     },
 )

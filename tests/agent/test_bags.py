@@ -7,10 +7,10 @@ import yaml
 from mcap.reader import make_reader
 from rosbags.rosbag2 import Reader
 
-from rl_nav_agent.bag_replay import fill_replay_buffer, iter_transitions
-from rl_nav_agent.bag_types import make_typestore
-from rl_nav_agent.bag_writer import SplitBagWriter, split_paths
-from rl_nav_agent.replay_buffer import ReplayBuffer
+from rl_nav_agent.bags.replay import fill_replay_buffer, iter_transitions
+from rl_nav_agent.bags.typestore import make_typestore
+from rl_nav_agent.bags.writer import SplitBagWriter, split_paths
+from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer
 
 STORE = make_typestore()
 T = 'rl_nav_msgs/msg/Transition'

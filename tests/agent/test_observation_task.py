@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from rl_nav_agent.observation import (ObservationConfig, build_observation,
-                                      goal_in_robot_frame, scan_sectors)
-from rl_nav_agent.task import (COLLISION, GOAL, TIMEOUT, TaskConfig, action_to_command,
-                               collided_from_scan, evaluate_step)
+from rl_nav_agent.core.observation import (ObservationConfig, build_observation,
+                                           goal_in_robot_frame, scan_sectors)
+from rl_nav_agent.core.task import (COLLISION, GOAL, TIMEOUT, TaskConfig, action_to_command,
+                                    collided_from_scan, evaluate_step)
 
 CFG = ObservationConfig(sectors=8, max_range=3.5)
 
@@ -102,7 +102,7 @@ def test_action_mapping():
 
 
 def test_episode_duration_counts_from_its_start_or_its_first_step():
-    from rl_nav_agent.episode import Episode
+    from rl_nav_agent.core.episode import Episode
     scan = {'ranges': [2.0] * 8, 'angle_min': -math.pi, 'angle_increment': math.pi / 4,
             'range_min': 0.1, 'range_max': 5.0}
     for start, expected in ((0, 3_000_000_000), (1_000_000_000, 2_000_000_000),

@@ -4,12 +4,12 @@ import numpy as np
 import pytest
 import torch
 
-from rl_nav_agent.learner import LearnerConfig, make_learner
-from rl_nav_agent.normalizer import RunningMeanStd
-from rl_nav_agent.policy import Policy
-from rl_nav_agent.policy_gradient import PGConfig
-from rl_nav_agent.ppo import PPO, clipped_surrogate
-from rl_nav_agent.rollout_buffer import RolloutBuffer, gae
+from rl_nav_agent.training.learner import LearnerConfig, make_learner
+from rl_nav_agent.algorithms.normalizer import RunningMeanStd
+from rl_nav_agent.core.policy import Policy
+from rl_nav_agent.algorithms.policy_gradient import PGConfig
+from rl_nav_agent.algorithms.ppo import PPO, clipped_surrogate
+from rl_nav_agent.algorithms.rollout_buffer import RolloutBuffer, gae
 
 from test_sac_and_weights import PointGoal, run_episode
 
@@ -51,7 +51,8 @@ def test_ppo_normalises_advantages_per_minibatch():
     obs, act = torch.zeros(4, 2), torch.zeros(4, 1)
     with torch.no_grad():
         logp = ppo.actor.distribution(obs).log_prob(act).sum(-1)
-    base = {'obs': obs, 'act': act, 'log_prob': logp, 'ret': torch.zeros(4)}
+    base = {'obs': obs, 'act': act, 'log_prob': logp, 'ret': torch.zeros(4),
+            'value': torch.zeros(4)}
     a, _ = ppo.loss(dict(base, adv=torch.tensor([1.0, 2.0, 3.0, 4.0])))
     b, _ = ppo.loss(dict(base, adv=torch.tensor([10.0, 20.0, 30.0, 40.0]) + 7.0))
     assert a.item() == pytest.approx(b.item(), abs=1e-6)   # scale and shift removed
@@ -78,7 +79,7 @@ def test_on_policy_learning_through_the_version_protocol(algorithm, steps, thres
                                          epochs=10, minibatch_size=64, lr=3e-3, seed=0),
                            obs_dim=2, act_dim=2)
     policy = Policy(2, 2, seed=0)
-    policy.load(learner.policy())                 # version 1, as the trainer publishes
+    policy.load(learner.new_policy_version())                 # version 1, as the trainer publishes
     obs, seq = env.reset(), 0
     for _ in range(steps):
         a, logp, raw = policy.act(obs)
@@ -88,7 +89,7 @@ def test_on_policy_learning_through_the_version_protocol(algorithm, steps, thres
         obs = env.reset() if (term or trunc) else nxt
         if learner.updates_due():
             learner.update(1)
-            policy.load(learner.policy())
+            policy.load(learner.new_policy_version())
     # a stale transition is dropped, not learned from
     assert learner.add('p', seq, obs, raw, 0.0, obs, False, False, 0, -1.0)
     assert learner.dropped >= 1

@@ -8,13 +8,14 @@ import numpy as np
 import pytest
 import torch
 
-from rl_nav_agent.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
-from rl_nav_agent.learner import Learner, LearnerConfig, SequenceTracker
-from rl_nav_agent.networks import SquashedGaussianActor, build_actor, describe, tanh_log_det
-from rl_nav_agent.policy import Policy
-from rl_nav_agent.replay_buffer import ReplayBuffer
-from rl_nav_agent.sac import SAC, SACConfig
-from rl_nav_agent.weights import PolicyBundle, WeightsError, export_actor, import_actor
+from rl_nav_agent.training.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from rl_nav_agent.training.learner import LearnerConfig, OffPolicyLearner, SequenceTracker
+from rl_nav_agent.algorithms.networks import (SquashedGaussianActor, build_actor, describe,
+                                              tanh_log_det)
+from rl_nav_agent.core.policy import Policy
+from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer
+from rl_nav_agent.algorithms.sac import SAC, SACConfig
+from rl_nav_agent.core.weights import PolicyBundle, WeightsError, export_actor, import_actor
 
 
 def test_tanh_log_prob_correction_matches_torch_transformed_distribution():
@@ -52,7 +53,7 @@ def test_critic_target_masks_only_terminated_transitions():
 
 
 def test_twin_q_equals_two_separate_networks():
-    from rl_nav_agent.networks import TwinQ
+    from rl_nav_agent.algorithms.networks import TwinQ
     torch.manual_seed(0)
     twin = TwinQ(4, 2, (8, 8))
     obs, act = torch.randn(5, 4), torch.randn(5, 2)
@@ -110,7 +111,7 @@ def train_point_goal(algorithm: str, noise: float = 0.0, steps: int = 4000) -> P
     noise: the agent's Gaussian exploration noise for deterministic actors."""
     torch.manual_seed(0)
     env = PointGoal(seed=0)
-    learner = Learner(LearnerConfig(algorithm=algorithm, hidden=(64, 64), batch_size=64,
+    learner = OffPolicyLearner(LearnerConfig(algorithm=algorithm, hidden=(64, 64), batch_size=64,
                                     learning_starts=500, buffer_size=10_000, seed=0),
                       obs_dim=2, act_dim=2)
     policy = Policy(2, 2, seed=0)
@@ -126,7 +127,7 @@ def train_point_goal(algorithm: str, noise: float = 0.0, steps: int = 4000) -> P
         obs = env.reset() if (term or trunc) else nxt
         learner.update(learner.updates_due())
         if step % 500 == 499:
-            policy.load(learner.policy())
+            policy.load(learner.new_policy_version())
     return policy
 
 
@@ -228,7 +229,7 @@ def test_learner_counts_gaps_keeps_the_ratio_and_resumes(tmp_path):
     tracker.see('b', 0)
     assert tracker.lost == 2 + 3
     cfg = LearnerConfig(hidden=(16,), batch_size=8, learning_starts=10, updates_per_step=2.0)
-    learner = Learner(cfg, 3, 2)
+    learner = OffPolicyLearner(cfg, 3, 2)
     rng = np.random.default_rng(0)
     for i in range(20):
         assert learner.add('a', i, rng.normal(size=3), rng.uniform(-1, 1, 2), 0.1,
@@ -239,12 +240,12 @@ def test_learner_counts_gaps_keeps_the_ratio_and_resumes(tmp_path):
     assert learner.updates_due() == (20 - 10 + 1) * 2
     learner.update(learner.updates_due())
     assert learner.updates_due() == 0
-    bundle = learner.policy()
+    bundle = learner.new_policy_version()
     save_checkpoint(tmp_path / 'latest.pt', learner.state())
-    again = Learner(cfg, 3, 2)
+    again = OffPolicyLearner(cfg, 3, 2)
     again.restore(load_checkpoint(tmp_path / 'latest.pt'))
     assert (again.updates, again.env_steps, again.version) == (22, 20, 1)
     torch.testing.assert_close(again.algo.actor.state_dict(), learner.algo.actor.state_dict())
     assert isinstance(bundle, PolicyBundle) and bundle.gradient_steps == 22
     with pytest.raises(ValueError, match='obs_dim'):
-        Learner(cfg, 4, 2).restore(learner.state())
+        OffPolicyLearner(cfg, 4, 2).restore(learner.state())

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import torch
 
-from rl_nav_agent.ddpg import DDPG, DDPGConfig
-from rl_nav_agent.td3 import TD3, TD3Config
+from rl_nav_agent.algorithms.ddpg import DDPG, DDPGConfig
+from rl_nav_agent.algorithms.td3 import TD3, TD3Config
 
 from test_sac_and_weights import learned_return, train_point_goal
 

@@ -6,9 +6,9 @@ import sys
 import pytest
 
 from rl_nav_msgs.msg import EpisodeResult
-from rl_nav_agent.evaluate import summarize, table
-from rl_nav_agent.launcher import Launcher, find_executable
-from rl_nav_agent.metrics import MetricsLog, plot_learning_curve, read_metrics
+from rl_nav_tools.evaluate import summarize, table
+from rl_nav_tools.launcher import Launcher, find_executable
+from rl_nav_agent.training.metrics import MetricsLog, plot_learning_curve, read_metrics
 
 
 def result(outcome, steps, path, straight, ret=1.0, seed=0):

@@ -13,10 +13,12 @@ odom_offset  odometry stamped 3 ms before its scan (a driver with its own timing
 
 import sys
 
-from rl_nav_sim import shutdown
-from rl_nav_sim.kinematic import arc
-from rl_nav_sim.kinematic_node import KinematicSimNode
-from rl_nav_sim.ray_lidar import RayLidarConfig
+from nav_msgs.msg import Odometry
+
+from rl_nav_common.node_main import run
+from rl_nav_sim.kinematic.ray_lidar import RayLidarConfig
+from rl_nav_sim.kinematic.simulator import arc
+from rl_nav_sim.nodes.kinematic_node import KinematicSimNode
 
 FAULTS = ('range_lie', 'no_watchdog', 'tunnels', 'yaw_flipped', 'odom_offset')
 OFFSET_NS = 3_000_000
@@ -29,20 +31,33 @@ class BrokenSim(KinematicSimNode):
         super().__init__()
         if 'range_lie' in faults:
             self.sim.lidar_cfg = RayLidarConfig(range_max=2.0)   # what the messages claim
+            for r in self.robots:
+                r.msgs = None                   # rebuilt with the claimed range_max
         if 'no_watchdog' in faults:
             self.cmd_timeout_ns = 10 ** 18
         if 'tunnels' in faults:
             self.sim._move = lambda pose, v, w, dt, circles: (arc(pose, v, w, dt), False)
         self.get_logger().warning(f'broken on purpose: {sorted(faults)}')
 
-    def _odometry(self, obs, stamp):
-        odom = super()._odometry(obs, stamp)
-        if self.yaw_flipped:
+    def _publisher(self, msg_type, topic, qos):
+        pub = super()._publisher(msg_type, topic, qos)
+        return _Falsified(pub, self) if msg_type is Odometry else pub
+
+
+class _Falsified:
+    """The odometry publisher, with the yaw or the stamp made wrong on the way out."""
+
+    def __init__(self, pub, sim: BrokenSim):
+        self.pub, self.sim = pub, sim
+
+    def publish(self, odom: Odometry):
+        if self.sim.yaw_flipped:
             odom.pose.pose.orientation.z *= -1.0
-        if self.odom_offset:
+        if self.sim.odom_offset:
+            stamp = odom.header.stamp
             t = stamp.sec * 1_000_000_000 + stamp.nanosec - OFFSET_NS
             odom.header.stamp.sec, odom.header.stamp.nanosec = divmod(max(t, 0), 1_000_000_000)
-        return odom
+        self.pub.publish(odom)
 
 
 def main():
@@ -51,7 +66,7 @@ def main():
     unknown = faults - set(FAULTS)
     if unknown:
         raise SystemExit(f'unknown fault(s) {sorted(unknown)}; choose from {FAULTS}')
-    shutdown.run(lambda: BrokenSim(faults), 'broken_sim', sys.argv)
+    run(lambda: BrokenSim(faults), 'broken_sim', sys.argv)
 
 
 if __name__ == '__main__':

@@ -9,10 +9,10 @@ import yaml
 from gymnasium.utils.env_checker import check_env
 from PIL import Image
 
-from rl_nav_sim import params
+from rl_nav_sim.nodes import sim_params as params
 from rl_nav_sim.gym_env import NavEnv, register
 from rl_nav_sim.render import render_episode
-from rl_nav_sim.world import resolve_world
+from rl_nav_sim.environment.world import resolve_world
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 

@@ -8,14 +8,14 @@ import numpy as np
 import pytest
 import yaml
 
-from rl_nav_sim import kinematic_params
-from rl_nav_sim.kinematic import (KinematicConfig, KinematicSim, ResetRefused, arc,
-                                  moving_position)
-from rl_nav_sim.lidar import Lidar, LidarConfig
-from rl_nav_sim.ray_lidar import RayLidar, RayLidarConfig
-from rl_nav_sim.sampling import EVAL_SEED_BASE
-from rl_nav_sim.simulator import Simulator
-from rl_nav_sim.world import World, resolve_world
+from rl_nav_sim.nodes import kinematic_params
+from rl_nav_sim.environment.episode import ResetError
+from rl_nav_sim.kinematic.simulator import KinematicConfig, KinematicSim, arc, moving_position
+from rl_nav_sim.physics.lidar import Lidar, LidarConfig
+from rl_nav_sim.kinematic.ray_lidar import RayLidar, RayLidarConfig
+from rl_nav_sim.environment.sampling import EVAL_SEED_BASE
+from rl_nav_sim.physics.simulator import Simulator
+from rl_nav_sim.environment.world import World, resolve_world
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 EXACT = RayLidarConfig(noise_std=0.0, range_min=0.0, range_max=100.0)
@@ -136,7 +136,7 @@ def test_episodes_match_simulator_for_the_same_seeds():
     ref = Simulator('random_obstacles')
     for seed in range(EVAL_SEED_BASE, EVAL_SEED_BASE + 5):
         a, b = kin.reset(seed=seed), ref.reset(0, seed=seed)
-        assert a['start'] == b.start and a['goal'] == b.goal
+        assert a.start == b.start and a.goal == b.goal
         np.testing.assert_array_equal(kin.world.segments(), ref.arenas[0].world.segments())
 
 
@@ -157,11 +157,11 @@ def test_moving_obstacles_go_back_and_forth():
 
 def test_bad_resets_and_configs_are_refused_with_reasons():
     sim = KinematicSim('empty_room')
-    with pytest.raises(ResetRefused, match='no_such_world'):
+    with pytest.raises(ResetError, match='no_such_world'):
         sim.reset(world='no_such_world')
-    with pytest.raises(ResetRefused, match='inside or within'):
+    with pytest.raises(ResetError, match='inside or within'):
         sim.reset(start=(0.05, 0.05, 0.0))
-    with pytest.raises(ResetRefused, match='finite'):
+    with pytest.raises(ResetError, match='finite'):
         sim.reset(start=(1.0, math.nan, 0.0))
     assert sim.world.name == 'empty_room'
     with pytest.raises(ValueError, match='max_move'):

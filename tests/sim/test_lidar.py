@@ -6,9 +6,9 @@ import numpy as np
 import pymunk
 import pytest
 
-from rl_nav_sim.lidar import Lidar, LidarConfig
-from rl_nav_sim.simulator import Simulator
-from rl_nav_sim.world import Circle, World
+from rl_nav_sim.physics.lidar import Lidar, LidarConfig
+from rl_nav_sim.physics.simulator import Simulator
+from rl_nav_sim.environment.world import Circle, World
 
 
 def rectangle_ranges(x, y, theta, angles, sx, sy):

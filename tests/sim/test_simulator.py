@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from rl_nav_sim.robot import RobotConfig, clamp_command
-from rl_nav_sim.simulator import ResetError, SimConfig, Simulator
-from rl_nav_sim.world import Box, MovingObstacle, World
+from rl_nav_sim.physics.robot import RobotConfig, clamp_command
+from rl_nav_sim.physics.simulator import ResetError, SimConfig, Simulator
+from rl_nav_sim.environment.world import Box, MovingObstacle, World
 
 ROOM = World(name='room', size=(10.0, 10.0))
 

@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 import yaml
 
-from rl_nav_sim.procedural import generate
-from rl_nav_sim.sampling import (EVAL_SEEDS, SamplingError, clearance, sample_start_goal,
-                                 training_seed)
-from rl_nav_sim.world import (Box, Circle, Polygon, World, WorldError, builtin_worlds_dir,
-                              load_world, resolve_world)
+from rl_nav_sim.environment.procedural import generate
+from rl_nav_sim.environment.sampling import (EVAL_SEEDS, SamplingError, clearance,
+                                             sample_start_goal, training_seed)
+from rl_nav_sim.environment.world import (Box, Circle, Polygon, World, WorldError,
+                                          builtin_worlds_dir, load_world, resolve_world)
 
 
 def write(tmp_path, data, name='w.yaml'):

@@ -13,10 +13,10 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from rl_nav_sim.lidar import LidarConfig
-from rl_nav_sim.robot import RobotConfig
-from rl_nav_sim.sampling import training_seed
-from rl_nav_sim.simulator import SimConfig, Simulator
+from rl_nav_sim.physics.lidar import LidarConfig
+from rl_nav_sim.physics.robot import RobotConfig
+from rl_nav_sim.environment.sampling import training_seed
+from rl_nav_sim.physics.simulator import SimConfig, Simulator
 
 
 class NavEnv(gym.Env):

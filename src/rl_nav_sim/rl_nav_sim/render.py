@@ -11,7 +11,7 @@ import pathlib
 import numpy as np
 from PIL import Image, ImageDraw
 
-from rl_nav_sim.world import Box, Circle, Polygon, World
+from rl_nav_sim.environment.world import Box, Circle, Polygon, World
 
 COLOURS = {'background': (250, 250, 247), 'obstacle': (70, 70, 80), 'moving': (200, 120, 40),
            'robot': (30, 110, 220), 'goal': (30, 170, 60), 'ray': (235, 80, 80),

@@ -1,0 +1,104 @@
+"""One robot's episode bookkeeping in the agent: observation -> transition -> outcome.
+
+Pure: the agent node feeds it synchronised (scan, odom, contact) steps and publishes what
+it returns.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from rl_nav_agent.core.observation import ObservationConfig, build_observation, scan_sectors
+from rl_nav_agent.core.task import StepOutcome, TaskConfig, evaluate_step
+
+
+@dataclass
+class Transition:
+    episode_id: int
+    step: int
+    observation: np.ndarray
+    action: np.ndarray
+    reward: float
+    next_observation: np.ndarray
+    terminated: bool
+    truncated: bool
+    policy_version: int
+    log_prob: float
+    value: float
+
+
+@dataclass
+class EpisodeSummary:
+    episode_id: int
+    outcome: int
+    steps: int
+    episode_return: float
+    path_length: float
+    start_goal_distance: float
+    duration_ns: int
+    policy_version: int
+
+
+class Episode:
+    """Tracks the current episode of one robot."""
+
+    def __init__(self, obs_cfg: ObservationConfig, task_cfg: TaskConfig, act_dim: int = 2):
+        self.obs_cfg, self.task_cfg, self.act_dim = obs_cfg, task_cfg, act_dim
+        self.active = False
+        self.episode_id = -1
+
+    def start(self, episode_id: int, goal, stamp_ns: int | None):
+        """stamp_ns: sim time the episode starts at; None = at its first observation."""
+        self.episode_id = episode_id
+        self.goal = (float(goal[0]), float(goal[1]))
+        self.start_ns = stamp_ns
+        self.active = True
+        self.steps = 0
+        self.ret = 0.0
+        self.path = 0.0
+        self.last_pose = None
+        self.start_distance = None
+        self.prev = None            # (obs, action, log_prob, value, version, distance)
+        self.last_action = np.zeros(self.act_dim, np.float32)
+
+    def observe(self, scan, pose, stamp_ns: int) -> tuple[np.ndarray, float]:
+        """Observation vector and goal distance for a synchronised step."""
+        sectors = scan_sectors(scan['ranges'], scan['angle_min'], scan['angle_increment'],
+                               scan['range_min'], scan['range_max'], self.obs_cfg)
+        obs = build_observation(sectors, pose, self.goal, self.last_action, self.obs_cfg)
+        distance = math.hypot(self.goal[0] - pose[0], self.goal[1] - pose[1])
+        if self.last_pose is not None:
+            self.path += math.hypot(pose[0] - self.last_pose[0], pose[1] - self.last_pose[1])
+        else:
+            self.start_distance = distance
+            if self.start_ns is None:
+                self.start_ns = stamp_ns
+        self.last_pose = pose
+        return obs, distance
+
+    def close_step(self, obs, distance, in_contact: bool) -> tuple[Transition, StepOutcome] | None:
+        """The transition ending at this observation (None on the episode's first)."""
+        if self.prev is None:
+            return None
+        p_obs, p_act, p_logp, p_value, p_version, p_distance = self.prev
+        self.steps += 1
+        out = evaluate_step(self.task_cfg, p_distance, distance, in_contact, self.steps)
+        self.ret += out.reward
+        tr = Transition(self.episode_id, self.steps - 1, p_obs, p_act, out.reward, obs,
+                        out.terminated, out.truncated, p_version, p_logp, p_value)
+        return tr, out
+
+    def act(self, obs, distance, action, log_prob, value, version):
+        self.prev = (obs, np.asarray(action, np.float32), log_prob, value, version, distance)
+        self.last_action = np.clip(np.asarray(action, np.float32), -1.0, 1.0)
+
+    def finish(self, outcome: int, stamp_ns: int, version: int) -> EpisodeSummary:
+        self.active = False
+        return EpisodeSummary(self.episode_id, outcome, self.steps, self.ret, self.path,
+                              self.start_distance or 0.0,
+                              max(stamp_ns - (stamp_ns if self.start_ns is None
+                                              else self.start_ns), 0),
+                              version)

@@ -1,0 +1,73 @@
+"""The navigation task: reward, termination and truncation, and the action mapping.
+
+reward = progress_weight * (previous goal distance - goal distance)
+         + goal_reward        when the goal is reached (terminated)
+         - collision_penalty  on contact (terminated)
+         - step_cost          every step
+Truncation (time limit) is kept apart from termination: learners bootstrap through it.
+A collision comes from the simulator's contact signal when it has one, else from the scan
+(any valid range closer than collision_distance).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from rl_nav_agent.core.outcomes import ABORTED, COLLISION, GOAL, TIMEOUT  # noqa: F401
+
+
+@dataclass(frozen=True)
+class TaskConfig:
+    goal_tolerance: float = 0.3        # m
+    progress_weight: float = 1.0       # per m of progress
+    goal_reward: float = 10.0
+    collision_penalty: float = 10.0
+    step_cost: float = 0.01
+    max_steps: int = 400               # control steps before truncation
+    collision_distance: float = 0.2    # m, scan fallback when no contact signal
+    max_linear_velocity: float = 0.5   # m/s at action +1
+    min_linear_velocity: float = 0.0   # m/s at action -1 (0: no reversing)
+    max_angular_velocity: float = 2.0  # rad/s at action +-1
+
+
+@dataclass(frozen=True)
+class StepOutcome:
+    reward: float
+    terminated: bool
+    truncated: bool
+    outcome: int | None          # one of GOAL, COLLISION, TIMEOUT when the episode ends
+
+
+def collided_from_scan(ranges, range_min: float, collision_distance: float) -> bool:
+    r = np.asarray(ranges, dtype=np.float64)
+    if np.any(np.isneginf(r)):
+        return True
+    finite = r[np.isfinite(r)]
+    return bool(finite.size and finite.min() < collision_distance)
+
+
+def evaluate_step(cfg: TaskConfig, previous_distance: float, distance: float,
+                  in_contact: bool, steps: int) -> StepOutcome:
+    """Reward and end-of-episode flags for a step that has now been taken `steps` times."""
+    reward = cfg.progress_weight * (previous_distance - distance) - cfg.step_cost
+    if distance <= cfg.goal_tolerance:
+        return StepOutcome(reward + cfg.goal_reward, True, False, GOAL)
+    if in_contact:
+        return StepOutcome(reward - cfg.collision_penalty, True, False, COLLISION)
+    if steps >= cfg.max_steps:
+        return StepOutcome(reward, False, True, TIMEOUT)
+    return StepOutcome(reward, False, False, None)
+
+
+def action_to_command(cfg: TaskConfig, action) -> tuple[float, float]:
+    """Policy action in [-1, 1]^2 -> (v m/s, w rad/s)."""
+    a0 = min(max(float(action[0]), -1.0), 1.0)
+    a1 = min(max(float(action[1]), -1.0), 1.0)
+    if not (math.isfinite(a0) and math.isfinite(a1)):
+        return 0.0, 0.0
+    v = cfg.min_linear_velocity + (a0 + 1.0) / 2.0 * (cfg.max_linear_velocity
+                                                      - cfg.min_linear_velocity)
+    return v, a1 * cfg.max_angular_velocity

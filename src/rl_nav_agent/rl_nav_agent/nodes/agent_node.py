@@ -1,0 +1,262 @@
+"""agent_node: acts in a simulator (or on a robot) through topics, with the current policy.
+
+Per robot (namespace `<robot>/`, or the node's own when `robots` is ['']):
+  subscribes scan, odom, goal_pose (latched), contact (optional, rl_nav_msgs/Contact)
+  publishes  cmd_vel (geometry_msgs/Twist)
+  calls      reset (rl_nav_msgs/ResetEpisode) asynchronously at episode ends
+and for all robots: publishes transition_batches (rl_nav_msgs/TransitionBatch, reliable,
+depth 1000; or single rl_nav_msgs/Transition on transitions with transition_batch 1),
+episode_results (rl_nav_msgs/EpisodeResult); subscribes policy_weights (latched).
+
+The node converts messages and wires timers, subscriptions and the reset client; step
+matching is core/step_sync.py, each robot's episode core/session.py (docs/CONTRACT.md says
+what happens without a reset service, a goal topic or a contact topic).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from rl_nav_common.episodes import EVAL_SEED_BASE
+from rl_nav_common.node_main import run
+from rl_nav_common.qos import LATCHED
+from rl_nav_common.ros_params import declare_table
+from rl_nav_common.stamps import stamp_ns
+from rl_nav_msgs.msg import PolicyWeights
+from rl_nav_agent.core import outcomes
+from rl_nav_agent.core.policy import Policy
+from rl_nav_agent.core.session import EpisodeSchedule, Phase, RobotSession
+from rl_nav_agent.core.task import action_to_command
+from rl_nav_agent.core.weights import WeightsError
+from rl_nav_agent.nodes import agent_params
+from rl_nav_agent.nodes.agent_params import PARAMS  # noqa: F401 (the node's table)
+from rl_nav_agent.nodes.messages import (episode_result_msg, msg_to_bundle, step_from_msgs,
+                                         transition_msg)
+from rl_nav_agent.nodes.robot_io import RobotIO
+from rl_nav_agent.nodes.transition_sender import TransitionSender
+
+RESET_TIMEOUT = 5.0           # wall s before a reset request is sent again
+WHY = {outcomes.GOAL: 'goal reached', outcomes.COLLISION: 'collision'}
+
+
+class AgentNode(Node):
+    def __init__(self, name: str = 'agent', policy: Policy | None = None, overrides=None,
+                 context=None):
+        super().__init__(name, context=context, parameter_overrides=[
+            Parameter(k, value=v) for k, v in (overrides or {}).items()])
+        self.p = p = declare_table(self, agent_params.PARAMS)
+        self.training = p['mode'] == 'train'
+        self.obs_cfg = agent_params.observation_config(p)
+        self.task_cfg = agent_params.task_config(p)
+        self.policy = policy or Policy(self.obs_cfg.dim, 2, seed=p['seed'])
+        self.rng = np.random.default_rng([p['seed'], 7])
+        self.schedule = EpisodeSchedule([s for s in p['episode_seeds'] if s], p['episodes'],
+                                        self.rng, EVAL_SEED_BASE)
+        self.results = []            # EpisodeResult messages (kept for `evaluate`)
+        self.trajectories = []       # session.Record of the last episodes
+        self.keep_trajectories = 20
+        self.rejected_weights = 0
+        self.steady = Clock(clock_type=ClockType.STEADY_TIME)   # housekeeping: wall time
+        group = ReentrantCallbackGroup()
+        self.sender = TransitionSender(self, p['transition_batch'])
+        self.create_subscription(PolicyWeights, 'policy_weights', self._on_weights, LATCHED)
+        self.robots, self.io = [], {}
+        for name in p['robots']:
+            r = RobotSession(name, self.obs_cfg, self.task_cfg)
+            self.io[name] = RobotIO(self, r.ns, p, lambda e, r=r: self._on_step(r, e),
+                                    lambda x, y, r=r: self._on_goal(r, x, y), group)
+            if p['goal_source'] == 'parameter':
+                r.set_goal(p['fixed_goal'])
+            self.robots.append(r)
+        self.create_timer(0.5, self._start_idle_robots, clock=self.steady)
+        self.create_timer(0.5, self.sender.flush, clock=self.steady)
+        self.create_timer(0.1, self._flush_ready, clock=self.steady)   # a silent robot
+        self.get_logger().info(
+            f"{p['mode']}: {len(self.robots)} robot(s) {p['robots']}, observation "
+            f'{self.obs_cfg.dim} values, policy version {self.policy.version}')
+
+    # ---- episodes ---------------------------------------------------------------------
+    def _start_idle_robots(self):
+        now = time.monotonic()
+        for r in self.robots:
+            if r.reset_overdue(now, RESET_TIMEOUT):
+                self.get_logger().warning(f'{r.ns}reset: no answer in {RESET_TIMEOUT} s, '
+                                          'asking again')
+                self.schedule.cancel()
+                r.reset_failed()
+            if r.phase is Phase.IDLE:
+                self._request_reset(r)
+
+    def _request_reset(self, r: RobotSession):
+        client = self.io[r.name].reset_client
+        if self.schedule.exhausted():
+            r.phase = Phase.DONE
+        elif client is None:            # no reset service: start where the robot is
+            if r.goal is not None and r.goal_fresh:
+                if self.schedule.start_unseeded():
+                    r.start_here()
+            elif self.p['goal_source'] == 'parameter':
+                r.phase = Phase.DONE    # fixed_goal reached (or a collision): finished
+            else:
+                self.get_logger().info(
+                    f"{r.ns}waiting for a{' new' if r.goal else ''} goal on "
+                    f"{self.resolve_topic_name(r.ns + 'goal_pose')} (no reset service)",
+                    throttle_duration_sec=10.0)
+        elif client.service_is_ready():  # else retried by the timer
+            seed = self.schedule.next_seed()
+            if seed is None:
+                r.phase = Phase.DONE
+                return
+            r.begin_reset(time.monotonic())
+            self.io[r.name].sync.on_reset()
+            self.io[r.name].request_reset(seed, lambda f, r=r, s=seed: self._on_reset(r, f, s))
+
+    def _on_reset(self, r: RobotSession, future, seed: int):
+        if r.phase is not Phase.RESETTING:
+            return                      # an answer we had given up on
+        response = future.result()
+        if response is None or not response.success:
+            self.get_logger().error(f'{r.ns}reset (seed {seed}) failed: '
+                                    f"{getattr(response, 'message', 'no response')}")
+            self.schedule.cancel()
+            r.reset_failed()
+            return
+        t = stamp_ns(response.stamp)
+        goal, start = response.goal_pose.pose.position, response.start_pose.pose.position
+        self.io[r.name].sync.drop_scan_before(t)
+        early = r.reset_done(response.episode_id, (goal.x, goal.y), (start.x, start.y), seed,
+                             t, keep_goal=self.p['goal_source'] != 'auto')
+        if early is not None and stamp_ns(early['scan'].header.stamp) >= t:
+            r.ready = early
+            self._act_ready()
+
+    def _on_goal(self, r: RobotSession, x: float, y: float):
+        if self.p['goal_source'] != 'parameter':
+            r.set_goal((x, y))
+
+    # ---- synchronised steps -----------------------------------------------------------
+    def _on_step(self, r: RobotSession, entry: dict):
+        if r.phase is Phase.RUNNING:
+            if r.ready is not None:     # a newer step while waiting for the others
+                self._act_ready(force=True)
+            r.ready = entry
+            self._act_ready()
+        elif r.phase is Phase.RESETTING:
+            r.early = entry
+
+    def _act_ready(self, force: bool = False):
+        """Act for every robot with a complete step, in one batched policy call, once all
+        running robots have one (or when forced: a robot is a step ahead, or the timer)."""
+        running = [r for r in self.robots if r.phase is Phase.RUNNING]
+        ready = [r for r in running if r.ready is not None]
+        if not ready or (not force and len(ready) < len(running)):
+            return
+        acting = []
+        for r in ready:
+            entry, r.ready = r.ready, None
+            seen = self._observe(r, entry)
+            if seen is not None:
+                acting.append((r, seen))
+        if not acting:
+            return
+        actions, log_probs, raws = self.policy.act_batch(
+            np.stack([s.obs for _, s in acting]), deterministic=not self.training)
+        for (r, seen), action, log_prob, raw in zip(acting, actions, log_probs, raws):
+            if self.training and self.policy.actor is not None and \
+                    self.policy.actor.kind == 'deterministic':
+                raw = np.clip(raw + self.rng.normal(0, self.p['exploration_noise'], raw.shape),
+                              -1.0, 1.0).astype(np.float32)
+                action = raw
+            r.act(seen.obs, seen.distance, raw, float(log_prob), self.policy.version)
+            self.io[r.name].command(*action_to_command(self.task_cfg, action))
+
+    def _flush_ready(self):
+        self._act_ready(force=True)
+
+    def _observe(self, r: RobotSession, entry):
+        """The step's meaning for r's episode: publish what it closed, finish the episode
+        if it ended; the Observed to act on, or None."""
+        scan = entry['scan']
+        seen = r.observe(step_from_msgs(entry, self.task_cfg.collision_distance))
+        if seen is None:
+            return None
+        if seen.restarted:
+            self.get_logger().warning(
+                f'{r.ns}time went back ({r.last_stamp * 1e-9:.2f} -> '
+                f'{stamp_ns(scan.header.stamp) * 1e-9:.2f} s): episode aborted')
+        if seen.transition is not None and self.training:
+            self.sender.send(transition_msg(r.name or self.get_namespace(),
+                                            r.next_sequence(), seen.transition,
+                                            scan.header.stamp))
+        if seen.outcome is not None:
+            self._finish(r, seen.outcome, scan.header.stamp)
+            return None
+        return seen
+
+    def _finish(self, r: RobotSession, outcome: int, stamp):
+        client = self.io[r.name].reset_client
+        summary, record = r.finish(outcome, stamp_ns(stamp), self.policy.version,
+                                   has_reset=client is not None)
+        msg = episode_result_msg(summary, r.name or self.get_namespace(), stamp,
+                                 not self.training, r.seed)
+        self.sender.result(msg)
+        self.results.append(msg)
+        self.trajectories = (self.trajectories + [record])[-self.keep_trajectories:]
+        self.schedule.done += 1
+        # Without a reset service: stop the robot (with one, the reset does that, and a
+        # command now would make a lockstep simulator step).
+        if client is None:
+            self.io[r.name].command(0.0, 0.0)
+            if outcome != outcomes.TIMEOUT:
+                then = ('done (goal_source parameter)' if self.p['goal_source'] == 'parameter'
+                        else 'robot stopped, waiting for a new goal')
+                self.get_logger().info(f"{r.ns}{WHY.get(outcome, 'episode aborted')} after "
+                                       f'{msg.steps} steps; no reset service: {then}')
+        self._request_reset(r)
+
+    # ---- weights ----------------------------------------------------------------------
+    def _on_weights(self, msg: PolicyWeights):
+        if msg.version <= self.policy.version:
+            return
+        try:
+            self.policy.load(msg_to_bundle(msg))
+        except WeightsError as exc:
+            self.rejected_weights += 1
+            self.get_logger().error(f'rejected policy weights v{msg.version} '
+                                    f'({msg.algorithm}): {exc}; keeping v{self.policy.version}')
+            return
+        self.get_logger().info(f'policy v{msg.version} ({msg.algorithm}, '
+                               f'{msg.gradient_steps} updates)', throttle_duration_sec=10.0)
+
+    # ---- the end ----------------------------------------------------------------------
+    @property
+    def episodes_done(self) -> int:
+        return self.schedule.done
+
+    def finished(self) -> bool:
+        return all(r.phase is Phase.DONE for r in self.robots)
+
+    def abort_running(self):
+        for r in self.robots:
+            r.abort_if_running()
+
+    def flush_before_exit(self, timeout: float = 2.0) -> bool:
+        return self.sender.flush_and_wait(timeout)
+
+    def close(self) -> str:
+        self.flush_before_exit()
+        return f'{self.episodes_done} episode(s) finished'
+
+
+def main(args=None):
+    run(AgentNode, 'agent', args)
+
+
+if __name__ == '__main__':
+    main()

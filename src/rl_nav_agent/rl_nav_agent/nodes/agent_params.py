@@ -1,0 +1,72 @@
+"""agent_node's parameters (config/agent.yaml must carry exactly these defaults) and the
+core configs built from them."""
+
+from __future__ import annotations
+
+import math
+
+from rl_nav_common.param_table import Param
+from rl_nav_agent.core.observation import ObservationConfig
+from rl_nav_agent.core.task import TaskConfig
+
+PARAMS = [
+    Param('robots', [''], "Robot namespaces served by this process ([''] = the node's own)"),
+    Param('mode', 'train', "'train' (stochastic policy, transitions published) or "
+          "'evaluate' (deterministic policy)", choices=('train', 'evaluate')),
+    Param('seed', 0, 'Seed of action sampling and of training episode seeds'),
+    Param('episodes', 0, 'Stop after this many finished episodes (0 = run until stopped)',
+          low=0),
+    Param('episode_seeds', [0], 'Reset seeds used in order (evaluation); [0] = draw '
+          'training seeds'),
+    Param('use_reset', True, 'Start episodes through the simulator reset service; false: '
+          'the next episode starts where the robot is (see docs/CONTRACT.md)'),
+    Param('goal_source', 'auto', "Episode goals: 'auto' (the reset response, updated by "
+          "goal_pose; goal_pose alone without a reset service), 'topic' (goal_pose only), "
+          "'parameter' (fixed_goal)", choices=('auto', 'topic', 'parameter')),
+    Param('fixed_goal', [0.0, 0.0], "Goal x, y in the odometry frame, m, with goal_source "
+          "'parameter'", length=2),
+    Param('sensor_qos', 'reliable', "QoS of the scan/odom/contact subscriptions: "
+          "'reliable' (lockstep simulators; loses nothing) or 'best_effort' (matches "
+          'sensor-QoS publishers of other simulators and robots)',
+          choices=('reliable', 'best_effort')),
+    Param('sync', 'stamp', "How a step's messages are matched: 'stamp' (scan, odom and "
+          "contact with one stamp: lockstep simulators) or 'latest' (each scan with the "
+          'newest odometry and contact within max_odom_age: drivers and free-running '
+          'simulators)', choices=('stamp', 'latest')),
+    Param('max_odom_age', 0.1, "With sync 'latest': odometry (or contact) stamped more than "
+          'this from the scan, s, cannot complete its step', low=0.0),
+    Param('use_contact', 'auto', "Collision signal: 'auto' (contact topic when published, "
+          "else scan), 'contact', or 'scan'", choices=('auto', 'contact', 'scan')),
+    Param('sectors', 20, 'Lidar sectors in the observation', low=1),
+    Param('sector_fov', 2 * math.pi, 'Arc covered by the sectors, rad', low=1e-3),
+    Param('max_range', 3.5, 'Sector distances are divided by this, m', low=1e-3),
+    Param('max_goal_distance', 10.0, 'Goal distances are divided by this, m', low=1e-3),
+    Param('goal_tolerance', 0.3, 'Goal reached within this distance, m', low=0.0),
+    Param('progress_weight', 1.0, 'Reward per m of progress toward the goal'),
+    Param('goal_reward', 10.0, 'Reward for reaching the goal'),
+    Param('collision_penalty', 10.0, 'Penalty for a collision'),
+    Param('step_cost', 0.01, 'Penalty per step'),
+    Param('max_steps', 400, 'Steps before an episode is truncated', low=1),
+    Param('collision_distance', 0.2, 'Scan fallback: a range below this is a collision, m',
+          low=0.0),
+    Param('max_linear_velocity', 0.5, 'v at action +1, m/s'),
+    Param('min_linear_velocity', 0.0, 'v at action -1, m/s'),
+    Param('max_angular_velocity', 2.0, '|w| at action +-1, rad/s', low=0.0),
+    Param('transition_batch', 16, 'Transitions per TransitionBatch on transition_batches '
+          '(sent when full, at episode ends and every 0.5 s); 1 = single Transition '
+          'messages on transitions', low=1),
+    Param('exploration_noise', 0.1, 'Gaussian action noise std for deterministic actors '
+          '(TD3, DDPG) when training', low=0.0),
+]
+
+
+def observation_config(p: dict) -> ObservationConfig:
+    return ObservationConfig(p['sectors'], p['max_range'], p['max_goal_distance'],
+                             p['sector_fov'])
+
+
+def task_config(p: dict) -> TaskConfig:
+    return TaskConfig(p['goal_tolerance'], p['progress_weight'], p['goal_reward'],
+                      p['collision_penalty'], p['step_cost'], p['max_steps'],
+                      p['collision_distance'], p['max_linear_velocity'],
+                      p['min_linear_velocity'], p['max_angular_velocity'])

@@ -1,0 +1,104 @@
+"""Conversions between rl_nav_msgs messages and the cores' plain types (no logic)."""
+
+from __future__ import annotations
+
+import array
+
+import numpy as np
+
+from rl_nav_common.stamps import stamp_ns
+from rl_nav_msgs.msg import EpisodeResult, PolicyWeights, Tensor, Transition
+from rl_nav_agent.core.observation import yaw_from_quaternion
+from rl_nav_agent.core.session import Step
+from rl_nav_agent.core.task import collided_from_scan
+from rl_nav_agent.core.weights import PolicyBundle, tensor_from_flat
+
+
+def float_array(values) -> array.array:
+    out = array.array('f')
+    out.frombytes(np.ascontiguousarray(values, dtype=np.float32).tobytes())
+    return out
+
+
+def bundle_to_msg(bundle: PolicyBundle, stamp) -> PolicyWeights:
+    msg = PolicyWeights()
+    msg.header.stamp = stamp
+    msg.version = int(bundle.version)
+    msg.algorithm = bundle.algorithm
+    msg.network = bundle.network
+    msg.observation_dim = int(bundle.obs_dim)
+    msg.action_dim = int(bundle.act_dim)
+    msg.gradient_steps = int(bundle.gradient_steps)
+    msg.env_steps = int(bundle.env_steps)
+    msg.tensors = [Tensor(name=name, shape=[int(s) for s in data.shape],
+                          data=float_array(data.ravel())) for name, data in bundle.tensors.items()]
+    if bundle.obs_mean is not None:
+        msg.observation_mean = float_array(bundle.obs_mean)
+        msg.observation_var = float_array(bundle.obs_var)
+    msg.observation_clip = float(bundle.obs_clip)
+    return msg
+
+
+def msg_to_bundle(msg: PolicyWeights) -> PolicyBundle:
+    """WeightsError if a tensor's data does not fit its shape."""
+    tensors = {t.name: tensor_from_flat(t.name, t.shape, t.data) for t in msg.tensors}
+    mean = np.asarray(msg.observation_mean, np.float32) if len(msg.observation_mean) else None
+    var = np.asarray(msg.observation_var, np.float32) if len(msg.observation_var) else None
+    return PolicyBundle(msg.version, msg.algorithm, msg.network, msg.observation_dim,
+                        msg.action_dim, tensors, mean, var, msg.observation_clip,
+                        msg.gradient_steps, msg.env_steps)
+
+
+def transition_msg(robot_id: str, sequence: int, tr, stamp) -> Transition:
+    msg = Transition()
+    msg.header.stamp = stamp
+    msg.robot_id = robot_id
+    msg.episode_id = int(tr.episode_id)
+    msg.step = int(tr.step)
+    msg.sequence = int(sequence)
+    msg.observation = float_array(tr.observation)
+    msg.action = float_array(tr.action)
+    msg.reward = float(tr.reward)
+    msg.next_observation = float_array(tr.next_observation)
+    msg.terminated = bool(tr.terminated)
+    msg.truncated = bool(tr.truncated)
+    msg.policy_version = int(tr.policy_version)
+    msg.log_prob = float(tr.log_prob)
+    msg.value = float(tr.value)
+    return msg
+
+
+def step_from_msgs(entry: dict, collision_distance: float) -> Step:
+    """A synchronised {'scan', 'odom'[, 'contact']} as the session's Step; without a
+    contact message, a range below collision_distance counts as a collision."""
+    scan, odom = entry['scan'], entry['odom']
+    q = odom.pose.pose.orientation
+    pose = (odom.pose.pose.position.x, odom.pose.pose.position.y,
+            yaw_from_quaternion(q.x, q.y, q.z, q.w))
+    if 'contact' in entry:
+        contact = bool(entry['contact'].in_contact)
+    else:
+        contact = collided_from_scan(scan.ranges, scan.range_min, collision_distance)
+    return Step(stamp_ns(scan.header.stamp), pose,
+                {'ranges': scan.ranges, 'angle_min': scan.angle_min,
+                 'angle_increment': scan.angle_increment, 'range_min': scan.range_min,
+                 'range_max': scan.range_max}, contact)
+
+
+def episode_result_msg(summary, robot_id: str, stamp, deterministic: bool,
+                       world_seed: int) -> EpisodeResult:
+    msg = EpisodeResult()
+    msg.header.stamp = stamp
+    msg.robot_id = robot_id
+    msg.episode_id = summary.episode_id
+    msg.outcome = summary.outcome
+    msg.steps = summary.steps
+    msg.episode_return = float(summary.episode_return)
+    msg.path_length = float(summary.path_length)
+    msg.start_goal_distance = float(summary.start_goal_distance)
+    msg.sim_duration.sec, msg.sim_duration.nanosec = divmod(summary.duration_ns,
+                                                            1_000_000_000)
+    msg.policy_version = summary.policy_version
+    msg.deterministic = deterministic
+    msg.world_seed = int(world_seed or 0)
+    return msg

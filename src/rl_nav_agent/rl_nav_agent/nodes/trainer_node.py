@@ -1,0 +1,240 @@
+"""trainer_node: learns from the transitions agents publish and sends policy weights back.
+
+  subscribes transitions (rl_nav_msgs/Transition, reliable, depth 1000),
+             transition_batches (rl_nav_msgs/TransitionBatch, reliable, depth 1000),
+             episode_results (rl_nav_msgs/EpisodeResult)
+  publishes  policy_weights (rl_nav_msgs/PolicyWeights, reliable + transient local),
+             training_stats (rl_nav_msgs/TrainingStats)
+Checkpoints go to <run_dir>/checkpoint.pt (atomically); on start the trainer resumes from
+it. Statistics go to <run_dir>/metrics.csv and <run_dir>/learning_curve.png.
+"""
+
+from __future__ import annotations
+
+import collections
+import os
+import pathlib
+import time
+
+import numpy as np
+import torch
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+
+from rl_nav_common.node_main import ConfigError, run
+from rl_nav_common.qos import LATCHED, STREAM
+from rl_nav_common.ros_params import declare_table
+from rl_nav_msgs.msg import (EpisodeResult, PolicyWeights, TrainingStats, Transition,
+                             TransitionBatch)
+from rl_nav_agent.nodes.messages import bundle_to_msg
+from rl_nav_agent.nodes.trainer_params import PARAMS, learner_config
+from rl_nav_agent.training.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from rl_nav_agent.training.learner import make_learner
+from rl_nav_agent.training.metrics import MetricsLog, plot_learning_curve
+
+
+class TrainerNode(Node):
+    def __init__(self):
+        super().__init__('trainer')
+        self.p = p = declare_table(self, PARAMS)
+        torch.set_num_threads(int(p['torch_threads']))
+        self.cfg = learner_config(p)
+        self.run_dir = pathlib.Path(p['run_dir'])
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        self.checkpoint_path = self.run_dir / 'checkpoint.pt'
+        self.learner = None
+        self.results = collections.deque(maxlen=100)
+        self.episodes = 0
+        self.dropped = 0
+        self.last_published = 0
+        self.last_checkpoint = 0
+        self.metrics = MetricsLog(self.run_dir / 'metrics.csv')
+        self.tensorboard = None
+        if p['tensorboard']:
+            try:   # optional: only where the tensorboard package is installed
+                from torch.utils.tensorboard import SummaryWriter
+                self.tensorboard = SummaryWriter(str(self.run_dir / 'tensorboard'))
+            except ImportError:
+                self.get_logger().info('tensorboard not installed: CSV and PNG only')
+        self.weights_pub = self.create_publisher(PolicyWeights, 'policy_weights', LATCHED)
+        self.stats_pub = self.create_publisher(TrainingStats, 'training_stats', STREAM)
+        # Agents send batches (TransitionBatch on transition_batches) or single transitions;
+        # the update timer does a few updates per tick so that the subscriptions are served
+        # between ticks: a learner slower than the agents lags behind (fewer updates per
+        # step) rather than letting DDS drop transitions.
+        self.create_subscription(Transition, 'transitions', self._on_transition, STREAM)
+        self.create_subscription(TransitionBatch, 'transition_batches', self._on_batch, STREAM)
+        self.create_subscription(EpisodeResult, 'episode_results', self._on_result, STREAM)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)    # housekeeping: wall time
+        self.create_timer(0.002, self._train, clock=steady)
+        self.create_timer(p['stats_period'], self._stats, clock=steady)
+        self._started = time.monotonic()
+        if p['resume'] and self.checkpoint_path.exists():
+            self._resume()
+        bags = [b for b in p['warm_start_bags'] if b]
+        if bags and self.learner is None:   # the bag's transitions tell the dimensions
+            from rl_nav_agent.bags.replay import iter_transitions
+            first = next(iter_transitions(bags), None)
+            if first is None:
+                self.get_logger().warning(f'warm_start_bags {bags}: no transition recorded')
+            else:
+                self._make_learner(len(first.observation), len(first.action))
+        self.get_logger().info(f"{p['algorithm']} trainer, run folder {self.run_dir}"
+                               + (f', resumed at {self.learner.updates} updates'
+                                  if self.learner else ''))
+
+    # ---- learner ----------------------------------------------------------------------
+    def _make_learner(self, obs_dim: int, act_dim: int, learner=None):
+        self.learner = learner or make_learner(self.cfg, obs_dim, act_dim)
+        bags = [b for b in self.p['warm_start_bags'] if b]
+        if bags and not self.learner.on_policy:
+            from rl_nav_agent.bags.replay import fill_replay_buffer
+            n = fill_replay_buffer(self.learner.buffer, bags)
+            self.get_logger().info(f'replay buffer warm-started with {n} transitions from '
+                                   f'{bags}')
+        elif bags:
+            self.get_logger().warning('warm_start_bags ignored: on-policy learners use only '
+                                      'their own current data')
+        if self.learner.on_policy and self.learner.version == 0:
+            self._publish_new_version()   # on-policy: agents must act with version 1
+
+    def _resume(self):
+        """Resume from the run folder's checkpoint. One that cannot be read is set aside
+        (renamed, never deleted) and training starts afresh; a readable one of another
+        configuration is a configuration error: the trainer refuses to start (ConfigError)
+        and leaves the file alone."""
+        try:
+            state = load_checkpoint(self.checkpoint_path)
+            dims = int(state['obs_dim']), int(state['act_dim'])
+        except (CheckpointError, KeyError, TypeError, ValueError) as exc:
+            kept = self.checkpoint_path.with_name(f'checkpoint.unreadable-{int(time.time())}.pt')
+            os.replace(self.checkpoint_path, kept)
+            self.get_logger().error(f'cannot resume: {exc}; kept the file as {kept.name} and '
+                                    'starting from scratch')
+            return
+        learner = make_learner(self.cfg, *dims)
+        try:
+            learner.restore(state)
+        except ValueError as exc:
+            raise ConfigError(
+                f'{self.checkpoint_path} was written by another configuration ({exc}); '
+                f"this trainer runs {self.cfg.algorithm} with hidden {list(self.cfg.hidden)}. "
+                'Use another run_dir, the checkpoint\'s configuration, or resume:=false '
+                '(the file is left as it is)') from None
+        self._make_learner(*dims, learner=learner)
+        self.last_published = self.last_checkpoint = self.learner.updates
+        self._publish_new_version()
+
+    def _on_batch(self, msg: TransitionBatch):
+        self._take(msg.transitions)
+
+    def _on_transition(self, msg: Transition):
+        self._take([msg])
+
+    def _take(self, transitions):
+        if not transitions:
+            return
+        if self.learner is None:
+            first = transitions[0]
+            self._make_learner(len(first.observation), len(first.action))
+        if self.learner.take(transitions):
+            t = transitions[-1]
+            self.get_logger().warning(
+                f'dropped malformed transition(s) from {t.robot_id!r} (up to seq '
+                f'{t.sequence}; this learner takes {self.learner.obs_dim} observation and '
+                f'{self.learner.act_dim} action values, all finite; last had '
+                f'{len(t.observation)} and {len(t.action)})', throttle_duration_sec=5.0)
+
+    def _on_result(self, msg: EpisodeResult):
+        self.episodes += 1
+        self.results.append((msg.outcome, msg.episode_return))
+
+    def _train(self):
+        if self.learner is None:
+            return
+        n = min(self.learner.updates_due(), self.p['max_updates_per_tick'])
+        if n:
+            self.learner.update(n)
+            if self.learner.on_policy:
+                self._publish_new_version()   # each on-policy update makes a new version
+        u = self.learner.updates
+        if u and u - self.last_published >= self.p['publish_every'] and \
+                not self.learner.on_policy:
+            self._publish_new_version()
+        if u and u - self.last_checkpoint >= self.p['checkpoint_every']:
+            self.save()
+
+    def _publish_new_version(self):
+        bundle = self.learner.new_policy_version()
+        self.weights_pub.publish(bundle_to_msg(bundle, self.get_clock().now().to_msg()))
+        self.last_published = self.learner.updates
+
+    def save(self):
+        if self.learner is None:
+            return
+        save_checkpoint(self.checkpoint_path, self.learner.state())
+        self.last_checkpoint = self.learner.updates
+
+    # ---- statistics -------------------------------------------------------------------
+    def _stats(self):
+        if self.learner is None:
+            return
+        outcomes = [o for o, _ in self.results]
+        n = max(len(outcomes), 1)
+        row = {
+            'wall_time': round(time.monotonic() - self._started, 2),
+            'env_steps': self.learner.env_steps, 'gradient_steps': self.learner.updates,
+            'policy_version': self.learner.version, 'episodes': self.episodes,
+            'success_rate': round(outcomes.count(EpisodeResult.OUTCOME_GOAL_REACHED) / n, 4),
+            'collision_rate': round(outcomes.count(EpisodeResult.OUTCOME_COLLISION) / n, 4),
+            'mean_return': round(float(np.mean([r for _, r in self.results]))
+                                 if self.results else 0.0, 4),
+            'updates_per_second': round(self.learner.updates_per_second, 1),
+            'transitions_lost': self.learner.sequences.lost}
+        row.update({k: round(v, 5) for k, v in self.learner.last_stats.items()})
+        self.metrics.write(row)
+        if self.tensorboard is not None:
+            for key, value in row.items():
+                if key not in ('wall_time', 'env_steps'):
+                    self.tensorboard.add_scalar(key, float(value), self.learner.env_steps)
+        msg = TrainingStats()
+        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.algorithm = self.cfg.algorithm
+        msg.policy_version = self.learner.version
+        msg.gradient_steps = self.learner.updates
+        msg.env_steps = self.learner.env_steps
+        msg.transitions_lost = self.learner.sequences.lost
+        msg.transitions_dropped = self.learner.rejected + self.learner.dropped
+        msg.buffer_size = len(self.learner.buffer)
+        msg.episodes = self.episodes
+        msg.success_rate = float(row['success_rate'])
+        msg.collision_rate = float(row['collision_rate'])
+        msg.mean_return = float(row['mean_return'])
+        msg.updates_per_second = float(self.learner.updates_per_second)
+        msg.loss_names = list(self.learner.last_stats)
+        msg.loss_values = [float(v) for v in self.learner.last_stats.values()]
+        self.stats_pub.publish(msg)
+
+    def close(self) -> str:
+        """Checkpoint, metrics and the learning curve, then a summary line."""
+        self.save()
+        self.metrics.close()
+        if self.tensorboard is not None:
+            self.tensorboard.close()
+        try:
+            plot_learning_curve(self.run_dir / 'metrics.csv', self.run_dir / 'learning_curve.png')
+        except Exception as exc:   # a plot must never cost the checkpoint
+            self.get_logger().warning(f'learning curve not drawn: {exc}')
+        if self.learner is None:
+            return 'no transition received'
+        return (f'{self.learner.env_steps} transitions, {self.learner.updates} updates, '
+                f'policy v{self.learner.version}, {self.learner.sequences.lost} lost, '
+                f'checkpoint {self.checkpoint_path}')
+
+
+def main(args=None):
+    run(TrainerNode, 'trainer', args)
+
+
+if __name__ == '__main__':
+    main()

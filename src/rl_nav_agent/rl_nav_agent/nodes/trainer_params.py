@@ -1,0 +1,47 @@
+"""trainer_node's parameters (config/trainer.yaml must carry exactly these defaults)."""
+
+from __future__ import annotations
+
+from rl_nav_common.param_table import Param
+from rl_nav_agent.training.learner import ALGORITHMS, LearnerConfig
+
+PARAMS = [
+    Param('algorithm', 'sac', 'Learning algorithm: sac, td3, ddpg (off-policy, replay '
+          'buffer) or ppo, a2c, reinforce (on-policy, current policy version only)',
+          choices=ALGORITHMS),
+    Param('run_dir', 'runs/default', 'Folder for checkpoint.pt, metrics.csv, '
+          'learning_curve.png'),
+    Param('resume', True, 'Resume from <run_dir>/checkpoint.pt when it exists'),
+    Param('seed', 0, 'Seed of network initialisation and replay sampling'),
+    Param('buffer_size', 300_000, 'Replay buffer capacity, transitions', low=1),
+    Param('learning_starts', 2_000, 'Transitions received before the first update', low=0),
+    Param('updates_per_step', 1.0, 'Gradient updates per received transition (UTD ratio)',
+          low=0.0),
+    Param('batch_size', 256, 'Minibatch size', low=1),
+    Param('hidden', [256, 256], 'Hidden layer widths of actor and critics', low=1),
+    Param('gamma', 0.99, 'Discount factor', low=0.0, high=1.0),
+    Param('tau', 0.005, 'Polyak averaging factor of target networks', low=0.0, high=1.0),
+    Param('learning_rate', 3e-4, 'Adam learning rate', low=0.0),
+    Param('n_steps', 2048, 'On-policy: transitions per update (all robots together)', low=1),
+    Param('epochs', 10, 'PPO: passes over each rollout', low=1),
+    Param('minibatch_size', 64, 'PPO: minibatch size', low=1),
+    Param('publish_every', 200, 'Publish policy weights every this many updates', low=1),
+    Param('checkpoint_every', 2_000, 'Write a checkpoint every this many updates', low=1),
+    Param('stats_period', 2.0, 'Seconds (wall) between training statistics', low=0.01),
+    Param('max_updates_per_tick', 4, 'Updates per timer tick; transitions are taken between '
+          'ticks', low=1),
+    Param('warm_start_bags', [''], 'Recordings (bags or folders of splits) whose transitions '
+          "pre-fill the replay buffer of an off-policy learner ([''] = none)"),
+    Param('torch_threads', 1, 'torch intra-op threads', low=1),
+    Param('tensorboard', True, 'Also log to <run_dir>/tensorboard when tensorboard is '
+          'installed'),
+]
+
+
+def learner_config(p: dict) -> LearnerConfig:
+    return LearnerConfig(
+        algorithm=p['algorithm'], buffer_size=p['buffer_size'],
+        learning_starts=p['learning_starts'], updates_per_step=p['updates_per_step'],
+        batch_size=p['batch_size'], hidden=tuple(p['hidden']), gamma=p['gamma'],
+        tau=p['tau'], lr=p['learning_rate'], seed=p['seed'], n_steps=p['n_steps'],
+        epochs=p['epochs'], minibatch_size=p['minibatch_size'])

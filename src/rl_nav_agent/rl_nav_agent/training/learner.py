@@ -1,0 +1,281 @@
+"""The trainer's core: transitions in, gradient updates, policy weights and checkpoints out.
+
+One spine (LearnerBase) owns what every learner does alike: validating transitions
+(training.validation: shapes and finiteness), per-publisher sequence numbers (lost
+transitions), policy versions, weights export and checkpoints. The trainer asks it
+(`on_policy`, `take`, `updates_due`, `update`, `new_policy_version`) and never probes it.
+
+- OffPolicyLearner (SAC, TD3, DDPG): a replay buffer; once `learning_starts` transitions
+  have arrived it keeps `updates_per_step` gradient updates per received transition (the
+  update-to-data ratio). Truncated transitions bootstrap; only `terminated` masks.
+- OnPolicyLearner (PPO, A2C, REINFORCE): learns only from transitions of the current policy
+  version (others are dropped and counted), one update per `n_steps` transitions, after
+  which the trainer publishes a new version.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from rl_nav_agent.algorithms.networks import describe
+from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer
+from rl_nav_agent.algorithms.rollout_buffer import RolloutBuffer
+from rl_nav_agent.core.weights import PolicyBundle, export_actor
+from rl_nav_agent.training.validation import usable
+
+CHECKPOINT_FORMAT = 1
+OFF_POLICY = ('sac', 'td3', 'ddpg')
+ON_POLICY = ('ppo', 'a2c', 'reinforce')
+ALGORITHMS = OFF_POLICY + ON_POLICY
+
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    algorithm: str = 'sac'
+    buffer_size: int = 300_000
+    learning_starts: int = 2_000
+    updates_per_step: float = 1.0      # update-to-data ratio
+    batch_size: int = 256
+    hidden: tuple = (256, 256)
+    gamma: float = 0.99
+    tau: float = 0.005
+    lr: float = 3e-4
+    seed: int = 0
+    n_steps: int = 2048                # on-policy: transitions per update
+    epochs: int = 10                   # PPO passes over a rollout
+    minibatch_size: int = 64           # PPO minibatch
+
+
+class SequenceTracker:
+    """Counts messages missing from each publisher's sequence (gaps), and restarts."""
+
+    def __init__(self):
+        self.last = {}
+        self.lost = 0
+        self.restarts = 0
+
+    def see(self, publisher: str, sequence: int):
+        last = self.last.get(publisher)
+        if last is not None:
+            if sequence > last + 1:
+                self.lost += sequence - last - 1
+            elif sequence <= last:        # the publisher restarted its count
+                self.restarts += 1
+        self.last[publisher] = sequence
+
+
+def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
+    """The algorithm object of cfg.algorithm (ValueError naming the known ones)."""
+    hidden = tuple(cfg.hidden)
+    if cfg.algorithm in ON_POLICY:
+        from rl_nav_agent.algorithms.a2c import A2C
+        from rl_nav_agent.algorithms.policy_gradient import PGConfig
+        from rl_nav_agent.algorithms.ppo import PPO
+        from rl_nav_agent.algorithms.reinforce import Reinforce
+        cls = {'ppo': PPO, 'a2c': A2C, 'reinforce': Reinforce}[cfg.algorithm]
+        return cls(obs_dim, act_dim, PGConfig(hidden=hidden, lr=cfg.lr, gamma=cfg.gamma,
+                                              n_steps=cfg.n_steps, epochs=cfg.epochs,
+                                              minibatch_size=cfg.minibatch_size),
+                   seed=cfg.seed)
+    if cfg.algorithm == 'sac':
+        from rl_nav_agent.algorithms.sac import SAC, SACConfig
+        return SAC(obs_dim, act_dim, SACConfig(hidden=hidden, actor_lr=cfg.lr,
+                                               critic_lr=cfg.lr, alpha_lr=cfg.lr,
+                                               gamma=cfg.gamma, tau=cfg.tau,
+                                               batch_size=cfg.batch_size), seed=cfg.seed)
+    if cfg.algorithm == 'td3':
+        from rl_nav_agent.algorithms.td3 import TD3, TD3Config
+        return TD3(obs_dim, act_dim, TD3Config(hidden=hidden, actor_lr=cfg.lr,
+                                               critic_lr=cfg.lr, gamma=cfg.gamma, tau=cfg.tau,
+                                               batch_size=cfg.batch_size), seed=cfg.seed)
+    if cfg.algorithm == 'ddpg':
+        from rl_nav_agent.algorithms.ddpg import DDPG, DDPGConfig
+        return DDPG(obs_dim, act_dim, DDPGConfig(hidden=hidden, gamma=cfg.gamma, tau=cfg.tau,
+                                                 batch_size=cfg.batch_size), seed=cfg.seed)
+    raise ValueError(f"parameter algorithm: '{cfg.algorithm}' is not one of "
+                     f"{', '.join(ALGORITHMS)}")
+
+
+class LearnerBase:
+    on_policy = False
+    activation = 'relu'                 # of the exported actor's hidden layers
+
+    def __init__(self, cfg: LearnerConfig, obs_dim: int, act_dim: int):
+        self.cfg, self.obs_dim, self.act_dim = cfg, obs_dim, act_dim
+        self.algo = make_algorithm(cfg, obs_dim, act_dim)
+        self.sequences = SequenceTracker()
+        self.env_steps = 0
+        self.rejected = 0               # malformed or non-finite: never stored
+        self.dropped = 0                # well-formed but unusable here (stale policy)
+        self.version = 0
+        self.last_stats = {}
+        self.updates_per_second = 0.0
+
+    @property
+    def updates(self) -> int:
+        return self.algo.updates
+
+    # ---- transitions in ---------------------------------------------------------------
+    def add(self, publisher: str, sequence: int, obs, act, reward: float, next_obs,
+            terminated: bool, truncated: bool = False, policy_version: int = 0,
+            log_prob: float = float('nan')) -> bool:
+        """Store a transition; False (and counted in `rejected`) if its shape or values
+        are unusable."""
+        self.sequences.see(publisher, sequence)
+        arrays = usable(self.obs_dim, self.act_dim, obs, act, reward, next_obs,
+                        log_prob if self.on_policy else 0.0)
+        if arrays is None:
+            self.rejected += 1
+            return False
+        self.env_steps += 1
+        self.store(*arrays, float(reward), bool(terminated), bool(truncated),
+                   int(policy_version), float(log_prob), publisher)
+        return True
+
+    def take(self, transitions) -> int:
+        """add() each of a batch of rl_nav_msgs/Transition-like records (topics or bags);
+        returns how many were rejected."""
+        rejected = 0
+        for t in transitions:
+            rejected += not self.add(t.robot_id, t.sequence, t.observation, t.action,
+                                     t.reward, t.next_observation, t.terminated,
+                                     t.truncated, t.policy_version, t.log_prob)
+        return rejected
+
+    def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
+              publisher):
+        raise NotImplementedError
+
+    # ---- updates ----------------------------------------------------------------------
+    def updates_due(self) -> int:
+        raise NotImplementedError
+
+    def update(self, n: int) -> int:
+        raise NotImplementedError
+
+    # ---- weights out ------------------------------------------------------------------
+    def network(self) -> str:
+        return describe(self.algo.actor, self.obs_dim, self.cfg.hidden, self.activation)
+
+    def obs_statistics(self) -> dict:
+        return {}
+
+    def new_policy_version(self) -> PolicyBundle:
+        """Bump the policy version and export the actor as that version."""
+        self.version += 1
+        return export_actor(self.algo.actor, self.version, self.cfg.algorithm,
+                            self.network(), self.obs_dim, self.act_dim,
+                            gradient_steps=self.updates, env_steps=self.env_steps,
+                            **self.obs_statistics())
+
+    # ---- checkpoints ------------------------------------------------------------------
+    def state(self) -> dict:
+        return {'format': CHECKPOINT_FORMAT, 'algorithm': self.cfg.algorithm,
+                'obs_dim': self.obs_dim, 'act_dim': self.act_dim, 'network': self.network(),
+                'algo': self.algo.state_dict(), 'env_steps': self.env_steps,
+                'version': self.version, 'lost': self.sequences.lost}
+
+    def restore(self, state: dict):
+        """Load a checkpoint's state; ValueError naming what differs from this learner."""
+        for key, mine in (('algorithm', self.cfg.algorithm), ('obs_dim', self.obs_dim),
+                          ('act_dim', self.act_dim), ('network', self.network())):
+            if state.get(key) != mine:
+                raise ValueError(f'checkpoint {key} is {state.get(key)!r}, this trainer '
+                                 f'runs {mine!r}')
+        self.algo.load_state_dict(state['algo'])
+        self.env_steps = int(state['env_steps'])
+        self.version = int(state['version'])
+        self.sequences.lost = int(state.get('lost', 0))
+
+    @staticmethod
+    def policy_from_state(state: dict) -> PolicyBundle:
+        """The actor stored in a checkpoint, as the bundle agents load."""
+        tensors = {k: v.numpy().astype(np.float32) for k, v in state['algo']['actor'].items()}
+        rms = state['algo'].get('obs_rms')
+        return PolicyBundle(int(state['version']), state['algorithm'], state['network'],
+                            int(state['obs_dim']), int(state['act_dim']), tensors,
+                            obs_mean=None if not rms else np.asarray(rms['mean'], np.float32),
+                            obs_var=None if not rms else np.asarray(rms['var'], np.float32),
+                            gradient_steps=int(state['algo']['updates']),
+                            env_steps=int(state['env_steps']))
+
+
+class OffPolicyLearner(LearnerBase):
+    def __init__(self, cfg: LearnerConfig, obs_dim: int, act_dim: int):
+        super().__init__(cfg, obs_dim, act_dim)
+        self.buffer = ReplayBuffer(obs_dim, act_dim, cfg.buffer_size, seed=cfg.seed)
+        self._rate = (time.monotonic(), 0)
+
+    def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
+              publisher):
+        self.buffer.add(obs, act, reward, next_obs, terminated)
+
+    def updates_due(self) -> int:
+        if self.env_steps < self.cfg.learning_starts or len(self.buffer) == 0:
+            return 0
+        target = int((self.env_steps - self.cfg.learning_starts + 1) * self.cfg.updates_per_step)
+        return max(target - self.updates, 0)
+
+    def update(self, n: int) -> int:
+        for _ in range(n):
+            self.update_on(self.buffer.sample(self.cfg.batch_size))
+        return n
+
+    def update_on(self, batch: dict):
+        self.last_stats = self.algo.update(batch)
+        now = time.monotonic()
+        t0, u0 = self._rate
+        if now - t0 >= 2.0:
+            self.updates_per_second = (self.updates - u0) / (now - t0)
+            self._rate = (now, self.updates)
+
+
+class OnPolicyLearner(LearnerBase):
+    on_policy = True
+    activation = 'tanh'
+
+    def __init__(self, cfg: LearnerConfig, obs_dim: int, act_dim: int):
+        super().__init__(cfg, obs_dim, act_dim)
+        self.buffer = RolloutBuffer(cfg.n_steps)
+
+    def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
+              publisher):
+        if version != self.version:     # another policy's data: not usable here
+            self.dropped += 1
+            return
+        self.buffer.add(publisher, obs, act, log_prob, reward, next_obs, terminated,
+                        truncated)
+
+    def updates_due(self) -> int:
+        return 1 if self.buffer.full() else 0
+
+    def update(self, n: int = 1) -> int:
+        if not self.buffer.full():
+            return 0
+        start = time.monotonic()
+        before = self.algo.updates
+        self.last_stats = self.algo.update(list(self.buffer.segments()))
+        self.buffer.clear()
+        self.updates_per_second = (self.algo.updates - before) / max(
+            time.monotonic() - start, 1e-9)
+        return 1
+
+    def new_policy_version(self) -> PolicyBundle:
+        self.buffer.clear()             # data of older versions is now stale
+        return super().new_policy_version()
+
+    def obs_statistics(self) -> dict:
+        rms = self.algo.obs_rms
+        if rms is None:
+            return {}
+        return {'obs_mean': rms.mean.astype(np.float32), 'obs_var': rms.var.astype(np.float32),
+                'obs_clip': rms.clip}
+
+
+def make_learner(cfg: LearnerConfig, obs_dim: int, act_dim: int) -> LearnerBase:
+    if cfg.algorithm in ON_POLICY:
+        return OnPolicyLearner(cfg, obs_dim, act_dim)
+    return OffPolicyLearner(cfg, obs_dim, act_dim)

@@ -1,0 +1,1 @@
+"""rl_nav_common: node plumbing shared by every rl_nav package (no torch, no pymunk)."""

@@ -1,0 +1,59 @@
+"""Parameter entries both simulator nodes declare alike (each table adds its own)."""
+
+from __future__ import annotations
+
+import math
+
+from rl_nav_common.param_table import Param
+
+
+def episode_params(start_clearance: float, min_distance: float) -> list[Param]:
+    return [
+        Param('seed', 0, 'Seed of the simulator RNG (episode seeds when a reset gives none)',
+              low=0),
+        Param('start_clearance', start_clearance, 'Free space required around sampled '
+              'start and goal positions, m', low=0.0),
+        Param('min_start_goal_distance', min_distance, 'Minimum straight-line start-goal '
+              'distance of sampled episodes, m', low=0.0),
+        Param('max_start_goal_distance', 1e9, 'Maximum straight-line start-goal distance '
+              'of sampled episodes, m', low=0.0),
+    ]
+
+
+def stepping_params(what: str, min_period: float) -> list[Param]:
+    """what: the condition of a lockstep step ('every robot's command', 'a command')."""
+    return [
+        Param('mode', 'lockstep', f"'lockstep': step when {what} for the step has arrived "
+              "(or after lockstep_timeout); 'realtime': step on a wall-clock timer",
+              choices=('lockstep', 'realtime')),
+        Param('control_period', 0.1, 'Sim time advanced per step, s', low=min_period,
+              high=10.0),
+        Param('real_time_factor', 1.0, "Sim seconds per wall second in 'realtime' mode",
+              low=1e-3, high=1000.0),
+        Param('lockstep_timeout', 0.5, f"Wall seconds to wait for {what} in 'lockstep' "
+              'mode before stepping anyway', low=1e-3, high=60.0),
+        Param('cmd_timeout', 0.5, 'Watchdog: a robot whose last command is older than '
+              'this (sim s) is stopped', low=0.0),
+    ]
+
+
+def lidar_params(lidar, min_beams: int) -> list[Param]:
+    """lidar: the core's lidar config, whose fields give the defaults."""
+    return [
+        Param('lidar_beams', lidar.beams, 'Beams per scan', low=min_beams, high=10000),
+        Param('lidar_fov', lidar.fov, 'Field of view, rad (2*pi = full circle), centred '
+              'ahead', low=1e-3, high=2 * math.pi),
+        Param('lidar_range_min', lidar.range_min, 'Minimum range, m (closer returns are '
+              '-inf)', low=0.0),
+        Param('lidar_range_max', lidar.range_max, 'Maximum range, m (no return is +inf)',
+              low=0.01),
+        Param('lidar_noise_std', lidar.noise_std, 'Gaussian range noise, m', low=0.0),
+    ]
+
+
+def frame_params(base: str, laser: str, laser_note: str) -> list[Param]:
+    return [
+        Param('odom_frame', 'odom', 'Odometry (world) frame id'),
+        Param('base_frame', base, 'Robot base frame id'),
+        Param('laser_frame', laser, f'Lidar frame id{laser_note}'),
+    ]

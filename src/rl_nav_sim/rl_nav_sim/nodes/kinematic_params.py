@@ -1,0 +1,56 @@
+"""kinematic_sim's parameters (config/kinematic_sim.yaml must carry exactly these defaults)
+and the core configs built from them."""
+
+from __future__ import annotations
+
+from rl_nav_common.param_table import Param, check_values
+from rl_nav_sim.kinematic.ray_lidar import RayLidarConfig
+from rl_nav_sim.kinematic.simulator import KinematicConfig
+from rl_nav_sim.nodes.common_params import (episode_params, frame_params, lidar_params,
+                                            stepping_params)
+
+K, L = KinematicConfig(), RayLidarConfig()
+
+PARAMS = [
+    Param('world', 'random_obstacles', 'Built-in world name or path to a YAML world file '
+          '(the same worlds as sim_node)'),
+    *episode_params(K.start_clearance, K.min_start_goal_distance),
+    *stepping_params('a command', 1e-3),
+    Param('robot_radius', K.radius, 'Robot footprint radius, m', low=0.01),
+    Param('max_linear_velocity', K.max_linear_velocity, '|v| limit, m/s', low=0.0),
+    Param('max_angular_velocity', K.max_angular_velocity, '|w| limit, rad/s', low=0.0),
+    Param('velocity_time_constant', K.velocity_time_constant, 'First-order lag of the body '
+          'velocity behind the command, s (0 = instant)', low=0.0, high=10.0),
+    Param('max_move', K.max_move, 'Collision-check resolution along a step, m', low=1e-4,
+          high=1.0),
+    *lidar_params(L, min_beams=2),
+    Param('lidar_x_offset', L.x_offset, 'Laser position ahead of the base origin, m (also '
+          'the base -> laser transform)', low=-1.0, high=1.0),
+    Param('sensor_qos', 'reliable', "QoS of scan and odom: 'reliable' (depth 10) or "
+          "'best_effort' (ROS sensor-data QoS, as many drivers publish)",
+          choices=('reliable', 'best_effort')),
+    Param('publish_contact', False, 'Also publish rl_nav_msgs/Contact on `contact` (an '
+          'optional part of the contract; without it the agent detects collisions from '
+          'the scan)'),
+    *frame_params('base_footprint', 'base_scan', ''),
+]
+
+
+def check(values: dict) -> None:
+    check_values(values, PARAMS)
+
+
+def kinematic_config(v: dict) -> KinematicConfig:
+    return KinematicConfig(control_period=v['control_period'], radius=v['robot_radius'],
+                           max_linear_velocity=v['max_linear_velocity'],
+                           max_angular_velocity=v['max_angular_velocity'],
+                           velocity_time_constant=v['velocity_time_constant'],
+                           max_move=v['max_move'], start_clearance=v['start_clearance'],
+                           min_start_goal_distance=v['min_start_goal_distance'],
+                           max_start_goal_distance=v['max_start_goal_distance'])
+
+
+def lidar_config(v: dict) -> RayLidarConfig:
+    return RayLidarConfig(beams=v['lidar_beams'], fov=v['lidar_fov'],
+                          range_min=v['lidar_range_min'], range_max=v['lidar_range_max'],
+                          noise_std=v['lidar_noise_std'], x_offset=v['lidar_x_offset'])

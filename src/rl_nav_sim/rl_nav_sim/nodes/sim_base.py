@@ -1,0 +1,298 @@
+"""What both simulator nodes share: the rl_nav simulator contract around a core.
+
+Per robot (relative names; with several robots under their namespace):
+  publishes  scan (sensor_msgs/LaserScan), odom (nav_msgs/Odometry),
+             goal_pose (geometry_msgs/PoseStamped, reliable + transient local),
+             contact (rl_nav_msgs/Contact) when the node offers it
+  subscribes cmd_vel (geometry_msgs/Twist, or TwistStamped with cmd_vel_stamped)
+  serves     reset (rl_nav_msgs/ResetEpisode)
+and /clock (rosgraph_msgs/Clock), /tf and /tf_static when tf2_msgs is installed.
+
+The node owns time: every message is stamped from the core's step counter and /clock is
+published once per step. In lockstep mode a step happens as soon as every robot has sent a
+command since the last step (or lockstep_timeout wall seconds have passed); in realtime
+mode on a steady-clock timer. A watchdog replaces a command older than cmd_timeout (sim s)
+by zero velocity; a non-finite command stops the robot. Nothing sleeps.
+
+A subclass builds its core (`make_core`) and says how to step it, reset it and read one
+robot's state from an observation; everything else is here.
+"""
+
+from __future__ import annotations
+
+import array
+import math
+
+import numpy as np
+from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
+from nav_msgs.msg import Odometry
+from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import PublisherEventCallbacks
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import LaserScan
+
+from rl_nav_common.qos import COMMAND, LATCHED, SENSOR, sensor_qos
+from rl_nav_common.ros_params import declare_table
+from rl_nav_common.stamps import time_msg
+from rl_nav_msgs.msg import Contact
+from rl_nav_msgs.srv import ResetEpisode
+from rl_nav_sim.environment.episode import ResetError, ResetResult
+from rl_nav_sim.environment.world import WorldError
+
+try:   # tf2_msgs is part of every ROS install, but not of the PyPI wheels
+    from geometry_msgs.msg import TransformStamped
+    from tf2_msgs.msg import TFMessage
+except ImportError:
+    TFMessage = None
+
+
+def yaw_quaternion(theta: float):
+    return 0.0, 0.0, math.sin(theta / 2.0), math.cos(theta / 2.0)
+
+
+class SimRobot:
+    """ROS endpoints and command bookkeeping of one simulated robot."""
+
+    def __init__(self, index: int, namespace: str):
+        self.index, self.ns = index, namespace
+        self.command = (0.0, 0.0)
+        self.fresh = False            # a command arrived since the last step
+        self.last_command_ns = None   # sim time of the last valid command
+        self.rejected = 0
+        self.msgs = None              # reused scan, odom, contact messages
+        self.scan_pub = self.odom_pub = self.contact_pub = self.goal_pub = None
+
+
+class SimNodeBase(Node):
+    contact_topic = True              # publish rl_nav_msgs/Contact
+
+    def __init__(self, name: str, table):
+        super().__init__(name)
+        # No per-publisher QoS-event handlers: each is one more entity the executor waits on
+        # every step; subscribers still report incompatible QoS on their side.
+        self._pub_events = PublisherEventCallbacks(use_default_callbacks=False)
+        self.v = v = declare_table(self, table)
+        self.sim = self.make_core(v)
+        self.period_ns = int(round(v['control_period'] * 1e9))
+        self.cmd_timeout_ns = int(round(v['cmd_timeout'] * 1e9))
+        self.lockstep = v['mode'] == 'lockstep'
+        n = self.robot_count()
+        prefix = v.get('robot_prefix', 'robot_')
+        self.robots = [SimRobot(i, f'{prefix}{i}/' if n > 1 else '') for i in range(n)]
+        self.clock_pub = self._publisher(ClockMsg, '/clock', SENSOR)
+        self.tf_pub = self.tf_static_pub = None
+        if v.get('publish_tf', True) and TFMessage is not None:
+            self.tf_pub = self._publisher(TFMessage, '/tf', SENSOR)
+            self.tf_static_pub = self._publisher(TFMessage, '/tf_static', LATCHED)
+        sensor = sensor_qos(v.get('sensor_qos', 'reliable'))
+        twist_type = TwistStamped if v.get('cmd_vel_stamped', False) else Twist
+        for r in self.robots:
+            r.scan_pub = self._publisher(LaserScan, r.ns + 'scan', sensor)
+            r.odom_pub = self._publisher(Odometry, r.ns + 'odom', sensor)
+            if self.contact_topic:
+                r.contact_pub = self._publisher(Contact, r.ns + 'contact', sensor)
+            r.goal_pub = self._publisher(PoseStamped, r.ns + 'goal_pose', LATCHED)
+            self.create_subscription(twist_type, r.ns + 'cmd_vel',
+                                     lambda m, r=r: self._on_cmd(r, m), COMMAND)
+            self.create_service(ResetEpisode, r.ns + 'reset',
+                                lambda q, s, r=r: self._on_reset(r, q, s))
+        self.steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._last_step_wall = self.steady.now().nanoseconds
+        if self.lockstep:
+            self.lockstep_timeout_ns = int(v['lockstep_timeout'] * 1e9)
+            self.create_timer(v['lockstep_timeout'] / 4.0, self._on_watch, clock=self.steady)
+        else:
+            self.create_timer(v['control_period'] / v['real_time_factor'], self._advance,
+                              clock=self.steady)
+        self.timeout_steps = 0
+        self._publish_static_tf()
+        obs = self.sim.observe()
+        for r in self.robots:
+            self._publish_goal(r)
+        self._publish(obs)
+        self.get_logger().info(
+            f"{self.describe()}; tf {'on' if self.tf_pub else 'off (tf2_msgs not installed)'}")
+
+    # ---- what a simulator node defines ------------------------------------------------
+    def make_core(self, v: dict):
+        raise NotImplementedError
+
+    def robot_count(self) -> int:
+        return 1
+
+    def step_core(self, commands: np.ndarray):
+        """Advance one step with (robots, 2) commands (v, w); the new observation."""
+        raise NotImplementedError
+
+    def reset_core(self, index: int, **request) -> ResetResult:
+        raise NotImplementedError
+
+    def robot_state(self, obs, index: int):
+        """(ranges, (x, y, theta), (v, w), (in_contact, contact_count, clearance), goal)."""
+        raise NotImplementedError
+
+    def describe(self) -> str:
+        raise NotImplementedError
+
+    # ---- time -------------------------------------------------------------------------
+    def sim_time_ns(self) -> int:
+        return self.sim.step_count * self.period_ns
+
+    def _stamp(self):
+        return time_msg(self.sim_time_ns())
+
+    def _publisher(self, msg_type, topic, qos):
+        return self.create_publisher(msg_type, topic, qos, event_callbacks=self._pub_events)
+
+    # ---- commands and stepping ----------------------------------------------------------
+    def _on_cmd(self, robot: SimRobot, msg):
+        twist = msg.twist if isinstance(msg, TwistStamped) else msg
+        v, w = twist.linear.x, twist.angular.z
+        if not (math.isfinite(v) and math.isfinite(w)):
+            robot.rejected += 1
+            self.get_logger().warning(
+                f'{robot.ns}cmd_vel: rejected non-finite command (v={v}, w={w}); robot '
+                f'stopped ({robot.rejected} rejected so far)', throttle_duration_sec=2.0)
+            v, w = 0.0, 0.0
+        robot.command = (v, w)
+        robot.last_command_ns = self.sim_time_ns()
+        robot.fresh = True
+        if self.lockstep and all(r.fresh for r in self.robots):
+            self._advance()
+
+    def _on_watch(self):
+        if self.steady.now().nanoseconds - self._last_step_wall >= self.lockstep_timeout_ns:
+            self.timeout_steps += 1
+            self._advance()
+
+    def _advance(self):
+        now = self.sim_time_ns()
+        commands = np.zeros((len(self.robots), 2))
+        for r in self.robots:
+            if r.last_command_ns is not None and now - r.last_command_ns <= self.cmd_timeout_ns:
+                commands[r.index] = r.command
+            r.fresh = False
+        obs = self.step_core(commands)
+        self._last_step_wall = self.steady.now().nanoseconds
+        self._publish(obs)
+
+    # ---- reset ------------------------------------------------------------------------
+    def _on_reset(self, robot: SimRobot, request, response):
+        try:
+            result = self.reset_core(
+                robot.index, seed=request.seed if request.use_seed else None,
+                world=request.world or None,
+                start=((request.start.x, request.start.y, request.start.theta)
+                       if request.use_start else None),
+                goal=(request.goal.x, request.goal.y) if request.use_goal else None)
+        except (ResetError, WorldError) as exc:
+            response.success, response.message = False, str(exc)
+            self.get_logger().warning(f'{robot.ns}reset refused: {exc}')
+            return response
+        robot.command, robot.fresh, robot.last_command_ns = (0.0, 0.0), False, None
+        stamp = self._stamp()
+        response.success = True
+        response.message = (f"episode {result.episode_id} in '{result.world}' "
+                            f'(seed {result.seed})')
+        response.episode_id = result.episode_id
+        response.seed = result.seed
+        response.stamp = stamp
+        response.start_pose = self._pose_stamped(robot, result.start[:2], result.start[2],
+                                                 stamp)
+        response.goal_pose = self._pose_stamped(robot, result.goal, 0.0, stamp)
+        obs = self.sim.observe()
+        self._publish_goal(robot, obs)
+        self._publish(obs, only=robot)           # first observation of the episode
+        self._last_step_wall = self.steady.now().nanoseconds   # lockstep wait starts anew
+        return response
+
+    # ---- publishing -------------------------------------------------------------------
+    def _frame(self, robot: SimRobot, key: str) -> str:
+        return robot.ns + self.v[key]
+
+    def _pose_stamped(self, robot, xy, theta, stamp) -> PoseStamped:
+        msg = PoseStamped()
+        msg.header.stamp = stamp
+        msg.header.frame_id = self._frame(robot, 'odom_frame')
+        msg.pose.position.x, msg.pose.position.y = float(xy[0]), float(xy[1])
+        (msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z,
+         msg.pose.orientation.w) = yaw_quaternion(theta)
+        return msg
+
+    def _publish_goal(self, robot: SimRobot, obs=None):
+        goal = self.robot_state(obs or self.sim.observe(), robot.index)[4]
+        robot.goal_pub.publish(self._pose_stamped(robot, goal, 0.0, self._stamp()))
+
+    def _messages(self, robot: SimRobot):
+        """The robot's scan, odom and contact messages, built once and reused every step
+        (constructing an Odometry costs more than filling one)."""
+        if robot.msgs is None:
+            c = self.sim.lidar_cfg
+            scan = LaserScan(angle_min=c.angle_min, angle_max=c.angle_max,
+                             angle_increment=c.angle_increment, time_increment=0.0,
+                             scan_time=self.v['control_period'], range_min=c.range_min,
+                             range_max=c.range_max)
+            scan.header.frame_id = self._frame(robot, 'laser_frame')
+            odom = Odometry()
+            odom.header.frame_id = self._frame(robot, 'odom_frame')
+            odom.child_frame_id = self._frame(robot, 'base_frame')
+            contact = Contact()
+            contact.header.frame_id = self._frame(robot, 'base_frame')
+            robot.msgs = (scan, odom, contact)
+        return robot.msgs
+
+    def _publish(self, obs, only: SimRobot | None = None):
+        stamp = self._stamp()
+        if only is None:
+            self.clock_pub.publish(ClockMsg(clock=stamp))
+        transforms = []
+        for r in (self.robots if only is None else [only]):
+            ranges, (x, y, theta), (v, w), touch, _ = self.robot_state(obs, r.index)
+            scan, odom, contact = self._messages(r)
+            scan.header.stamp = stamp
+            scan.ranges = array.array('f', np.asarray(ranges, np.float32).tobytes())
+            r.scan_pub.publish(scan)
+
+            odom.header.stamp = stamp
+            position, orientation = odom.pose.pose.position, odom.pose.pose.orientation
+            position.x, position.y = float(x), float(y)
+            q = yaw_quaternion(float(theta))
+            orientation.z, orientation.w = q[2], q[3]
+            odom.twist.twist.linear.x, odom.twist.twist.angular.z = float(v), float(w)
+            r.odom_pub.publish(odom)
+
+            if r.contact_pub is not None:
+                contact.header.stamp = stamp
+                contact.in_contact = bool(touch[0])
+                contact.contact_count = int(touch[1])
+                contact.clearance = float(touch[2])
+                r.contact_pub.publish(contact)
+
+            if self.tf_pub is not None:
+                transforms.append(self._transform(odom.header.frame_id, odom.child_frame_id,
+                                                  (x, y, theta), stamp))
+        if transforms:
+            self.tf_pub.publish(TFMessage(transforms=transforms))
+
+    def _transform(self, parent: str, child: str, pose, stamp):
+        tf = TransformStamped()
+        tf.header.stamp = stamp
+        tf.header.frame_id, tf.child_frame_id = parent, child
+        tf.transform.translation.x, tf.transform.translation.y = float(pose[0]), float(pose[1])
+        q = yaw_quaternion(float(pose[2]))
+        tf.transform.rotation.z, tf.transform.rotation.w = q[2], q[3]
+        return tf
+
+    def _publish_static_tf(self):
+        if self.tf_static_pub is None:
+            return
+        offset = (self.v.get('lidar_x_offset', 0.0), 0.0, 0.0)
+        self.tf_static_pub.publish(TFMessage(transforms=[
+            self._transform(self._frame(r, 'base_frame'), self._frame(r, 'laser_frame'),
+                            offset, self._stamp()) for r in self.robots]))
+
+    def close(self) -> str:
+        rejected = sum(r.rejected for r in self.robots)
+        return (f'{self.sim.step_count} steps ({self.sim.time:.1f} s sim time), '
+                f'{self.timeout_steps} after lockstep timeout, {rejected} command(s) rejected')

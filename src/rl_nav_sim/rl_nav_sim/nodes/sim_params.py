@@ -1,0 +1,68 @@
+"""sim_node's parameters: names, defaults, descriptions, limits, and the core configs.
+
+Kept apart from the node so the table can be checked without ROS (config/sim.yaml must
+carry exactly these defaults) and turned into the core's config objects.
+"""
+
+from __future__ import annotations
+
+from rl_nav_common.param_table import Param, check_values
+from rl_nav_sim.nodes.common_params import (episode_params, frame_params, lidar_params,
+                                            stepping_params)
+from rl_nav_sim.physics.lidar import LidarConfig
+from rl_nav_sim.physics.robot import RobotConfig
+from rl_nav_sim.physics.simulator import SimConfig
+
+R, L, S = RobotConfig(), LidarConfig(), SimConfig()
+
+PARAMS = [
+    Param('world', 'random_obstacles', 'Built-in world name (empty_room, random_obstacles, '
+          'maze, moving_obstacles, warehouse) or path to a YAML world file'),
+    *episode_params(S.start_clearance, S.min_start_goal_distance),
+    Param('n_robots', 1, 'Robots simulated and stepped together; >1 puts each robot under '
+          '<robot_prefix><i>/', low=1, high=64),
+    Param('robot_prefix', 'robot_', 'Namespace/frame prefix of robot i when n_robots > 1'),
+    Param('shared_arena', S.shared_arena, 'All robots in one world (they see and hit each '
+          'other) instead of one world each'),
+    *stepping_params("every robot's command", 1e-4),
+    Param('substeps', S.substeps, 'Physics substeps per step', low=1, high=100),
+    Param('cmd_vel_stamped', False, 'Subscribe geometry_msgs/TwistStamped instead of Twist'),
+    # robot
+    Param('robot_radius', R.radius, 'Robot footprint radius, m', low=0.01),
+    Param('wheel_base', R.wheel_base, 'Distance between the drive wheels, m', low=0.01),
+    Param('max_linear_velocity', R.max_linear_velocity, '|v| limit, m/s', low=0.0),
+    Param('max_angular_velocity', R.max_angular_velocity, '|w| limit, rad/s', low=0.0),
+    Param('max_wheel_speed', R.max_wheel_speed, 'Wheel rim speed limit, m/s', low=0.0),
+    Param('max_linear_acceleration', R.max_linear_acceleration, 'm/s^2', low=0.0),
+    Param('max_angular_acceleration', R.max_angular_acceleration, 'rad/s^2', low=0.0),
+    *lidar_params(L, min_beams=1),
+    *frame_params('base_link', 'laser', ' (at the base origin, same heading)'),
+    Param('publish_tf', True, 'Publish /tf and /tf_static (when tf2_msgs is installed)'),
+]
+
+
+def check(values: dict) -> None:
+    """ValueError naming the parameter if a value is out of its range or choices."""
+    check_values(values, PARAMS)
+
+
+def robot_config(v: dict) -> RobotConfig:
+    return RobotConfig(radius=v['robot_radius'], wheel_base=v['wheel_base'],
+                       max_linear_velocity=v['max_linear_velocity'],
+                       max_angular_velocity=v['max_angular_velocity'],
+                       max_wheel_speed=v['max_wheel_speed'],
+                       max_linear_acceleration=v['max_linear_acceleration'],
+                       max_angular_acceleration=v['max_angular_acceleration'])
+
+
+def lidar_config(v: dict) -> LidarConfig:
+    return LidarConfig(beams=v['lidar_beams'], fov=v['lidar_fov'],
+                       range_min=v['lidar_range_min'], range_max=v['lidar_range_max'],
+                       noise_std=v['lidar_noise_std'])
+
+
+def sim_config(v: dict) -> SimConfig:
+    return SimConfig(control_period=v['control_period'], substeps=v['substeps'],
+                     shared_arena=v['shared_arena'], start_clearance=v['start_clearance'],
+                     min_start_goal_distance=v['min_start_goal_distance'],
+                     max_start_goal_distance=v['max_start_goal_distance'])

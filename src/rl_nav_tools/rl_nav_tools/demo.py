@@ -1,0 +1,236 @@
+"""demo (make demo): train SAC through a simulator + agent_node + trainer_node, then evaluate.
+
+Starts the three executables with the launcher, prints a progress line every few seconds,
+stops at a rolling success target or a time budget, evaluates the checkpoint on held-out
+seeds in the training simulator and then, unchanged, in the other one (sim_node <->
+kinematic_sim: other physics, other lidar), and leaves a run folder:
+
+    runs/<name>/checkpoint.pt  metrics.csv  learning_curve.png  eval.json  cross_eval.json
+                trajectory.png  summary.json  eval_bag/ (rosbag2, MCAP)  logs/<process>.log
+
+--eval-only re-evaluates an existing run folder's checkpoint without training.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import json
+import os
+import pathlib
+import random
+import sys
+import time
+
+import rclpy
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+from rl_nav_msgs.msg import EpisodeResult, TrainingStats
+from rl_nav_tools.evaluate import render_first, run_evaluation, table
+from rl_nav_tools.launcher import Launcher
+
+STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+SIMULATORS = ('sim_node', 'kinematic_sim')
+
+
+def parse(argv):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--name', default='demo', help='run folder name under --runs')
+    ap.add_argument('--runs', default='runs', help='parent folder of run folders')
+    ap.add_argument('--world', default='random_obstacles')
+    ap.add_argument('--sim', default='sim_node', choices=SIMULATORS,
+                    help='simulator to train in (both are in rl_nav_sim)')
+    ap.add_argument('--cross-eval', default='other', choices=('other', 'none'),
+                    help="also evaluate in the other simulator ('none' to skip)")
+    ap.add_argument('--budget', type=float, default=600.0, help='training wall seconds')
+    ap.add_argument('--target-success', type=float, default=0.95,
+                    help='stop early when the success rate of the last --window episodes '
+                    'reaches this')
+    ap.add_argument('--window', type=int, default=100)
+    ap.add_argument('--eval-episodes', type=int, default=100)
+    ap.add_argument('--seed', type=int, default=0)
+    ap.add_argument('--hidden', default='128,128', help='hidden layer widths')
+    ap.add_argument('--nice', type=int, default=5, help='lower the CPU priority of sim and '
+                    'agent by this much, so the learner gets the cores it needs')
+    ap.add_argument('--learning-starts', type=int, default=2000)
+    ap.add_argument('--progress-every', type=float, default=5.0, help='seconds')
+    ap.add_argument('--fresh', action='store_true', help='ignore an existing checkpoint')
+    ap.add_argument('--eval-only', action='store_true', help='no training: evaluate the '
+                    "run folder's checkpoint (in --sim, then the other simulator)")
+    return ap.parse_args(argv)
+
+
+class Monitor:
+    """Listens to episode results and training statistics from the test process."""
+
+    def __init__(self, window: int):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node('demo_monitor', context=self.context)
+        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.results = collections.deque(maxlen=window)
+        self.episodes = 0
+        self.stats = None
+        self.node.create_subscription(EpisodeResult, 'episode_results', self._on_result,
+                                      STREAM)
+        self.node.create_subscription(TrainingStats, 'training_stats',
+                                      lambda m: setattr(self, 'stats', m), STREAM)
+
+    def _on_result(self, msg):
+        if not msg.deterministic:
+            self.episodes += 1
+            self.results.append(msg.outcome)
+
+    def rate(self, outcome) -> float:
+        return self.results.count(outcome) / len(self.results) if self.results else 0.0
+
+    def spin_for(self, seconds: float):
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=min(0.1, max(deadline - time.monotonic(), 0)))
+
+    def wait_for_subscriber(self, topic: str, count: int, timeout: float) -> bool:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if self.node.count_subscribers(topic) >= count:
+                return True
+            self.spin_for(0.1)
+        return False
+
+    def close(self):
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+def cross_evaluate(launcher, simulator: str, args, run: pathlib.Path) -> dict:
+    """Swap the simulator for `simulator` and evaluate the checkpoint there, on the same
+    held-out seeds (both simulators build the same room, start and goal from a seed)."""
+    launcher.stop('sim')
+    launcher.start('sim', 'rl_nav_sim', simulator, ros_args=[
+        '-p', f'world:={args.world}', '-p', f'seed:={args.seed}'], nice=args.nice)
+    result, _ = run_evaluation(run / 'checkpoint.pt', args.eval_episodes,
+                               timeout=max(300.0, args.eval_episodes * 10.0))
+    result['simulator'] = simulator
+    (run / 'cross_eval.json').write_text(json.dumps(result, indent=2))
+    return result
+
+
+def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
+    """Trainer and agent against the running simulator until the success target or the
+    budget; the trainer writes checkpoint.pt as it stops."""
+    hidden = '[' + args.hidden + ']'
+    launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=[
+        '-p', f'run_dir:={run}', '-p', f'seed:={args.seed}', '-p', f'hidden:={hidden}',
+        '-p', f'learning_starts:={args.learning_starts}', '-p', 'use_sim_time:=true'])
+    launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=[
+        '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true'], nice=args.nice)
+    start = time.monotonic()
+    last = (start, 0)
+    reached = False
+    while time.monotonic() - start < args.budget:
+        monitor.spin_for(args.progress_every)
+        for name in ('sim', 'trainer', 'agent'):
+            if not launcher.running(name):
+                raise RuntimeError(f'{name} exited early; see {run}/logs/{name}.log')
+        s = monitor.stats
+        steps = s.env_steps if s else 0
+        now = time.monotonic()
+        rate = (steps - last[1]) / max(now - last[0], 1e-9)
+        last = (now, steps)
+        success = monitor.rate(EpisodeResult.OUTCOME_GOAL_REACHED)
+        print(f'[{now - start:6.0f} s] steps {steps:7d} ({rate:5.0f}/s)  episodes '
+              f'{monitor.episodes:5d}  success {success:6.1%}  collision '
+              f'{monitor.rate(EpisodeResult.OUTCOME_COLLISION):6.1%}  policy v'
+              f'{s.policy_version if s else 0}  updates {s.gradient_steps if s else 0} '
+              f'({s.updates_per_second if s else 0:.0f}/s)', flush=True)
+        if len(monitor.results) >= args.window and success >= args.target_success:
+            reached = True
+            break
+    summary.update({'train_wall_s': round(time.monotonic() - start, 1),
+                    'target_reached': reached,
+                    'train_episodes': monitor.episodes,
+                    'train_success_last_window': monitor.rate(
+                        EpisodeResult.OUTCOME_GOAL_REACHED),
+                    'env_steps': monitor.stats.env_steps if monitor.stats else 0,
+                    'gradient_steps': monitor.stats.gradient_steps if monitor.stats else 0})
+    launcher.stop('agent')
+    launcher.stop('trainer')          # writes checkpoint.pt and learning_curve.png
+    print(f"demo: training stopped after {summary['train_wall_s']:.0f} s "
+          f"({'target reached' if reached else 'time budget'}); evaluating on "
+          f'{args.eval_episodes} held-out seeds', flush=True)
+
+
+def main(argv=None):
+    args = parse(sys.argv[1:] if argv is None else argv)
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = os.environ.get(
+        'ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    os.environ.setdefault('ROS_DOMAIN_ID', str(random.SystemRandom().randint(1, 100)))
+    run = pathlib.Path(args.runs) / args.name
+    run.mkdir(parents=True, exist_ok=True)
+    if args.fresh:
+        for name in ('checkpoint.pt', 'metrics.csv'):
+            (run / name).unlink(missing_ok=True)
+    launcher = Launcher(run / 'logs')
+    launcher.forward_signals()
+    monitor = Monitor(args.window)
+    summary = {}
+    if args.eval_only and (run / 'summary.json').exists():   # keep the training figures
+        summary = json.loads((run / 'summary.json').read_text())
+    summary.update({'world': args.world, 'algorithm': 'sac', 'eval_simulator': args.sim,
+                    'ros_domain_id': int(os.environ['ROS_DOMAIN_ID'])})
+    if not args.eval_only:
+        summary.update({'simulator': args.sim, 'budget_s': args.budget,
+                        'target_success': args.target_success})
+    print(f'demo: run folder {run}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, ' + (
+        'evaluation only' if args.eval_only else
+        f'budget {args.budget:.0f} s, target {args.target_success:.0%} success over the '
+        f'last {args.window} episodes'), flush=True)
+    code = 1
+    try:
+        launcher.start('sim', 'rl_nav_sim', args.sim, ros_args=[
+            '-p', f'world:={args.world}', '-p', f'seed:={args.seed}'], nice=args.nice)
+        if args.eval_only:
+            if not (run / 'checkpoint.pt').exists():
+                raise SystemExit(f'demo --eval-only: no {run}/checkpoint.pt to evaluate')
+            print(f'demo: evaluating {run}/checkpoint.pt on {args.eval_episodes} held-out '
+                  'seeds (no training)', flush=True)
+        else:
+            train(launcher, monitor, args, run, summary)
+        bag = run / 'eval_bag'
+        if bag.exists():
+            import shutil
+            shutil.rmtree(bag)
+        launcher.start('recorder', 'rl_nav_tools', 'recorder_node', ros_args=[
+            '-p', f'output:={bag}', '-p', 'use_sim_time:=true'])
+        monitor.wait_for_subscriber('/odom', 1, timeout=20.0)   # the recorder (agent stopped)
+        result, agent = run_evaluation(run / 'checkpoint.pt', args.eval_episodes,
+                                       timeout=max(300.0, args.eval_episodes * 10.0))
+        launcher.stop('recorder')
+        (run / 'eval.json').write_text(json.dumps(result, indent=2))
+        render_first(agent, args.world, run / 'trajectory.png')
+        summary['eval'] = {k: v for k, v in result.items() if k not in ('seeds', 'outcomes')}
+        print(table(result) if result.get('episodes') else 'no evaluation episode finished')
+        code = 0 if result.get('episodes') == args.eval_episodes else 1
+        if args.cross_eval == 'other':
+            other = next(name for name in SIMULATORS if name != args.sim)
+            cross = cross_evaluate(launcher, other, args, run)
+            summary['cross_eval'] = {'simulator': other, **{
+                k: v for k, v in cross.items() if k not in ('seeds', 'outcomes')}}
+            print(f'demo: the same policy, unchanged, in {other}:')
+            print(table(cross) if cross.get('episodes') else 'no evaluation episode finished')
+            if cross.get('episodes') != args.eval_episodes:
+                code = 1
+    except KeyboardInterrupt:
+        print('demo: interrupted, stopping', flush=True)
+        code = 130
+    finally:
+        launcher.stop_all()
+        monitor.close()
+        (run / 'summary.json').write_text(json.dumps(summary, indent=2))
+    print(f'demo: results in {run}/', flush=True)
+    return code
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,139 @@
+"""evaluate: N episodes on held-out seeds with the deterministic policy of a checkpoint.
+
+    evaluate --checkpoint runs/demo/checkpoint.pt --episodes 50 --out runs/demo/eval.json \
+        [--render runs/demo/trajectory.png --world random_obstacles] [--ros-args ...]
+
+Needs a running simulator (sim_node) on the same ROS domain. Reports success, collision and
+timeout rates, mean steps and path length, and SPL (success weighted by path length, with
+the straight start-goal distance standing in for the shortest path) as JSON and a table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+import sys
+import time
+
+import numpy as np
+import rclpy
+from rclpy.utilities import remove_ros_args
+
+from rl_nav_common.episodes import eval_seeds
+from rl_nav_msgs.msg import EpisodeResult
+from rl_nav_agent.core import outcomes
+from rl_nav_agent.core.policy import Policy
+from rl_nav_agent.core.weights import WeightsError
+from rl_nav_agent.nodes.agent_node import AgentNode
+from rl_nav_agent.training.checkpoint import CheckpointError, load_checkpoint
+from rl_nav_agent.training.learner import LearnerBase
+from rl_nav_tools.rendering import render_record
+
+
+def summarize(results) -> dict:
+    n = len(results)
+    if n == 0:
+        return {'episodes': 0}
+    outcome = [r.outcome for r in results]
+    success = np.array([o == EpisodeResult.OUTCOME_GOAL_REACHED for o in outcome], float)
+    shortest = np.array([r.start_goal_distance for r in results], float)
+    path = np.array([r.path_length for r in results], float)
+    spl = success * shortest / np.maximum(np.maximum(path, shortest), 1e-9)
+    return {
+        'episodes': n,
+        'success_rate': float(success.mean()),
+        'collision_rate': outcome.count(EpisodeResult.OUTCOME_COLLISION) / n,
+        'timeout_rate': outcome.count(EpisodeResult.OUTCOME_TIMEOUT) / n,
+        'aborted_rate': outcome.count(EpisodeResult.OUTCOME_ABORTED) / n,
+        'mean_steps': float(np.mean([r.steps for r in results])),
+        'mean_path_length_m': float(path.mean()),
+        'mean_return': float(np.mean([r.episode_return for r in results])),
+        'spl': float(spl.mean()),
+        'seeds': [int(r.world_seed) for r in results],
+        'outcomes': [outcomes.name(o) for o in outcome],
+    }
+
+
+def table(summary: dict) -> str:
+    rows = [('episodes', f"{summary['episodes']}"),
+            ('success', f"{summary['success_rate']:.1%}"),
+            ('collision', f"{summary['collision_rate']:.1%}"),
+            ('timeout', f"{summary['timeout_rate']:.1%}"),
+            ('mean steps', f"{summary['mean_steps']:.1f}"),
+            ('mean path length', f"{summary['mean_path_length_m']:.2f} m"),
+            ('SPL', f"{summary['spl']:.3f}")]
+    width = max(len(k) for k, _ in rows)
+    return '\n'.join(f'{k:<{width}}  {v}' for k, v in rows)
+
+
+def policy_from_checkpoint(path, obs_dim: int) -> Policy:
+    state = load_checkpoint(path)
+    policy = Policy(obs_dim, 2)
+    policy.load(LearnerBase.policy_from_state(state))
+    return policy
+
+
+def run_evaluation(checkpoint, episodes: int, timeout: float, overrides=None,
+                   args=None) -> tuple[dict, AgentNode]:
+    """Evaluate in this process: an AgentNode in evaluate mode on held-out seeds."""
+    context = rclpy.Context()
+    rclpy.init(args=args, context=context)
+    seeds = eval_seeds(episodes)
+    params = {'mode': 'evaluate', 'episodes': episodes, 'episode_seeds': seeds}
+    params.update(overrides or {})
+    probe = AgentNode('evaluator', overrides=params, context=context)
+    obs_dim = probe.obs_cfg.dim
+    try:
+        probe.policy = policy_from_checkpoint(checkpoint, obs_dim)
+        probe.get_logger().info(f'evaluating policy v{probe.policy.version} '
+                                f'({probe.policy.algorithm}) from {checkpoint} on '
+                                f'{episodes} held-out seeds')
+        executor = rclpy.executors.SingleThreadedExecutor(context=context)
+        executor.add_node(probe)
+        deadline = time.monotonic() + timeout
+        while not probe.finished() and time.monotonic() < deadline and context.ok():
+            executor.spin_once(timeout_sec=0.2)
+        return summarize(probe.results), probe
+    finally:
+        probe.destroy_node()
+        rclpy.shutdown(context=context)
+
+
+def render_first(agent: AgentNode, world: str, path) -> pathlib.Path | None:
+    if not agent.trajectories:
+        return None
+    record = agent.trajectories[0]
+    return render_record(world, record.seed, record.poses, record.goal, path)
+
+
+def main(argv=None):
+    argv = sys.argv if argv is None else argv
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--checkpoint', required=True)
+    ap.add_argument('--episodes', type=int, default=50)
+    ap.add_argument('--timeout', type=float, default=600.0, help='wall seconds at most')
+    ap.add_argument('--out', help='write the JSON summary here')
+    ap.add_argument('--render', help='PNG of the first episode')
+    ap.add_argument('--world', default='random_obstacles', help='world of the simulator, '
+                    'for --render')
+    args = ap.parse_args(remove_ros_args(argv)[1:])
+    try:
+        summary, agent = run_evaluation(args.checkpoint, args.episodes, args.timeout,
+                                        args=argv)
+    except (CheckpointError, WeightsError, FileNotFoundError) as exc:
+        print(f'evaluate: {exc}', file=sys.stderr)
+        return 2
+    if summary['episodes'] < args.episodes:
+        print(f"evaluate: only {summary['episodes']} of {args.episodes} episodes finished "
+              f'within {args.timeout:.0f} s', file=sys.stderr)
+    if args.out:
+        pathlib.Path(args.out).write_text(json.dumps(summary, indent=2))
+    if args.render:
+        render_first(agent, args.world, args.render)
+    print(table(summary) if summary['episodes'] else 'no episode finished')
+    return 0 if summary['episodes'] == args.episodes else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
