@@ -112,9 +112,10 @@ def test_ppo_orthogonal_init_heads_as_in_cleanrl():
     first, square = ppo.actor.net[0].weight, ppo.actor.net[2].weight   # (16, 3), (16, 16)
     torch.testing.assert_close(first.T @ first, 2.0 * torch.eye(3), atol=1e-4, rtol=0)
     torch.testing.assert_close(square @ square.T, 2.0 * torch.eye(16), atol=1e-4, rtol=0)
-    assert float(ppo.actor.net[-1].weight.detach().norm(dim=1).max()) == pytest.approx(0.01, rel=1e-3)
+    head = ppo.actor.net[-1].weight.detach()
+    assert float(head.norm(dim=1).max()) == pytest.approx(0.01, rel=1e-3)
     assert float(ppo.critic.net[-1].weight.detach().norm()) == pytest.approx(1.0, rel=1e-3)
-    assert all(float(m.bias.abs().max()) == 0.0 for m in ppo.actor.net
+    assert all(float(m.bias.detach().abs().max()) == 0.0 for m in ppo.actor.net
                if isinstance(m, torch.nn.Linear))
 
 

@@ -111,9 +111,10 @@ def train_point_goal(algorithm: str, noise: float = 0.0, steps: int = 4000) -> P
     noise: the agent's Gaussian exploration noise for deterministic actors."""
     torch.manual_seed(0)
     env = PointGoal(seed=0)
-    learner = OffPolicyLearner(LearnerConfig(algorithm=algorithm, hidden=(64, 64), batch_size=64,
-                                    learning_starts=500, buffer_size=10_000, seed=0),
-                      obs_dim=2, act_dim=2)
+    learner = OffPolicyLearner(LearnerConfig(algorithm=algorithm, hidden=(64, 64),
+                                             batch_size=64, learning_starts=500,
+                                             buffer_size=10_000, seed=0),
+                               obs_dim=2, act_dim=2)
     policy = Policy(2, 2, seed=0)
     rng = np.random.default_rng(0)
     obs, seq = env.reset(), 0

@@ -1,8 +1,8 @@
 """A node's parameter table: name, default, description, limits; checked without ROS.
 
 Every rl_nav node declares its parameters from such a table (ros_params.declare_table), so
-the table is also what tests hold config/*.yaml to and what the README's tables list.
-A value is checked against its entry: choices, an inclusive numeric range (per element for
+the table is also what tests hold config/*.yaml to and what the parameter tables in docs/
+list. A value is checked against its entry: choices, an inclusive numeric range (per element for
 a list of numbers), finiteness of numbers, and the length of a list.
 """
 

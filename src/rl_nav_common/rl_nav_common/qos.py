@@ -1,4 +1,4 @@
-"""The QoS profiles of rl_nav's topics (REP-2003; the README's topic table)."""
+"""The QoS profiles of rl_nav's topics (REP-2003; the topic tables in docs/)."""
 
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 

@@ -180,11 +180,6 @@ class RobotSession:
         self.ready = None
         return summary, record
 
-    def abort_if_running(self):
-        """Leave a running episode unfinished (the agent is stopping)."""
-        if self.phase is Phase.RUNNING and self.episode.active and self.episode.steps > 0:
-            self.phase = Phase.DONE
-
 
 class EpisodeSchedule:
     """Which seed the next reset asks for: the given ones in order (evaluation), or training

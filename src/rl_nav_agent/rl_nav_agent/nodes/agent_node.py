@@ -42,6 +42,7 @@ from rl_nav_agent.nodes.robot_io import RobotIO
 from rl_nav_agent.nodes.transition_sender import TransitionSender
 
 RESET_TIMEOUT = 5.0           # wall s before a reset request is sent again
+KEEP_RECORDS = 20
 WHY = {outcomes.GOAL: 'goal reached', outcomes.COLLISION: 'collision'}
 
 
@@ -59,8 +60,7 @@ class AgentNode(Node):
         self.schedule = EpisodeSchedule([s for s in p['episode_seeds'] if s], p['episodes'],
                                         self.rng, EVAL_SEED_BASE)
         self.results = []            # EpisodeResult messages (kept for `evaluate`)
-        self.trajectories = []       # session.Record of the last episodes
-        self.keep_trajectories = 20
+        self.trajectories = []       # session.Record of the last KEEP_RECORDS episodes
         self.rejected_weights = 0
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)   # housekeeping: wall time
         group = ReentrantCallbackGroup()
@@ -207,7 +207,7 @@ class AgentNode(Node):
                                  not self.training, r.seed)
         self.sender.result(msg)
         self.results.append(msg)
-        self.trajectories = (self.trajectories + [record])[-self.keep_trajectories:]
+        self.trajectories = (self.trajectories + [record])[-KEEP_RECORDS:]
         self.schedule.done += 1
         # Without a reset service: stop the robot (with one, the reset does that, and a
         # command now would make a lockstep simulator step).
@@ -235,23 +235,13 @@ class AgentNode(Node):
                                f'{msg.gradient_steps} updates)', throttle_duration_sec=10.0)
 
     # ---- the end ----------------------------------------------------------------------
-    @property
-    def episodes_done(self) -> int:
-        return self.schedule.done
-
     def finished(self) -> bool:
         return all(r.phase is Phase.DONE for r in self.robots)
 
-    def abort_running(self):
-        for r in self.robots:
-            r.abort_if_running()
-
-    def flush_before_exit(self, timeout: float = 2.0) -> bool:
-        return self.sender.flush_and_wait(timeout)
-
     def close(self) -> str:
-        self.flush_before_exit()
-        return f'{self.episodes_done} episode(s) finished'
+        """Send what is batched and wait (at most 2 s) for it to be acknowledged."""
+        self.sender.flush_and_wait(timeout=2.0)
+        return f'{self.schedule.done} episode(s) finished'
 
 
 def main(args=None):

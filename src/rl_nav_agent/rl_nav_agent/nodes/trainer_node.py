@@ -43,6 +43,8 @@ class TrainerNode(Node):
         self.run_dir.mkdir(parents=True, exist_ok=True)
         self.checkpoint_path = self.run_dir / 'checkpoint.pt'
         self.learner = None
+        resumed = (self._resumable() if p['resume'] and self.checkpoint_path.exists()
+                   else None)             # checked before anything is written
         self.results = collections.deque(maxlen=100)
         self.episodes = 0
         self.dropped = 0
@@ -69,8 +71,10 @@ class TrainerNode(Node):
         self.create_timer(0.002, self._train, clock=steady)
         self.create_timer(p['stats_period'], self._stats, clock=steady)
         self._started = time.monotonic()
-        if p['resume'] and self.checkpoint_path.exists():
-            self._resume()
+        if resumed is not None:
+            self._make_learner(resumed.obs_dim, resumed.act_dim, learner=resumed)
+            self.last_published = self.last_checkpoint = self.learner.updates
+            self._publish_new_version()
         bags = [b for b in p['warm_start_bags'] if b]
         if bags and self.learner is None:   # the bag's transitions tell the dimensions
             from rl_nav_agent.bags.replay import iter_transitions
@@ -98,11 +102,11 @@ class TrainerNode(Node):
         if self.learner.on_policy and self.learner.version == 0:
             self._publish_new_version()   # on-policy: agents must act with version 1
 
-    def _resume(self):
-        """Resume from the run folder's checkpoint. One that cannot be read is set aside
-        (renamed, never deleted) and training starts afresh; a readable one of another
-        configuration is a configuration error: the trainer refuses to start (ConfigError)
-        and leaves the file alone."""
+    def _resumable(self):
+        """The learner restored from the run folder's checkpoint, or None: one that cannot
+        be read is set aside (renamed, never deleted) and training starts afresh. A readable
+        one of another configuration is a configuration error: the trainer refuses to start
+        (ConfigError) and leaves the file alone."""
         try:
             state = load_checkpoint(self.checkpoint_path)
             dims = int(state['obs_dim']), int(state['act_dim'])
@@ -111,7 +115,7 @@ class TrainerNode(Node):
             os.replace(self.checkpoint_path, kept)
             self.get_logger().error(f'cannot resume: {exc}; kept the file as {kept.name} and '
                                     'starting from scratch')
-            return
+            return None
         learner = make_learner(self.cfg, *dims)
         try:
             learner.restore(state)
@@ -121,9 +125,7 @@ class TrainerNode(Node):
                 f"this trainer runs {self.cfg.algorithm} with hidden {list(self.cfg.hidden)}. "
                 'Use another run_dir, the checkpoint\'s configuration, or resume:=false '
                 '(the file is left as it is)') from None
-        self._make_learner(*dims, learner=learner)
-        self.last_published = self.last_checkpoint = self.learner.updates
-        self._publish_new_version()
+        return learner
 
     def _on_batch(self, msg: TransitionBatch):
         self._take(msg.transitions)
@@ -227,9 +229,10 @@ class TrainerNode(Node):
             self.get_logger().warning(f'learning curve not drawn: {exc}')
         if self.learner is None:
             return 'no transition received'
-        return (f'{self.learner.env_steps} transitions, {self.learner.updates} updates, '
-                f'policy v{self.learner.version}, {self.learner.sequences.lost} lost, '
-                f'checkpoint {self.checkpoint_path}')
+        learner = self.learner
+        return ', '.join([f'{learner.env_steps} transitions', f'{learner.updates} updates',
+                          f'policy v{learner.version}', f'{learner.sequences.lost} lost',
+                          f'checkpoint {self.checkpoint_path}'])
 
 
 def main(args=None):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 from rl_nav_common.param_table import Param
@@ -57,3 +58,15 @@ def frame_params(base: str, laser: str, laser_note: str) -> list[Param]:
         Param('base_frame', base, 'Robot base frame id'),
         Param('laser_frame', laser, f'Lidar frame id{laser_note}'),
     ]
+
+
+def config_from(cls, values: dict, prefix: str = '', **names):
+    """A core config dataclass from parameter values: each field from the parameter
+    prefix + field name, or the name given (field='parameter'); fields without a parameter
+    keep their defaults."""
+    kwargs = {}
+    for f in dataclasses.fields(cls):
+        key = names.get(f.name, prefix + f.name)
+        if key in values:
+            kwargs[f.name] = values[key]
+    return cls(**kwargs)

@@ -6,8 +6,8 @@ from __future__ import annotations
 from rl_nav_common.param_table import Param, check_values
 from rl_nav_sim.kinematic.ray_lidar import RayLidarConfig
 from rl_nav_sim.kinematic.simulator import KinematicConfig
-from rl_nav_sim.nodes.common_params import (episode_params, frame_params, lidar_params,
-                                            stepping_params)
+from rl_nav_sim.nodes.common_params import (config_from, episode_params, frame_params,
+                                            lidar_params, stepping_params)
 
 K, L = KinematicConfig(), RayLidarConfig()
 
@@ -41,16 +41,8 @@ def check(values: dict) -> None:
 
 
 def kinematic_config(v: dict) -> KinematicConfig:
-    return KinematicConfig(control_period=v['control_period'], radius=v['robot_radius'],
-                           max_linear_velocity=v['max_linear_velocity'],
-                           max_angular_velocity=v['max_angular_velocity'],
-                           velocity_time_constant=v['velocity_time_constant'],
-                           max_move=v['max_move'], start_clearance=v['start_clearance'],
-                           min_start_goal_distance=v['min_start_goal_distance'],
-                           max_start_goal_distance=v['max_start_goal_distance'])
+    return config_from(KinematicConfig, v, radius='robot_radius')
 
 
 def lidar_config(v: dict) -> RayLidarConfig:
-    return RayLidarConfig(beams=v['lidar_beams'], fov=v['lidar_fov'],
-                          range_min=v['lidar_range_min'], range_max=v['lidar_range_max'],
-                          noise_std=v['lidar_noise_std'], x_offset=v['lidar_x_offset'])
+    return config_from(RayLidarConfig, v, prefix='lidar_')

@@ -39,16 +39,8 @@ from rl_nav_msgs.msg import Contact
 from rl_nav_msgs.srv import ResetEpisode
 from rl_nav_sim.environment.episode import ResetError, ResetResult
 from rl_nav_sim.environment.world import WorldError
-
-try:   # tf2_msgs is part of every ROS install, but not of the PyPI wheels
-    from geometry_msgs.msg import TransformStamped
-    from tf2_msgs.msg import TFMessage
-except ImportError:
-    TFMessage = None
-
-
-def yaw_quaternion(theta: float):
-    return 0.0, 0.0, math.sin(theta / 2.0), math.cos(theta / 2.0)
+from rl_nav_sim.nodes.sim_messages import (TFMessage, fill_odometry, pose_stamped,
+                                           robot_messages, transform)
 
 
 class SimRobot:
@@ -198,9 +190,9 @@ class SimNodeBase(Node):
         response.episode_id = result.episode_id
         response.seed = result.seed
         response.stamp = stamp
-        response.start_pose = self._pose_stamped(robot, result.start[:2], result.start[2],
-                                                 stamp)
-        response.goal_pose = self._pose_stamped(robot, result.goal, 0.0, stamp)
+        odom = self._frame(robot, 'odom_frame')
+        response.start_pose = pose_stamped(odom, result.start[:2], result.start[2], stamp)
+        response.goal_pose = pose_stamped(odom, result.goal, 0.0, stamp)
         obs = self.sim.observe()
         self._publish_goal(robot, obs)
         self._publish(obs, only=robot)           # first observation of the episode
@@ -211,35 +203,16 @@ class SimNodeBase(Node):
     def _frame(self, robot: SimRobot, key: str) -> str:
         return robot.ns + self.v[key]
 
-    def _pose_stamped(self, robot, xy, theta, stamp) -> PoseStamped:
-        msg = PoseStamped()
-        msg.header.stamp = stamp
-        msg.header.frame_id = self._frame(robot, 'odom_frame')
-        msg.pose.position.x, msg.pose.position.y = float(xy[0]), float(xy[1])
-        (msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z,
-         msg.pose.orientation.w) = yaw_quaternion(theta)
-        return msg
-
     def _publish_goal(self, robot: SimRobot, obs=None):
         goal = self.robot_state(obs or self.sim.observe(), robot.index)[4]
-        robot.goal_pub.publish(self._pose_stamped(robot, goal, 0.0, self._stamp()))
+        robot.goal_pub.publish(pose_stamped(self._frame(robot, 'odom_frame'), goal, 0.0,
+                                            self._stamp()))
 
     def _messages(self, robot: SimRobot):
-        """The robot's scan, odom and contact messages, built once and reused every step
-        (constructing an Odometry costs more than filling one)."""
         if robot.msgs is None:
-            c = self.sim.lidar_cfg
-            scan = LaserScan(angle_min=c.angle_min, angle_max=c.angle_max,
-                             angle_increment=c.angle_increment, time_increment=0.0,
-                             scan_time=self.v['control_period'], range_min=c.range_min,
-                             range_max=c.range_max)
-            scan.header.frame_id = self._frame(robot, 'laser_frame')
-            odom = Odometry()
-            odom.header.frame_id = self._frame(robot, 'odom_frame')
-            odom.child_frame_id = self._frame(robot, 'base_frame')
-            contact = Contact()
-            contact.header.frame_id = self._frame(robot, 'base_frame')
-            robot.msgs = (scan, odom, contact)
+            robot.msgs = robot_messages(
+                self.sim.lidar_cfg, self.v['control_period'],
+                {k: self._frame(robot, f'{k}_frame') for k in ('odom', 'base', 'laser')})
         return robot.msgs
 
     def _publish(self, obs, only: SimRobot | None = None):
@@ -254,12 +227,7 @@ class SimNodeBase(Node):
             scan.ranges = array.array('f', np.asarray(ranges, np.float32).tobytes())
             r.scan_pub.publish(scan)
 
-            odom.header.stamp = stamp
-            position, orientation = odom.pose.pose.position, odom.pose.pose.orientation
-            position.x, position.y = float(x), float(y)
-            q = yaw_quaternion(float(theta))
-            orientation.z, orientation.w = q[2], q[3]
-            odom.twist.twist.linear.x, odom.twist.twist.angular.z = float(v), float(w)
+            fill_odometry(odom, stamp, (x, y, theta), (v, w))
             r.odom_pub.publish(odom)
 
             if r.contact_pub is not None:
@@ -270,27 +238,18 @@ class SimNodeBase(Node):
                 r.contact_pub.publish(contact)
 
             if self.tf_pub is not None:
-                transforms.append(self._transform(odom.header.frame_id, odom.child_frame_id,
-                                                  (x, y, theta), stamp))
+                transforms.append(transform(odom.header.frame_id, odom.child_frame_id,
+                                            (x, y, theta), stamp))
         if transforms:
             self.tf_pub.publish(TFMessage(transforms=transforms))
-
-    def _transform(self, parent: str, child: str, pose, stamp):
-        tf = TransformStamped()
-        tf.header.stamp = stamp
-        tf.header.frame_id, tf.child_frame_id = parent, child
-        tf.transform.translation.x, tf.transform.translation.y = float(pose[0]), float(pose[1])
-        q = yaw_quaternion(float(pose[2]))
-        tf.transform.rotation.z, tf.transform.rotation.w = q[2], q[3]
-        return tf
 
     def _publish_static_tf(self):
         if self.tf_static_pub is None:
             return
         offset = (self.v.get('lidar_x_offset', 0.0), 0.0, 0.0)
         self.tf_static_pub.publish(TFMessage(transforms=[
-            self._transform(self._frame(r, 'base_frame'), self._frame(r, 'laser_frame'),
-                            offset, self._stamp()) for r in self.robots]))
+            transform(self._frame(r, 'base_frame'), self._frame(r, 'laser_frame'), offset,
+                      self._stamp()) for r in self.robots]))
 
     def close(self) -> str:
         rejected = sum(r.rejected for r in self.robots)

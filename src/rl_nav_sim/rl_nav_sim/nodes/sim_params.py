@@ -7,8 +7,8 @@ carry exactly these defaults) and turned into the core's config objects.
 from __future__ import annotations
 
 from rl_nav_common.param_table import Param, check_values
-from rl_nav_sim.nodes.common_params import (episode_params, frame_params, lidar_params,
-                                            stepping_params)
+from rl_nav_sim.nodes.common_params import (config_from, episode_params, frame_params,
+                                            lidar_params, stepping_params)
 from rl_nav_sim.physics.lidar import LidarConfig
 from rl_nav_sim.physics.robot import RobotConfig
 from rl_nav_sim.physics.simulator import SimConfig
@@ -47,22 +47,12 @@ def check(values: dict) -> None:
 
 
 def robot_config(v: dict) -> RobotConfig:
-    return RobotConfig(radius=v['robot_radius'], wheel_base=v['wheel_base'],
-                       max_linear_velocity=v['max_linear_velocity'],
-                       max_angular_velocity=v['max_angular_velocity'],
-                       max_wheel_speed=v['max_wheel_speed'],
-                       max_linear_acceleration=v['max_linear_acceleration'],
-                       max_angular_acceleration=v['max_angular_acceleration'])
+    return config_from(RobotConfig, v, radius='robot_radius')
 
 
 def lidar_config(v: dict) -> LidarConfig:
-    return LidarConfig(beams=v['lidar_beams'], fov=v['lidar_fov'],
-                       range_min=v['lidar_range_min'], range_max=v['lidar_range_max'],
-                       noise_std=v['lidar_noise_std'])
+    return config_from(LidarConfig, v, prefix='lidar_')
 
 
 def sim_config(v: dict) -> SimConfig:
-    return SimConfig(control_period=v['control_period'], substeps=v['substeps'],
-                     shared_arena=v['shared_arena'], start_clearance=v['start_clearance'],
-                     min_start_goal_distance=v['min_start_goal_distance'],
-                     max_start_goal_distance=v['max_start_goal_distance'])
+    return config_from(SimConfig, v)
