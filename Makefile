@@ -45,7 +45,7 @@ test: setup lint
 
 DEMO_ARGS ?=
 demo: setup
-	$(ENV) ros_ws/install/rl_nav_agent/lib/rl_nav_agent/demo $(DEMO_ARGS)
+	$(ENV) ros_ws/install/rl_nav_tools/lib/rl_nav_tools/demo $(DEMO_ARGS)
 
 SIM ?=
 SIM_NS ?=

@@ -162,10 +162,16 @@ def test_agent_warns_when_results_are_not_acknowledged(ros_probe):
     listener = RosProcess('rl_nav_tools', 'relay_node', ros_args=[
         '-p', 'message_type:=rl_nav_msgs/msg/EpisodeResult', '-r', 'input:=episode_results',
         '-r', 'output:=relayed_results'])
-    sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=['-p', 'world:=empty_room'])
     agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
-        '-p', 'mode:=evaluate', '-p', 'episodes:=4', '-p', 'max_steps:=60'])
+        '-p', 'mode:=evaluate', '-p', 'episodes:=6', '-p', 'max_steps:=100'])
+    node, sim = ros_probe.node, None
     try:
+        # no simulator yet, so no result: first the agent, the relay and us find each other
+        wait_for(lambda: node.count_publishers('episode_results') >= 1
+                 and node.count_subscribers('episode_results') >= 1
+                 and node.count_publishers('relayed_results') >= 1, 60.0,
+                 message='the agent and the relay')
+        sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=['-p', 'world:=empty_room'])
         # a result that went through the relay: its reader is matched with the agent
         wait_for(lambda: relayed, 60.0, message='a result relayed')
         listener.proc.send_signal(signal.SIGSTOP)
@@ -173,5 +179,5 @@ def test_agent_warns_when_results_are_not_acknowledged(ros_probe):
         assert 'not acknowledged' in agent.output() and 'episode_results' in agent.output()
     finally:
         listener.proc.send_signal(signal.SIGCONT)
-        codes = [agent.stop(), listener.stop(), sim.stop()]
-    assert codes == [0, 0, 0]
+        codes = [agent.stop(), listener.stop()] + ([sim.stop()] if sim else [])
+    assert codes == [0] * len(codes)

@@ -1,4 +1,8 @@
-"""Replay buffer for off-policy learners: a fixed-size ring of transitions in numpy."""
+"""Replay buffer for off-policy learners: a fixed-size ring of transitions in numpy.
+
+Each transition carries the discount of its bootstrap, gamma^m for a transition that sums
+m rewards (n-step returns, nstep.py; m = 1 otherwise), so one buffer holds both.
+"""
 
 from __future__ import annotations
 
@@ -6,8 +10,15 @@ import numpy as np
 import torch
 
 
+def discount_of(batch: dict, gamma: float):
+    """The batch's per-transition bootstrap discounts (gamma^m), or gamma for batches that
+    carry none."""
+    return batch['discount'] if 'discount' in batch else gamma
+
+
 class ReplayBuffer:
-    def __init__(self, obs_dim: int, act_dim: int, capacity: int, seed: int = 0):
+    def __init__(self, obs_dim: int, act_dim: int, capacity: int, seed: int = 0,
+                 gamma: float = 0.99):
         if capacity < 1:
             raise ValueError(f'replay capacity must be >= 1, got {capacity}')
         self.capacity = capacity
@@ -16,6 +27,8 @@ class ReplayBuffer:
         self.act = np.zeros((capacity, act_dim), np.float32)
         self.rew = np.zeros(capacity, np.float32)
         self.terminated = np.zeros(capacity, np.float32)
+        self.discount = np.full(capacity, gamma, np.float32)
+        self.gamma = gamma
         self.size = 0
         self.pos = 0
         self.rng = np.random.default_rng(seed)
@@ -23,15 +36,17 @@ class ReplayBuffer:
     def __len__(self):
         return self.size
 
-    def add(self, obs, act, reward, next_obs, terminated: bool):
+    def add(self, obs, act, reward, next_obs, terminated: bool, discount: float | None = None):
         """Store one transition. Only `terminated` stops bootstrapping: a truncated step's
-        next_obs is a real state whose value the target still uses."""
+        next_obs is a real state whose value the target still uses. discount: of the
+        bootstrap, gamma^m (None = gamma)."""
         i = self.pos
         self.obs[i] = obs
         self.act[i] = act
         self.rew[i] = reward
         self.next_obs[i] = next_obs
         self.terminated[i] = float(terminated)
+        self.discount[i] = self.gamma if discount is None else discount
         self.pos = (i + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
 
@@ -40,4 +55,4 @@ class ReplayBuffer:
             raise ValueError('cannot sample from an empty replay buffer')
         idx = self.rng.integers(0, self.size, size=batch_size)
         return {k: torch.from_numpy(getattr(self, k)[idx])
-                for k in ('obs', 'act', 'rew', 'next_obs', 'terminated')}
+                for k in ('obs', 'act', 'rew', 'next_obs', 'terminated', 'discount')}

@@ -3,8 +3,9 @@
 
 - twin Q networks (evaluated as one batched network) and a Polyak-averaged target (tau);
 - tanh-squashed Gaussian policy; log pi includes the tanh correction, summed over dims;
-- target: y = r + gamma * (1 - terminated) * (min Q'(s', a') - alpha * log pi(a'|s')),
-  a' ~ pi(s'); truncated transitions bootstrap (only `terminated` masks);
+- target: y = r + gamma^m * (1 - terminated) * (min Q'(s', a') - alpha * log pi(a'|s')),
+  a' ~ pi(s'), m = 1 or the steps an n-step transition sums (its `discount`, nstep.py);
+  truncated transitions bootstrap (only `terminated` masks);
 - temperature: minimise -log_alpha * (log pi + target_entropy), target_entropy = -dim(A).
 """
 
@@ -17,6 +18,7 @@ import torch
 from torch.nn import functional as F
 
 from rl_nav_agent.algorithms.networks import SquashedGaussianActor, TwinQ, seeded
+from rl_nav_agent.algorithms.replay_buffer import discount_of
 
 
 @dataclass(frozen=True)
@@ -66,8 +68,8 @@ class SAC:
             next_act, next_logp = self.actor.sample(batch['next_obs'], self.generator)
             q_next = self.q_target(batch['next_obs'], next_act).min(dim=0).values
             alpha = self.log_alpha.exp()
-            return batch['rew'] + self.cfg.gamma * (1.0 - batch['terminated']) * (
-                q_next - alpha * next_logp)
+            bootstrap = discount_of(batch, self.cfg.gamma) * (1.0 - batch['terminated'])
+            return batch['rew'] + bootstrap * (q_next - alpha * next_logp)
 
     def update(self, batch) -> dict:
         target = self.critic_target(batch)

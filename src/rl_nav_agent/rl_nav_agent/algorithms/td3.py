@@ -17,6 +17,7 @@ import torch
 from torch.nn import functional as F
 
 from rl_nav_agent.algorithms.networks import DeterministicActor, TwinQ, seeded
+from rl_nav_agent.algorithms.replay_buffer import discount_of
 
 
 @dataclass(frozen=True)
@@ -60,7 +61,8 @@ class TD3:
                                                         self.cfg.noise_clip)
                 next_act = (next_act + noise).clamp(-1.0, 1.0)
             q_next = self.q_target(batch['next_obs'], next_act).min(dim=0).values
-            return batch['rew'] + self.cfg.gamma * (1.0 - batch['terminated']) * q_next
+            bootstrap = discount_of(batch, self.cfg.gamma) * (1.0 - batch['terminated'])
+            return batch['rew'] + bootstrap * q_next
 
     def update(self, batch) -> dict:
         target = self.critic_target(batch)

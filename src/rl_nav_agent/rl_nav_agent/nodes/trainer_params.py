@@ -20,6 +20,8 @@ PARAMS = [
     Param('batch_size', 256, 'Minibatch size', low=1),
     Param('hidden', [256, 256], 'Hidden layer widths of actor and critics', low=1),
     Param('gamma', 0.99, 'Discount factor', low=0.0, high=1.0),
+    Param('n_step', 1, 'Off-policy: rewards summed into each stored transition (n-step '
+          'returns; 1 = one-step TD)', low=1, high=100),
     Param('tau', 0.005, 'Polyak averaging factor of target networks', low=0.0, high=1.0),
     Param('learning_rate', 3e-4, 'Adam learning rate', low=0.0),
     Param('n_steps', 2048, 'On-policy: transitions per update (all robots together)', low=1),
@@ -44,4 +46,4 @@ def learner_config(p: dict) -> LearnerConfig:
         learning_starts=p['learning_starts'], updates_per_step=p['updates_per_step'],
         batch_size=p['batch_size'], hidden=tuple(p['hidden']), gamma=p['gamma'],
         tau=p['tau'], lr=p['learning_rate'], seed=p['seed'], n_steps=p['n_steps'],
-        epochs=p['epochs'], minibatch_size=p['minibatch_size'])
+        epochs=p['epochs'], minibatch_size=p['minibatch_size'], n_step=p['n_step'])

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rl_nav_agent.algorithms.networks import describe
+from rl_nav_agent.algorithms.nstep import NStep
 from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer
 from rl_nav_agent.algorithms.rollout_buffer import RolloutBuffer
 from rl_nav_agent.core.weights import PolicyBundle, export_actor
@@ -47,6 +48,7 @@ class LearnerConfig:
     n_steps: int = 2048                # on-policy: transitions per update
     epochs: int = 10                   # PPO passes over a rollout
     minibatch_size: int = 64           # PPO minibatch
+    n_step: int = 1                    # off-policy: rewards summed per stored transition
 
 
 class SequenceTracker:
@@ -132,7 +134,7 @@ class LearnerBase:
             return False
         self.env_steps += 1
         self.store(*arrays, float(reward), bool(terminated), bool(truncated),
-                   int(policy_version), float(log_prob), publisher)
+                   int(policy_version), float(log_prob), publisher, sequence)
         return True
 
     def take(self, transitions) -> int:
@@ -146,7 +148,7 @@ class LearnerBase:
         return rejected
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
-              publisher):
+              publisher, sequence):
         raise NotImplementedError
 
     # ---- updates ----------------------------------------------------------------------
@@ -206,12 +208,20 @@ class LearnerBase:
 class OffPolicyLearner(LearnerBase):
     def __init__(self, cfg: LearnerConfig, obs_dim: int, act_dim: int):
         super().__init__(cfg, obs_dim, act_dim)
-        self.buffer = ReplayBuffer(obs_dim, act_dim, cfg.buffer_size, seed=cfg.seed)
+        self.buffer = ReplayBuffer(obs_dim, act_dim, cfg.buffer_size, seed=cfg.seed,
+                                   gamma=cfg.gamma)
+        self.nstep = {}                 # publisher -> NStep (n_step > 1)
         self._rate = (time.monotonic(), 0)
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
-              publisher):
-        self.buffer.add(obs, act, reward, next_obs, terminated)
+              publisher, sequence):
+        if self.cfg.n_step <= 1:
+            self.buffer.add(obs, act, reward, next_obs, terminated)
+            return
+        chain = self.nstep.setdefault(publisher, NStep(self.cfg.n_step, self.cfg.gamma))
+        for o, a, ret, nxt, term, discount in chain.add(sequence, obs, act, reward,
+                                                        next_obs, terminated, truncated):
+            self.buffer.add(o, a, ret, nxt, term, discount)
 
     def updates_due(self) -> int:
         if self.env_steps < self.cfg.learning_starts or len(self.buffer) == 0:
@@ -242,7 +252,7 @@ class OnPolicyLearner(LearnerBase):
         self.buffer = RolloutBuffer(cfg.n_steps)
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
-              publisher):
+              publisher, sequence):
         if version != self.version:     # another policy's data: not usable here
             self.dropped += 1
             return
