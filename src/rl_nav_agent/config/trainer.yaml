@@ -12,7 +12,7 @@
     batch_size: 256
     hidden: [256, 256]
     gamma: 0.99
-    n_step: 1
+    n_step: 5
     tau: 0.005
     learning_rate: 0.0003
     n_steps: 2048

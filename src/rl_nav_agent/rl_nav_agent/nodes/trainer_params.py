@@ -20,7 +20,7 @@ PARAMS = [
     Param('batch_size', 256, 'Minibatch size', low=1),
     Param('hidden', [256, 256], 'Hidden layer widths of actor and critics', low=1),
     Param('gamma', 0.99, 'Discount factor', low=0.0, high=1.0),
-    Param('n_step', 1, 'Off-policy: rewards summed into each stored transition (n-step '
+    Param('n_step', 5, 'Off-policy: rewards summed into each stored transition (n-step '
           'returns; 1 = one-step TD)', low=1, high=100),
     Param('tau', 0.005, 'Polyak averaging factor of target networks', low=0.0, high=1.0),
     Param('learning_rate', 3e-4, 'Adam learning rate', low=0.0),

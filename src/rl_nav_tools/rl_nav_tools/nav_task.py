@@ -1,7 +1,7 @@
-"""The navigation task in one process, for benchmarks and learning studies: rl_nav_sim's
-simulator core with rl_nav_agent's own observation, reward and episode code (the same
-core/episode.py the agent node runs), so figures measured here are about the same task the
-nodes learn over ROS, without the topics.
+"""The navigation task in one process, for benchmarks, learning tests and studies:
+rl_nav_sim's simulator core with rl_nav_agent's own observation, reward and episode code
+(the same core/episode.py the agent node runs), so figures measured here are about the
+task the nodes learn over ROS, without the topics.
 
     env = NavTask(seed=0)
     obs = env.reset(seed=123)
@@ -11,20 +11,14 @@ nodes learn over ROS, without the topics.
 from __future__ import annotations
 
 import math
-import pathlib
-import sys
 
 import numpy as np
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-for package in ('rl_nav_agent', 'rl_nav_sim', 'rl_nav_common'):
-    sys.path.insert(0, str(ROOT / 'src' / package))
-
-from rl_nav_agent.core.episode import Episode  # noqa: E402
-from rl_nav_agent.core.observation import ObservationConfig  # noqa: E402
-from rl_nav_agent.core.task import TaskConfig, action_to_command  # noqa: E402
-from rl_nav_common.episodes import EVAL_SEED_BASE  # noqa: E402
-from rl_nav_sim.physics.simulator import Simulator  # noqa: E402
+from rl_nav_agent.core.episode import Episode
+from rl_nav_agent.core.observation import ObservationConfig
+from rl_nav_agent.core.task import TaskConfig, action_to_command
+from rl_nav_common.episodes import EVAL_SEED_BASE
+from rl_nav_sim.physics.simulator import Simulator
 
 
 class NavTask:

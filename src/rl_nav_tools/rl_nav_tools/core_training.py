@@ -1,0 +1,66 @@
+"""Training and evaluating a learner on the navigation task in one process (nav_task.py):
+the trainer's own learner, the agent's own policy and task code, no topics. For learning
+tests, sample-efficiency studies and benchmarks; wall-clock figures come from make demo.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from rl_nav_agent.core import outcomes
+from rl_nav_agent.core.observation import ObservationConfig
+from rl_nav_agent.core.policy import Policy
+from rl_nav_agent.training.learner import LearnerConfig, make_learner
+from rl_nav_common.episodes import eval_seeds
+from rl_nav_tools.nav_task import NavTask
+
+PUBLISH_EVERY = 200     # env steps between policy versions, as the trainer publishes
+
+
+def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = ObservationConfig(),
+             world: str = 'random_obstacles') -> dict:
+    """Success and collision rates of the deterministic policy on the first `episodes`
+    held-out seeds."""
+    env = NavTask(world, seed=12345, obs_cfg=obs_cfg)
+    counts = {outcomes.GOAL: 0, outcomes.COLLISION: 0, outcomes.TIMEOUT: 0}
+    for seed in eval_seeds(episodes):
+        obs, done = env.reset(seed), False
+        while not done:
+            obs, _, term, trunc, outcome = env.step(policy.act(obs, deterministic=True)[0])
+            done = term or trunc
+        counts[outcome] += 1
+    return {'success': counts[outcomes.GOAL] / episodes,
+            'collision': counts[outcomes.COLLISION] / episodes}
+
+
+def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = ObservationConfig(),
+          seed: int = 0, on_point=None, eval_every: int = 0, eval_episodes: int = 50,
+          world: str = 'random_obstacles', noise: float = 0.1):
+    """Train an off-policy learner for `steps` environment steps; returns (policy, curve),
+    curve the evaluations every eval_every steps and at the end (on_point(point) each)."""
+    env = NavTask(world, seed=seed, obs_cfg=obs_cfg)
+    learner = make_learner(cfg, env.obs_dim, 2)
+    policy = Policy(env.obs_dim, 2, seed=seed)
+    rng = np.random.default_rng([seed, 3])
+    obs, t0, curve = env.reset(), time.monotonic(), []
+    for step in range(1, steps + 1):
+        _, logp, raw = policy.act(obs)
+        if policy.actor is not None and policy.actor.kind == 'deterministic':
+            raw = np.clip(raw + rng.normal(0, noise, 2), -1, 1).astype(np.float32)
+        nxt, reward, term, trunc, _ = env.step(raw)
+        learner.add('robot', step, obs, raw, reward, nxt, term, trunc, policy.version, logp)
+        obs = env.reset() if (term or trunc) else nxt
+        learner.update(learner.updates_due())
+        if step % PUBLISH_EVERY == 0 and learner.updates:
+            policy.load(learner.new_policy_version())
+        if (eval_every and step % eval_every == 0) or step == steps:
+            policy.load(learner.new_policy_version())
+            point = {'steps': step, 'updates': learner.updates,
+                     'wall_s': round(time.monotonic() - t0, 1),
+                     **evaluate(policy, eval_episodes, obs_cfg, world)}
+            curve.append(point)
+            if on_point:
+                on_point(point)
+    return policy, curve
