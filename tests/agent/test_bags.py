@@ -7,7 +7,7 @@ import yaml
 from mcap.reader import make_reader
 from rosbags.rosbag2 import Reader
 
-from rl_nav_agent.bags.replay import fill_replay_buffer, iter_transitions
+from rl_nav_agent.bags.replay import fill_replay_buffer, iter_messages, iter_transitions
 from rl_nav_agent.bags.typestore import make_typestore
 from rl_nav_agent.bags.writer import SplitBagWriter, split_paths
 from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer
@@ -86,3 +86,23 @@ def test_refuses_to_overwrite_and_unknown_storage(tmp_path):
         SplitBagWriter(tmp_path / 'rec', STORE)
     with pytest.raises(ValueError, match='storage'):
         SplitBagWriter(tmp_path / 'other', STORE, 'rosbag1')
+
+
+def test_a_type_filter_skips_splits_without_that_type(tmp_path):
+    """A split that has no connection of the asked type yields nothing (rosbags reads
+    every connection when given an empty list: the filter must not pass that on)."""
+    writer = SplitBagWriter(tmp_path / 'rec', STORE, 'mcap', max_messages=3)
+    writer.add_topic('/transitions', T)
+    for i in range(3):                                   # split 0: transitions only
+        raw = bytes(STORE.serialize_cdr(transition(i), T))
+        writer.write('/transitions', (i + 1) * 1000, raw)
+    clock = 'rosgraph_msgs/msg/Clock'
+    writer.add_topic('/clock', clock)
+    Clock, Time = STORE.types[clock], STORE.types['builtin_interfaces/msg/Time']
+    for i in range(3):                                   # split 1: clock only
+        writer.write('/clock', (i + 10) * 1000,
+                     bytes(STORE.serialize_cdr(Clock(clock=Time(sec=i, nanosec=0)), clock)))
+    writer.close()
+    got = list(iter_messages([tmp_path / 'rec'], {clock}))
+    assert [m.clock.sec for _, _, _, m in got] == [0, 1, 2]
+    assert all(msgtype == clock for _, msgtype, _, _ in got)

@@ -20,6 +20,8 @@ def iter_messages(paths, msgtypes=None, typestore=None):
             with Reader(bag) as reader:
                 conns = [c for c in reader.connections
                          if msgtypes is None or c.msgtype in msgtypes]
+                if not conns:           # (rosbags reads every connection when given none)
+                    continue
                 for conn, t, raw in reader.messages(connections=conns):
                     yield conn.topic, conn.msgtype, t, store.deserialize_cdr(raw, conn.msgtype)
 
