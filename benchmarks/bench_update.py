@@ -5,6 +5,7 @@ configuration. Run it alone (nothing else timed at the same time).
 
     python benchmarks/bench_update.py --hidden 128,256 --batch 256,1024 --threads 1,2
     python benchmarks/bench_update.py --compile      # also the torch.compile'd update
+    python benchmarks/bench_update.py --adam fused,foreach   # Adam's fused kernel or not
 """
 
 import argparse
@@ -45,9 +46,21 @@ def flops_per_update(hidden, batch):
     return 2 * macs * batch
 
 
-def measure(hidden, batch, threads, compiled, seconds, buf):
+def use_adam(sac, implementation):
+    """Rebuild the SAC's optimisers with Adam's 'fused' (the default) or 'foreach' kernel."""
+    if implementation == 'fused':
+        return
+    kind = {'foreach': {'foreach': True}, 'loop': {'foreach': False}}[implementation]
+    for name in ('actor_opt', 'critic_opt', 'alpha_opt'):
+        old = getattr(sac, name)
+        params = [p for group in old.param_groups for p in group['params']]
+        setattr(sac, name, torch.optim.Adam(params, lr=old.param_groups[0]['lr'], **kind))
+
+
+def measure(hidden, batch, threads, compiled, seconds, buf, adam='fused'):
     torch.set_num_threads(threads)
     sac = SAC(OBS, ACT, SACConfig(hidden=hidden, batch_size=batch))
+    use_adam(sac, adam)
     update = sac.update
     t_compile = 0.0
     if compiled:
@@ -63,6 +76,7 @@ def measure(hidden, batch, threads, compiled, seconds, buf):
         n += 1
     dt = (time.perf_counter() - t0) / n
     return {'hidden': list(hidden), 'batch': batch, 'threads': threads, 'compiled': compiled,
+            'adam': adam,
             'ms_per_update': round(dt * 1e3, 3), 'updates_per_s': round(1 / dt, 1),
             'samples_per_s': round(batch / dt), 'gflops': round(
                 flops_per_update(hidden, batch) / dt / 1e9, 1),
@@ -75,6 +89,7 @@ def main():
     ap.add_argument('--batch', default='256,512,1024')
     ap.add_argument('--threads', default='1')
     ap.add_argument('--compile', action='store_true')
+    ap.add_argument('--adam', default='fused', help='fused, foreach and/or loop')
     ap.add_argument('--seconds', type=float, default=5.0)
     args = ap.parse_args()
     buf = filled_buffer()
@@ -82,8 +97,9 @@ def main():
         for batch in (int(b) for b in args.batch.split(',')):
             for threads in (int(t) for t in args.threads.split(',')):
                 for compiled in ((False, True) if args.compile else (False,)):
-                    print(json.dumps(measure((width, width), batch, threads, compiled,
-                                             args.seconds, buf)), flush=True)
+                    for adam in args.adam.split(','):
+                        print(json.dumps(measure((width, width), batch, threads, compiled,
+                                                 args.seconds, buf, adam)), flush=True)
 
 
 if __name__ == '__main__':

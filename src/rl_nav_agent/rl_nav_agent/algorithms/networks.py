@@ -14,6 +14,12 @@ LOG_STD_MIN, LOG_STD_MAX = -5.0, 2.0
 ACTIVATIONS = {'relu': nn.ReLU, 'tanh': nn.Tanh}
 
 
+def adam(params, lr: float, eps: float = 1e-8) -> torch.optim.Adam:
+    """Adam with the fused kernel (one pass over all tensors): on this CPU a step costs
+    about a third of the foreach implementation's (benchmarks/bench_update.py --adam)."""
+    return torch.optim.Adam(params, lr=lr, eps=eps, fused=True)
+
+
 def mlp(in_dim: int, out_dim: int, hidden, activation: str = 'relu') -> nn.Sequential:
     layers, last = [], in_dim
     for width in hidden:

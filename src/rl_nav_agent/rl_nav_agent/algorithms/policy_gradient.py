@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from rl_nav_agent.algorithms.networks import GaussianActor, ValueNetwork, seeded
+from rl_nav_agent.algorithms.networks import GaussianActor, ValueNetwork, adam, seeded
 from rl_nav_agent.algorithms.normalizer import RunningMeanStd
 from rl_nav_agent.algorithms.rollout_buffer import gae
 
@@ -58,8 +58,8 @@ class PolicyGradient:
             orthogonal_init(self.generator, self.critic.net, head_gain=1.0)
         else:
             seeded(self.generator, self.actor, self.critic)
-        self.opt = torch.optim.Adam(list(self.actor.parameters())
-                                    + list(self.critic.parameters()), lr=cfg.lr, eps=1e-5)
+        self.opt = adam(list(self.actor.parameters()) + list(self.critic.parameters()),
+                        cfg.lr, eps=1e-5)
         self.obs_rms = RunningMeanStd(obs_dim) if cfg.normalize_obs else None
         self.updates = 0          # gradient steps
         self.iterations = 0       # rollouts consumed

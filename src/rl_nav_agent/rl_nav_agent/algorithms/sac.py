@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import torch
 from torch.nn import functional as F
 
-from rl_nav_agent.algorithms.networks import SquashedGaussianActor, TwinQ, seeded
+from rl_nav_agent.algorithms.networks import SquashedGaussianActor, TwinQ, adam, seeded
 from rl_nav_agent.algorithms.replay_buffer import discount_of
 
 
@@ -49,14 +49,13 @@ class SAC:
         self.q_target.requires_grad_(False)
         self._q_params = list(self.q.parameters())
         self._q_target_params = list(self.q_target.parameters())
-        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.actor_lr,
-                                          foreach=True)
-        self.critic_opt = torch.optim.Adam(self._q_params, lr=cfg.critic_lr, foreach=True)
+        self.actor_opt = adam(self.actor.parameters(), cfg.actor_lr)
+        self.critic_opt = adam(self._q_params, cfg.critic_lr)
         self.target_entropy = (-float(act_dim) if cfg.target_entropy is None
                                else cfg.target_entropy)
         self.log_alpha = torch.tensor(float(torch.log(torch.tensor(cfg.initial_alpha))),
                                       requires_grad=True)
-        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg.alpha_lr, foreach=True)
+        self.alpha_opt = adam([self.log_alpha], cfg.alpha_lr)
         self.updates = 0
 
     @property

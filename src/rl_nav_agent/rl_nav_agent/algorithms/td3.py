@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import torch
 from torch.nn import functional as F
 
-from rl_nav_agent.algorithms.networks import DeterministicActor, TwinQ, seeded
+from rl_nav_agent.algorithms.networks import DeterministicActor, TwinQ, adam, seeded
 from rl_nav_agent.algorithms.replay_buffer import discount_of
 
 
@@ -46,9 +46,8 @@ class TD3:
         seeded(self.generator, self.actor, self.q)
         self.actor_target = copy.deepcopy(self.actor).requires_grad_(False)
         self.q_target = copy.deepcopy(self.q).requires_grad_(False)
-        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.actor_lr,
-                                          foreach=True)
-        self.critic_opt = torch.optim.Adam(self.q.parameters(), lr=cfg.critic_lr, foreach=True)
+        self.actor_opt = adam(self.actor.parameters(), cfg.actor_lr)
+        self.critic_opt = adam(self.q.parameters(), cfg.critic_lr)
         self.updates = 0
         self._actor_loss = 0.0
 
