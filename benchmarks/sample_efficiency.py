@@ -9,6 +9,7 @@ evaluation and a final one. The figures are per step and per update, so runs may
 the cores; wall time is reported but is not the point (make demo gives wall-clock figures).
 
     python benchmarks/sample_efficiency.py --steps 120000 --utd 0.42 --n-step 3
+    python benchmarks/sample_efficiency.py --n-step 5 --demos 60 --demo-fraction 0.25 --bc 1
 """
 
 import argparse
@@ -25,6 +26,7 @@ for package in ('rl_nav_tools', 'rl_nav_agent', 'rl_nav_sim', 'rl_nav_common'):
 from rl_nav_agent.core.observation import ObservationConfig  # noqa: E402
 from rl_nav_agent.training.learner import LearnerConfig  # noqa: E402
 from rl_nav_tools.core_training import train  # noqa: E402
+from rl_nav_tools.demonstrations import expert_transitions  # noqa: E402
 
 
 def main():
@@ -42,6 +44,13 @@ def main():
     ap.add_argument('--sectors', type=int, default=20, help='lidar sectors in the observation')
     ap.add_argument('--eval-every', type=int, default=20_000)
     ap.add_argument('--eval-episodes', type=int, default=50)
+    ap.add_argument('--demos', type=int, default=0,
+                    help='expert demonstration episodes (rl_nav_tools/demonstrations.py)')
+    ap.add_argument('--demo-noise', type=float, default=0.1)
+    ap.add_argument('--demo-fraction', type=float, default=0.0,
+                    help='minibatch share of demonstrations (0: demos into the replay buffer)')
+    ap.add_argument('--bc', type=float, default=0.0, help='behaviour-cloning weight')
+    ap.add_argument('--bc-updates', type=int, default=20_000)
     ap.add_argument('--label', default='')
     args = ap.parse_args()
     torch.set_num_threads(1)
@@ -49,8 +58,12 @@ def main():
                         hidden=tuple(int(h) for h in args.hidden.split(',')),
                         batch_size=args.batch, updates_per_step=args.utd, gamma=args.gamma,
                         lr=args.lr, learning_starts=args.learning_starts, seed=args.seed,
-                        n_step=args.n_step)
-    _, curve = train(cfg, args.steps, ObservationConfig(sectors=args.sectors), args.seed,
+                        n_step=args.n_step, demo_fraction=args.demo_fraction,
+                        bc_weight=args.bc, bc_updates=args.bc_updates)
+    obs_cfg = ObservationConfig(sectors=args.sectors)
+    demos = list(expert_transitions(args.demos, 1000 + args.seed, args.demo_noise,
+                                    obs_cfg=obs_cfg)) if args.demos else []
+    _, curve = train(cfg, args.steps, obs_cfg, args.seed, demonstrations=demos,
                      on_point=lambda p: print(json.dumps({'label': args.label, **p}),
                                               flush=True),
                      eval_every=args.eval_every, eval_episodes=args.eval_episodes)

@@ -12,13 +12,18 @@ pytestmark = pytest.mark.ros
 def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
     short = ['--runs', str(tmp_path), '--name', 'short', '--budget', '20',
              '--eval-episodes', '2', '--learning-starts', '200', '--hidden', '32,32',
-             '--window', '10', '--progress-every', '2']
+             '--window', '10', '--progress-every', '2', '--demonstrations', '3']
     demo = RosProcess('rl_nav_tools', 'demo', args=short)
     assert demo.wait(timeout=400) == 0, demo.output()[-3000:]
     run = tmp_path / 'short'
     summary = json.loads((run / 'summary.json').read_text())
     assert summary['simulator'] == 'sim_node' and summary['env_steps'] > 200
     assert summary['gradient_steps'] > 0
+    assert summary['demonstrations']['episodes'] == 3       # made inside the budget
+    assert summary['demonstrations']['transitions'] > 0
+    assert list((run / 'demonstrations').glob('*/metadata.yaml'))
+    assert 'kept' in (run / 'logs' / 'trainer.log').read_text()
+    assert set(summary['rolling_success_reached_s']) == {'80%', '90%', '95%'}
     assert summary['eval']['episodes'] == 2
     assert summary['cross_eval']['simulator'] == 'kinematic_sim'
     assert summary['cross_eval']['episodes'] == 2

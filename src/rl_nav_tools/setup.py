@@ -16,5 +16,6 @@ setup(
         'bag_summary = rl_nav_tools.bag_summary:main',
         'evaluate = rl_nav_tools.evaluate:main',
         'demo = rl_nav_tools.demo:main',
+        'demonstrations = rl_nav_tools.demonstrations:main',
     ]},
 )

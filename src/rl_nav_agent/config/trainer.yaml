@@ -23,5 +23,9 @@
     stats_period: 2.0
     max_updates_per_tick: 4
     warm_start_bags: [""]
+    demonstration_bags: [""]
+    demo_fraction: 0.25
+    bc_weight: 1.0
+    bc_updates: 20000
     torch_threads: 1
     tensorboard: true

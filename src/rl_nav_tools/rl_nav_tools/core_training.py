@@ -37,11 +37,15 @@ def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = Observa
 
 def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = ObservationConfig(),
           seed: int = 0, on_point=None, eval_every: int = 0, eval_episodes: int = 50,
-          world: str = 'random_obstacles', noise: float = 0.1):
+          world: str = 'random_obstacles', noise: float = 0.1, demonstrations=()):
     """Train an off-policy learner for `steps` environment steps; returns (policy, curve),
-    curve the evaluations every eval_every steps and at the end (on_point(point) each)."""
+    curve the evaluations every eval_every steps and at the end (on_point(point) each).
+    demonstrations: Transition-like records given to the learner first (demo_fraction > 0:
+    as demonstrations, else into the replay buffer)."""
     env = NavTask(world, seed=seed, obs_cfg=obs_cfg)
     learner = make_learner(cfg, env.obs_dim, 2)
+    if demonstrations:
+        learner.demonstrate(demonstrations, into_replay=cfg.demo_fraction <= 0)
     policy = Policy(env.obs_dim, 2, seed=seed)
     rng = np.random.default_rng([seed, 3])
     obs, t0, curve = env.reset(), time.monotonic(), []

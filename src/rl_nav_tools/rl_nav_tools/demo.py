@@ -31,6 +31,7 @@ from rl_nav_tools.launcher import Launcher
 
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 SIMULATORS = ('sim_node', 'kinematic_sim')
+THRESHOLDS = (0.8, 0.9, 0.95)     # rolling success marks whose first time summary.json gives
 
 
 def parse(argv):
@@ -53,6 +54,11 @@ def parse(argv):
     ap.add_argument('--nice', type=int, default=5, help='lower the CPU priority of sim and '
                     'agent by this much, so the learner gets the cores it needs')
     ap.add_argument('--learning-starts', type=int, default=2000)
+    ap.add_argument('--demonstrations', type=int, default=60,
+                    help='expert demonstration episodes made first (inside the budget) and '
+                    'given to the trainer as demonstration_bags; 0 = none')
+    ap.add_argument('--demo-noise', type=float, default=0.1,
+                    help='action noise std of the demonstrations')
     ap.add_argument('--progress-every', type=float, default=5.0, help='seconds')
     ap.add_argument('--fresh', action='store_true', help='ignore an existing checkpoint')
     ap.add_argument('--eval-only', action='store_true', help='no training: evaluate the '
@@ -116,18 +122,43 @@ def cross_evaluate(launcher, simulator: str, args, run: pathlib.Path) -> dict:
     return result
 
 
+def make_demonstrations(args, run: pathlib.Path, summary: dict) -> list[str]:
+    """The expert's demonstration bag of this run (made once; a resumed run reuses it)."""
+    if args.demonstrations <= 0:
+        return []
+    bag = run / 'demonstrations'
+    if bag.exists() and any(bag.iterdir()):
+        print(f'demo: reusing the demonstrations in {bag}', flush=True)
+        return [str(bag)]
+    from rl_nav_tools.demonstrations import Summary, expert_transitions, write_bag
+    t0, made = time.monotonic(), Summary()
+    write_bag(bag, expert_transitions(args.demonstrations, 1000 + args.seed, args.demo_noise,
+                                      args.world, summary=made))
+    summary['demonstrations'] = {'episodes': made.episodes, 'transitions': made.transitions,
+                                 'expert_success': round(made.success, 3),
+                                 'seconds': round(time.monotonic() - t0, 1)}
+    print(f'demo: {made.episodes} expert demonstrations ({made.transitions} transitions, '
+          f'expert success {made.success:.0%}) in {time.monotonic() - t0:.0f} s -> {bag}',
+          flush=True)
+    return [str(bag)]
+
+
 def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
     """Trainer and agent against the running simulator until the success target or the
-    budget; the trainer writes checkpoint.pt as it stops."""
+    budget (which includes making the demonstrations); the trainer writes checkpoint.pt as
+    it stops."""
+    start = time.monotonic()
+    demos = make_demonstrations(args, run, summary)
     hidden = '[' + args.hidden + ']'
     launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=[
         '-p', f'run_dir:={run}', '-p', f'seed:={args.seed}', '-p', f'hidden:={hidden}',
-        '-p', f'learning_starts:={args.learning_starts}', '-p', 'use_sim_time:=true'])
+        '-p', f'learning_starts:={args.learning_starts}', '-p', 'use_sim_time:=true',
+        '-p', 'demonstration_bags:=' + (f"[{','.join(demos)}]" if demos else "['']")])
     launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=[
         '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true'], nice=args.nice)
-    start = time.monotonic()
     last = (start, 0)
     reached = False
+    thresholds = {}         # rolling training success mark -> wall s since the start
     while time.monotonic() - start < args.budget:
         monitor.spin_for(args.progress_every)
         for name in ('sim', 'trainer', 'agent'):
@@ -144,11 +175,17 @@ def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
               f'{monitor.rate(EpisodeResult.OUTCOME_COLLISION):6.1%}  policy v'
               f'{s.policy_version if s else 0}  updates {s.gradient_steps if s else 0} '
               f'({s.updates_per_second if s else 0:.0f}/s)', flush=True)
-        if len(monitor.results) >= args.window and success >= args.target_success:
-            reached = True
-            break
+        if len(monitor.results) >= args.window:
+            for mark in THRESHOLDS:
+                if success >= mark and mark not in thresholds:
+                    thresholds[mark] = round(now - start, 1)
+            if success >= args.target_success:
+                reached = True
+                break
     summary.update({'train_wall_s': round(time.monotonic() - start, 1),
                     'target_reached': reached,
+                    'rolling_success_reached_s': {f'{m:.0%}': thresholds.get(m)
+                                                  for m in THRESHOLDS},
                     'train_episodes': monitor.episodes,
                     'train_success_last_window': monitor.rate(
                         EpisodeResult.OUTCOME_GOAL_REACHED),

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import torch
 from torch.nn import functional as F
 
+from rl_nav_agent.algorithms.bc import bc_loss
 from rl_nav_agent.algorithms.networks import SquashedGaussianActor, TwinQ, adam, seeded
 from rl_nav_agent.algorithms.replay_buffer import discount_of
 
@@ -83,7 +84,7 @@ class SAC:
         act, logp = self.actor.sample(batch['obs'], self.generator)
         q_pi = self.q(batch['obs'], act).min(dim=0).values
         alpha = self.log_alpha.exp().detach()
-        actor_loss = (alpha * logp - q_pi).mean()
+        actor_loss = (alpha * logp - q_pi).mean() + bc_loss(self.actor, batch, q_pi)
         self.actor_opt.zero_grad(set_to_none=True)
         actor_loss.backward()
         self.actor_opt.step()

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import torch
 from torch.nn import functional as F
 
+from rl_nav_agent.algorithms.bc import bc_loss
 from rl_nav_agent.algorithms.networks import DeterministicActor, TwinQ, adam, seeded
 from rl_nav_agent.algorithms.replay_buffer import discount_of
 
@@ -73,7 +74,8 @@ class TD3:
         self.updates += 1
         if self.updates % self.cfg.policy_delay == 0:
             self.q.requires_grad_(False)
-            actor_loss = -self.q(batch['obs'], self.actor(batch['obs']))[0].mean()
+            q_pi = self.q(batch['obs'], self.actor(batch['obs']))[0]
+            actor_loss = -q_pi.mean() + bc_loss(self.actor, batch, q_pi)
             self.actor_opt.zero_grad(set_to_none=True)
             actor_loss.backward()
             self.actor_opt.step()

@@ -75,12 +75,12 @@ class TrainerNode(Node):
             self._make_learner(resumed.obs_dim, resumed.act_dim, learner=resumed)
             self.last_published = self.last_checkpoint = self.learner.updates
             self._publish_new_version()
-        bags = [b for b in p['warm_start_bags'] if b]
-        if bags and self.learner is None:   # the bag's transitions tell the dimensions
+        bags = [b for b in p['warm_start_bags'] + p['demonstration_bags'] if b]
+        if bags and self.learner is None:   # the bags' transitions tell the dimensions
             from rl_nav_agent.bags.replay import iter_transitions
             first = next(iter_transitions(bags), None)
             if first is None:
-                self.get_logger().warning(f'warm_start_bags {bags}: no transition recorded')
+                self.get_logger().warning(f'bags {bags}: no transition recorded')
             else:
                 self._make_learner(len(first.observation), len(first.action))
         self.get_logger().info(f"{p['algorithm']} trainer, run folder {self.run_dir}"
@@ -90,15 +90,18 @@ class TrainerNode(Node):
     # ---- learner ----------------------------------------------------------------------
     def _make_learner(self, obs_dim: int, act_dim: int, learner=None):
         self.learner = learner or make_learner(self.cfg, obs_dim, act_dim)
-        bags = [b for b in self.p['warm_start_bags'] if b]
-        if bags and not self.learner.on_policy:
-            from rl_nav_agent.bags.replay import fill_replay_buffer
-            n = fill_replay_buffer(self.learner.buffer, bags)
-            self.get_logger().info(f'replay buffer warm-started with {n} transitions from '
-                                   f'{bags}')
-        elif bags:
-            self.get_logger().warning('warm_start_bags ignored: on-policy learners use only '
-                                      'their own current data')
+        for name, into_replay in (('warm_start_bags', True), ('demonstration_bags', False)):
+            bags = [b for b in self.p[name] if b]
+            if bags and self.learner.on_policy:
+                self.get_logger().warning(f'{name} ignored: on-policy learners use only '
+                                          'their own current data')
+            elif bags:
+                from rl_nav_agent.bags.replay import iter_transitions
+                n, bad = self.learner.demonstrate(iter_transitions(bags), into_replay)
+                what = ('replay buffer warm-started with {} transitions' if into_replay
+                        else 'kept {} demonstration transitions')
+                self.get_logger().info(what.format(n) + f' from {bags}'
+                                       + (f' ({bad} unusable ones skipped)' if bad else ''))
         if self.learner.on_policy and self.learner.version == 0:
             self._publish_new_version()   # on-policy: agents must act with version 1
 

@@ -34,6 +34,14 @@ PARAMS = [
           'ticks', low=1),
     Param('warm_start_bags', [''], 'Recordings (bags or folders of splits) whose transitions '
           "pre-fill the replay buffer of an off-policy learner ([''] = none)"),
+    Param('demonstration_bags', [''], 'Recordings of expert demonstrations (rl_nav_tools '
+          'demonstrations): an off-policy learner keeps them in a buffer of their own, draws '
+          "demo_fraction of every minibatch from it and clones them ([''] = none)"),
+    Param('demo_fraction', 0.25, 'Share of each minibatch drawn from the demonstrations',
+          low=0.0, high=1.0),
+    Param('bc_weight', 1.0, 'Behaviour-cloning weight on demonstration rows at the first '
+          'update, times mean |Q| (scale-free, as TD3+BC); 0 = no cloning', low=0.0),
+    Param('bc_updates', 20_000, 'Updates over which bc_weight falls linearly to 0', low=0),
     Param('torch_threads', 1, 'torch intra-op threads', low=1),
     Param('tensorboard', True, 'Also log to <run_dir>/tensorboard when tensorboard is '
           'installed'),
@@ -46,4 +54,6 @@ def learner_config(p: dict) -> LearnerConfig:
         learning_starts=p['learning_starts'], updates_per_step=p['updates_per_step'],
         batch_size=p['batch_size'], hidden=tuple(p['hidden']), gamma=p['gamma'],
         tau=p['tau'], lr=p['learning_rate'], seed=p['seed'], n_steps=p['n_steps'],
-        epochs=p['epochs'], minibatch_size=p['minibatch_size'], n_step=p['n_step'])
+        epochs=p['epochs'], minibatch_size=p['minibatch_size'], n_step=p['n_step'],
+        demo_fraction=p['demo_fraction'], bc_weight=p['bc_weight'],
+        bc_updates=p['bc_updates'])

@@ -8,6 +8,10 @@ transitions), policy versions, weights export and checkpoints. The trainer asks 
 - OffPolicyLearner (SAC, TD3, DDPG): a replay buffer; once `learning_starts` transitions
   have arrived it keeps `updates_per_step` gradient updates per received transition (the
   update-to-data ratio). Truncated transitions bootstrap; only `terminated` masks.
+  Demonstrations (`demonstrate`, from bags) go to a buffer of their own: `demo_fraction`
+  of every minibatch is drawn from it, and the actor's loss adds a behaviour-cloning term
+  on those rows (`bc_weight`, annealed linearly to 0 over `bc_updates` updates), so the
+  final policy is the reinforcement learner's own.
 - OnPolicyLearner (PPO, A2C, REINFORCE): learns only from transitions of the current policy
   version (others are dropped and counted), one update per `n_steps` transitions, after
   which the trainer publishes a new version.
@@ -19,6 +23,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+import torch
 
 from rl_nav_agent.algorithms.networks import describe
 from rl_nav_agent.algorithms.nstep import NStep
@@ -49,6 +54,9 @@ class LearnerConfig:
     epochs: int = 10                   # PPO passes over a rollout
     minibatch_size: int = 64           # PPO minibatch
     n_step: int = 1                    # off-policy: rewards summed per stored transition
+    demo_fraction: float = 0.0         # off-policy: share of each minibatch from demonstrations
+    bc_weight: float = 0.0             # behaviour cloning on demonstration rows, at update 0
+    bc_updates: int = 20_000           # ... annealed linearly to 0 over this many updates
 
 
 class SequenceTracker:
@@ -210,18 +218,70 @@ class OffPolicyLearner(LearnerBase):
         super().__init__(cfg, obs_dim, act_dim)
         self.buffer = ReplayBuffer(obs_dim, act_dim, cfg.buffer_size, seed=cfg.seed,
                                    gamma=cfg.gamma)
-        self.nstep = {}                 # publisher -> NStep (n_step > 1)
+        self.nstep = {}                 # (buffer, publisher) -> NStep (n_step > 1)
+        self.demos = None               # ReplayBuffer of demonstrations, once given some
         self._rate = (time.monotonic(), 0)
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
-              publisher, sequence):
+              publisher, sequence, buffer=None):
+        buffer = self.buffer if buffer is None else buffer
         if self.cfg.n_step <= 1:
-            self.buffer.add(obs, act, reward, next_obs, terminated)
+            buffer.add(obs, act, reward, next_obs, terminated)
             return
-        chain = self.nstep.setdefault(publisher, NStep(self.cfg.n_step, self.cfg.gamma))
+        chain = self.nstep.setdefault((id(buffer), publisher),
+                                      NStep(self.cfg.n_step, self.cfg.gamma))
         for o, a, ret, nxt, term, discount in chain.add(sequence, obs, act, reward,
                                                         next_obs, terminated, truncated):
-            self.buffer.add(o, a, ret, nxt, term, discount)
+            buffer.add(o, a, ret, nxt, term, discount)
+
+    def demonstrate(self, transitions, into_replay: bool = False) -> tuple[int, int]:
+        """Store recorded transitions (rl_nav_msgs/Transition-like) as demonstrations, with
+        the same validation and n-step chaining as live ones; they count neither as
+        environment steps nor in the publishers' sequences. into_replay: into the replay
+        buffer itself instead (a plain warm start). Returns (stored, rejected)."""
+        if into_replay:
+            buffer = self.buffer
+        else:
+            if self.demos is None:
+                self.demos = ReplayBuffer(self.obs_dim, self.act_dim, self.cfg.buffer_size,
+                                          seed=self.cfg.seed + 1, gamma=self.cfg.gamma)
+            buffer = self.demos
+        stored = rejected = 0
+        for t in transitions:
+            arrays = usable(self.obs_dim, self.act_dim, t.observation, t.action, t.reward,
+                            t.next_observation)
+            if arrays is None:
+                rejected += 1
+                continue
+            self.store(*arrays, float(t.reward), bool(t.terminated), bool(t.truncated), 0,
+                       0.0, 'demo/' + t.robot_id, int(t.sequence), buffer)
+            stored += 1
+        for key in [k for k in self.nstep if k[0] == id(buffer) and k[1].startswith('demo/')]:
+            for o, a, ret, nxt, term, discount in self.nstep.pop(key).flush():
+                buffer.add(o, a, ret, nxt, term, discount)
+        return stored, rejected
+
+    def bc_weight(self) -> float:
+        """The behaviour-cloning weight of the next update (0 without demonstrations)."""
+        if self.demos is None or not self.cfg.bc_weight or self.cfg.bc_updates <= 0:
+            return 0.0
+        return self.cfg.bc_weight * max(0.0, 1.0 - self.updates / self.cfg.bc_updates)
+
+    def minibatch(self) -> dict:
+        """A minibatch of the replay buffer, demo_fraction of it (rounded) demonstrations
+        when there are any; `demo` marks those rows, `bc_weight` is the cloning weight."""
+        size = self.cfg.batch_size
+        k = 0
+        if self.demos is not None and len(self.demos):
+            k = int(round(size * self.cfg.demo_fraction))
+        if k == 0:
+            return self.buffer.sample(size)
+        online, demos = self.buffer.sample(size - k), self.demos.sample(k)
+        batch = {key: torch.cat([online[key], demos[key]]) for key in online}
+        batch['demo'] = torch.cat([torch.zeros(size - k, dtype=torch.bool),
+                                   torch.ones(k, dtype=torch.bool)])
+        batch['bc_weight'] = self.bc_weight()
+        return batch
 
     def updates_due(self) -> int:
         if self.env_steps < self.cfg.learning_starts or len(self.buffer) == 0:
@@ -231,7 +291,7 @@ class OffPolicyLearner(LearnerBase):
 
     def update(self, n: int) -> int:
         for _ in range(n):
-            self.update_on(self.buffer.sample(self.cfg.batch_size))
+            self.update_on(self.minibatch())
         return n
 
     def update_on(self, batch: dict):

@@ -1,0 +1,166 @@
+"""Expert demonstrations: the map-aware expert (expert.py) drives the navigation task
+(nav_task.py: the agent's own observation, reward and episode code over the simulator
+core) on training seeds, and its transitions are written to a rosbag2 bag of
+rl_nav_msgs/TransitionBatch, the recorder's format, which `trainer_node` reads with
+`warm_start_bags` (and, with `demo_fraction` > 0, keeps as demonstrations).
+
+    demonstrations --episodes 60 --out runs/demo/demonstrations
+    demonstrations --episodes 60 --noise 0.2 --seed 3 --out /tmp/demos --world maze
+
+Every episode runs to its end, whatever the outcome (a collision is a lesson too); the
+summary line gives the expert's own success rate. Episode seeds are training seeds
+(never the held-out evaluation seeds) drawn from --seed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import pathlib
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rl_nav_agent.core import outcomes
+from rl_nav_agent.core.observation import ObservationConfig
+from rl_nav_common.episodes import EVAL_SEED_BASE
+from rl_nav_tools.expert import Expert
+from rl_nav_tools.nav_task import NavTask
+
+TOPIC = '/demonstrations'
+BATCH = 'rl_nav_msgs/msg/TransitionBatch'
+ROBOT_ID = 'expert'
+
+
+@dataclass
+class Record:
+    """The fields of rl_nav_msgs/Transition that learners read."""
+    robot_id: str
+    episode_id: int
+    step: int
+    sequence: int
+    observation: np.ndarray
+    action: np.ndarray
+    reward: float
+    next_observation: np.ndarray
+    terminated: bool
+    truncated: bool
+    stamp_ns: int = 0
+    policy_version: int = 0
+    log_prob: float = math.nan
+
+
+@dataclass
+class Summary:
+    episodes: int = 0
+    transitions: int = 0
+    outcomes: dict = field(default_factory=dict)
+
+    @property
+    def success(self) -> float:
+        return self.outcomes.get('goal', 0) / max(self.episodes, 1)
+
+
+def expert_transitions(episodes: int, seed: int = 0, noise: float = 0.1,
+                       world: str = 'random_obstacles',
+                       obs_cfg: ObservationConfig = ObservationConfig(),
+                       summary: Summary | None = None):
+    """Yield the expert's transitions (Record) over `episodes` training episodes; Gaussian
+    noise of std `noise` is added to its actions (clipped to [-1, 1]), and the transition
+    records the action actually executed."""
+    env = NavTask(world, seed=seed, obs_cfg=obs_cfg)
+    expert = Expert(env.task_cfg)
+    rng = np.random.default_rng([seed, 17])
+    summary = summary if summary is not None else Summary()
+    sequence = 0
+    for episode in range(episodes):
+        obs = env.reset(int(rng.integers(0, EVAL_SEED_BASE)))
+        expert.plan(env.sim.arenas[0].world, env.sim.goals[0], env.sim.robot_cfg.radius)
+        for step in range(10 ** 6):
+            action = expert.act(env.poses[-1])
+            if noise > 0:
+                action = np.clip(action + rng.normal(0.0, noise, 2), -1, 1)
+            action = action.astype(np.float32)
+            nxt, reward, term, trunc, outcome = env.step(action)
+            yield Record(ROBOT_ID, episode, step, sequence, obs, action, float(reward), nxt,
+                         bool(term), bool(trunc), int(round(env.sim.time * 1e9)))
+            sequence += 1
+            summary.transitions += 1
+            obs = nxt
+            if term or trunc:
+                name = outcomes.NAMES.get(outcome, str(outcome))
+                summary.outcomes[name] = summary.outcomes.get(name, 0) + 1
+                summary.episodes += 1
+                break
+
+
+def write_bag(path, records, per_message: int = 64) -> int:
+    """Write records as TransitionBatch messages to a new bag at path; returns how many."""
+    from rl_nav_agent.bags.typestore import make_typestore
+    from rl_nav_agent.bags.writer import SplitBagWriter
+    store = make_typestore()
+    types = store.types
+    Time, Header = types['builtin_interfaces/msg/Time'], types['std_msgs/msg/Header']
+    Transition, Batch = types['rl_nav_msgs/msg/Transition'], types[BATCH]
+    writer = SplitBagWriter(path, store, 'mcap')
+    writer.add_topic(TOPIC, BATCH)
+    pending, count, last_ns = [], 0, 0
+
+    def flush():
+        if pending:
+            msg = Batch(header=pending[-1].header, transitions=list(pending))
+            writer.write(TOPIC, last_ns, bytes(store.serialize_cdr(msg, BATCH)))
+            pending.clear()
+
+    for r in records:
+        # a demonstration is stamped with its own episode's sim time: offset episodes so
+        # the bag's timeline increases
+        last_ns = max(last_ns + 1, r.stamp_ns)
+        stamp = Time(sec=last_ns // 10 ** 9, nanosec=last_ns % 10 ** 9)
+        pending.append(Transition(
+            header=Header(stamp=stamp, frame_id=''), robot_id=r.robot_id,
+            episode_id=r.episode_id, step=r.step, sequence=r.sequence,
+            observation=np.asarray(r.observation, np.float32),
+            action=np.asarray(r.action, np.float32), reward=float(r.reward),
+            next_observation=np.asarray(r.next_observation, np.float32),
+            terminated=bool(r.terminated), truncated=bool(r.truncated),
+            policy_version=0, log_prob=math.nan, value=math.nan))
+        count += 1
+        if len(pending) >= per_message:
+            flush()
+    flush()
+    writer.close()
+    return count
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--episodes', type=int, default=60)
+    ap.add_argument('--out', required=True, help='bag folder to create (must not exist)')
+    ap.add_argument('--seed', type=int, default=0, help='seed of episode seeds and noise')
+    ap.add_argument('--noise', type=float, default=0.1, help='action noise std')
+    ap.add_argument('--world', default='random_obstacles')
+    ap.add_argument('--sectors', type=int, default=ObservationConfig().sectors)
+    args = ap.parse_args(argv)
+    out = pathlib.Path(args.out)
+    if out.exists() and any(out.iterdir()):
+        print(f'demonstrations: {out} exists and is not empty; not overwriting',
+              file=sys.stderr)
+        return 2
+    t0, summary = time.monotonic(), Summary()
+    records = expert_transitions(args.episodes, args.seed, args.noise, args.world,
+                                 ObservationConfig(sectors=args.sectors), summary)
+    write_bag(out, records)
+    print(json.dumps({'bag': str(out), 'episodes': summary.episodes,
+                      'transitions': summary.transitions,
+                      'expert_success': round(summary.success, 3),
+                      'outcomes': summary.outcomes,
+                      'seconds': round(time.monotonic() - t0, 1)}), flush=True)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,67 @@
+"""Expert demonstrations (rl_nav_tools expert.py, demonstrations.py): the map-aware
+expert reaches its goals, the demonstrations tool writes a bag the learners read, and
+trainer_node keeps them as demonstrations."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from rosharness import RosProcess, wait_for
+
+from rl_nav_agent.bags.replay import iter_transitions
+from rl_nav_agent.core.task import TaskConfig, action_to_command
+from rl_nav_tools.demonstrations import Summary, expert_transitions
+from rl_nav_tools.expert import command_to_action
+
+
+def test_command_to_action_inverts_the_task_mapping():
+    cfg = TaskConfig()
+    for v, w in [(0.0, 0.0), (0.5, 2.0), (0.25, -1.0), (0.1, 0.7)]:
+        assert action_to_command(cfg, command_to_action(cfg, v, w)) == pytest.approx((v, w))
+    assert command_to_action(cfg, 9.0, -9.0).tolist() == [1.0, -1.0]
+
+
+def test_the_expert_reaches_the_goal_in_training_episodes():
+    summary = Summary()
+    records = list(expert_transitions(12, seed=5, noise=0.0, summary=summary))
+    assert summary.episodes == 12 and summary.transitions == len(records)
+    assert summary.success >= 11 / 12, summary.outcomes
+    ends = [r for r in records if r.terminated or r.truncated]
+    assert len(ends) == 12
+    assert [r.sequence for r in records] == list(range(len(records)))
+    assert all(np.all(np.abs(r.action) <= 1) and np.all(np.isfinite(r.observation))
+               for r in records)
+
+
+def test_noise_changes_the_actions_but_not_their_range():
+    clean = [r.action for r in expert_transitions(1, seed=2, noise=0.0)][:30]
+    noisy = [r.action for r in expert_transitions(1, seed=2, noise=0.3)][:30]
+    assert not np.allclose(clean, noisy)
+    assert np.all(np.abs(noisy) <= 1.0)
+
+
+@pytest.mark.ros
+def test_the_tool_writes_a_bag_that_the_trainer_keeps_as_demonstrations(tmp_path):
+    bag = tmp_path / 'demos'
+    tool = RosProcess('rl_nav_tools', 'demonstrations',
+                      args=['--episodes', '3', '--out', str(bag), '--seed', '4'])
+    assert tool.wait(timeout=120) == 0, tool.output()
+    line = json.loads(tool.output().strip().splitlines()[-1])
+    read = list(iter_transitions([bag]))
+    assert line['episodes'] == 3 and line['transitions'] == len(read) > 0
+    assert read[0].robot_id == 'expert' and math.isnan(read[0].log_prob)
+    again = RosProcess('rl_nav_tools', 'demonstrations',
+                       args=['--episodes', '1', '--out', str(bag)])
+    assert again.wait(timeout=60) == 2 and 'not overwriting' in again.output()
+    assert len(list(iter_transitions([bag]))) == len(read)
+
+    trainer = RosProcess('rl_nav_agent', 'trainer_node', ros_args=[
+        '-p', f'run_dir:={tmp_path / "run"}', '-p', f'demonstration_bags:=[{bag}]',
+        '-p', 'hidden:=[16]'])
+    try:
+        wait_for(lambda: 'demonstration transitions' in trainer.output(), 60.0,
+                 message='demonstrations loaded')
+    finally:
+        assert trainer.stop() == 0
+    assert f'kept {len(read)} demonstration transitions' in trainer.output()
