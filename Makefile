@@ -11,7 +11,7 @@ SRC_FILES := $(shell find src -type f -not -path '*/__pycache__/*' -not -name '*
 ENV := source env.sh &&
 PYTEST_ARGS ?=
 
-.PHONY: help setup build test lint demo conformance bench-sim bench-learn clean distclean
+.PHONY: help setup build test lint demo conformance bench-sim bench-learn bench-skill clean distclean
 
 help:
 	@echo "make demo   - set up, train SAC through the ROS nodes, evaluate (runs/<name>/)"
@@ -23,6 +23,7 @@ help:
 	@echo "                without SIM: both rl_nav_sim simulators)"
 	@echo "make bench-sim - simulator throughput figures (one JSON line)"
 	@echo "make bench-learn - learner figures vs stable-baselines3 (installs it; one JSON line)"
+	@echo "make bench-skill - wall seconds to 80/90/95 % success: rl_nav via ROS vs SB3 SAC"
 	@echo "make clean  - remove the colcon build; distclean also removes $(VENV)"
 
 setup: $(BUILD_STAMP)
@@ -62,6 +63,10 @@ bench-sim: setup
 bench-learn: setup
 	$(ENV) python -m pip install --quiet stable-baselines3==2.9.2 -c constraints.txt
 	$(ENV) python benchmarks/bench_learn.py $(BENCH_ARGS)
+
+bench-skill: setup
+	$(ENV) python -m pip install --quiet stable-baselines3==2.9.2 -c constraints.txt
+	$(ENV) python benchmarks/time_to_skill.py $(BENCH_ARGS)
 
 clean:
 	rm -rf ros_ws/build ros_ws/install ros_ws/log

@@ -24,6 +24,7 @@ for package in ('rl_nav_tools', 'rl_nav_agent', 'rl_nav_sim', 'rl_nav_common'):
     sys.path.insert(0, str(ROOT / 'src' / package))
 
 from rl_nav_agent.core.observation import ObservationConfig  # noqa: E402
+from rl_nav_agent.core.task import TaskConfig  # noqa: E402
 from rl_nav_agent.training.learner import LearnerConfig  # noqa: E402
 from rl_nav_tools.core_training import train  # noqa: E402
 from rl_nav_tools.demonstrations import expert_transitions  # noqa: E402
@@ -51,6 +52,7 @@ def main():
                     help='minibatch share of demonstrations (0: demos into the replay buffer)')
     ap.add_argument('--bc', type=float, default=0.0, help='behaviour-cloning weight')
     ap.add_argument('--bc-updates', type=int, default=20_000)
+    ap.add_argument('--step-cost', type=float, default=TaskConfig().step_cost)
     ap.add_argument('--label', default='')
     args = ap.parse_args()
     torch.set_num_threads(1)
@@ -61,9 +63,11 @@ def main():
                         n_step=args.n_step, demo_fraction=args.demo_fraction,
                         bc_weight=args.bc, bc_updates=args.bc_updates)
     obs_cfg = ObservationConfig(sectors=args.sectors)
+    task_cfg = TaskConfig(step_cost=args.step_cost)
     demos = list(expert_transitions(args.demos, 1000 + args.seed, args.demo_noise,
-                                    obs_cfg=obs_cfg)) if args.demos else []
+                                    obs_cfg=obs_cfg, task_cfg=task_cfg)) if args.demos else []
     _, curve = train(cfg, args.steps, obs_cfg, args.seed, demonstrations=demos,
+                     task_cfg=task_cfg,
                      on_point=lambda p: print(json.dumps({'label': args.label, **p}),
                                               flush=True),
                      eval_every=args.eval_every, eval_episodes=args.eval_episodes)

@@ -25,7 +25,7 @@
     warm_start_bags: [""]
     demonstration_bags: [""]
     demo_fraction: 0.25
-    bc_weight: 1.0
+    bc_weight: 0.0
     bc_updates: 20000
     torch_threads: 1
     tensorboard: true

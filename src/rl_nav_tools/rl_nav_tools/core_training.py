@@ -12,6 +12,7 @@ import numpy as np
 from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.core.policy import Policy
+from rl_nav_agent.core.task import TaskConfig
 from rl_nav_agent.training.learner import LearnerConfig, make_learner
 from rl_nav_common.episodes import eval_seeds
 from rl_nav_tools.nav_task import NavTask
@@ -20,10 +21,10 @@ PUBLISH_EVERY = 200     # env steps between policy versions, as the trainer publ
 
 
 def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = ObservationConfig(),
-             world: str = 'random_obstacles') -> dict:
+             world: str = 'random_obstacles', task_cfg: TaskConfig = TaskConfig()) -> dict:
     """Success and collision rates of the deterministic policy on the first `episodes`
     held-out seeds."""
-    env = NavTask(world, seed=12345, obs_cfg=obs_cfg)
+    env = NavTask(world, seed=12345, obs_cfg=obs_cfg, task_cfg=task_cfg)
     counts = {outcomes.GOAL: 0, outcomes.COLLISION: 0, outcomes.TIMEOUT: 0}
     for seed in eval_seeds(episodes):
         obs, done = env.reset(seed), False
@@ -37,12 +38,13 @@ def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = Observa
 
 def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = ObservationConfig(),
           seed: int = 0, on_point=None, eval_every: int = 0, eval_episodes: int = 50,
-          world: str = 'random_obstacles', noise: float = 0.1, demonstrations=()):
+          world: str = 'random_obstacles', noise: float = 0.1, demonstrations=(),
+          task_cfg: TaskConfig = TaskConfig()):
     """Train an off-policy learner for `steps` environment steps; returns (policy, curve),
     curve the evaluations every eval_every steps and at the end (on_point(point) each).
     demonstrations: Transition-like records given to the learner first (demo_fraction > 0:
     as demonstrations, else into the replay buffer)."""
-    env = NavTask(world, seed=seed, obs_cfg=obs_cfg)
+    env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
     learner = make_learner(cfg, env.obs_dim, 2)
     if demonstrations:
         learner.demonstrate(demonstrations, into_replay=cfg.demo_fraction <= 0)
@@ -63,7 +65,7 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
             policy.load(learner.new_policy_version())
             point = {'steps': step, 'updates': learner.updates,
                      'wall_s': round(time.monotonic() - t0, 1),
-                     **evaluate(policy, eval_episodes, obs_cfg, world)}
+                     **evaluate(policy, eval_episodes, obs_cfg, world, task_cfg)}
             curve.append(point)
             if on_point:
                 on_point(point)

@@ -54,7 +54,7 @@ def parse(argv):
     ap.add_argument('--nice', type=int, default=5, help='lower the CPU priority of sim and '
                     'agent by this much, so the learner gets the cores it needs')
     ap.add_argument('--learning-starts', type=int, default=2000)
-    ap.add_argument('--demonstrations', type=int, default=60,
+    ap.add_argument('--demonstrations', type=int, default=200,
                     help='expert demonstration episodes made first (inside the budget) and '
                     'given to the trainer as demonstration_bags; 0 = none')
     ap.add_argument('--demo-noise', type=float, default=0.1,

@@ -26,6 +26,7 @@ import numpy as np
 
 from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.observation import ObservationConfig
+from rl_nav_agent.core.task import TaskConfig
 from rl_nav_common.episodes import EVAL_SEED_BASE
 from rl_nav_tools.expert import Expert
 from rl_nav_tools.nav_task import NavTask
@@ -67,11 +68,11 @@ class Summary:
 def expert_transitions(episodes: int, seed: int = 0, noise: float = 0.1,
                        world: str = 'random_obstacles',
                        obs_cfg: ObservationConfig = ObservationConfig(),
-                       summary: Summary | None = None):
+                       summary: Summary | None = None, task_cfg: TaskConfig = TaskConfig()):
     """Yield the expert's transitions (Record) over `episodes` training episodes; Gaussian
     noise of std `noise` is added to its actions (clipped to [-1, 1]), and the transition
     records the action actually executed."""
-    env = NavTask(world, seed=seed, obs_cfg=obs_cfg)
+    env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
     expert = Expert(env.task_cfg)
     rng = np.random.default_rng([seed, 17])
     summary = summary if summary is not None else Summary()
@@ -138,7 +139,7 @@ def write_bag(path, records, per_message: int = 64) -> int:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--episodes', type=int, default=60)
+    ap.add_argument('--episodes', type=int, default=200)
     ap.add_argument('--out', required=True, help='bag folder to create (must not exist)')
     ap.add_argument('--seed', type=int, default=0, help='seed of episode seeds and noise')
     ap.add_argument('--noise', type=float, default=0.1, help='action noise std')

@@ -39,7 +39,7 @@ PARAMS = [
           "demo_fraction of every minibatch from it and clones them ([''] = none)"),
     Param('demo_fraction', 0.25, 'Share of each minibatch drawn from the demonstrations',
           low=0.0, high=1.0),
-    Param('bc_weight', 1.0, 'Behaviour-cloning weight on demonstration rows at the first '
+    Param('bc_weight', 0.0, 'Behaviour-cloning weight on demonstration rows at the first '
           'update, times mean |Q| (scale-free, as TD3+BC); 0 = no cloning', low=0.0),
     Param('bc_updates', 20_000, 'Updates over which bc_weight falls linearly to 0', low=0),
     Param('torch_threads', 1, 'torch intra-op threads', low=1),

@@ -1,0 +1,192 @@
+#!/usr/bin/env python3
+"""make bench-skill: wall seconds until the evaluation success reaches 80 %, 90 % and 95 %,
+for rl_nav through ROS and for stable-baselines3 SAC in one process, on the same task.
+
+- rl_nav: `demo` with its defaults (sim_node, agent_node and trainer_node as processes,
+  demonstrations made inside the budget), `--budget` seconds. This process listens to the
+  latched policy_weights topic and keeps the policy current at every `--every` seconds
+  after the demo started.
+- stable-baselines3: SAC on rl_nav_tools.gym_task.NavTaskEnv (the agent's own observation,
+  reward and episode code over the same simulator core), the same network ([128, 128]),
+  batch 256, learning_starts 2000, both cores (torch threads 2), SB3's other defaults
+  (one update per step); its actor is copied every `--every` seconds of training time.
+- Afterwards (not on the clock), each kept policy is evaluated, deterministic, on the
+  first `--eval-episodes` held-out seeds in the simulator core. The first time at which
+  success reaches a mark is the time to that mark.
+
+The two runs go one after the other, alone on the machine. Prints one JSON line per
+evaluated policy and a final summary line (also written to --out).
+
+    python benchmarks/time_to_skill.py                   # 600 s rl_nav, 1200 s SB3
+    python benchmarks/time_to_skill.py --only sb3 --sb3-budget 300
+"""
+
+import argparse
+import copy
+import json
+import os
+import pathlib
+import random
+import subprocess
+import sys
+import time
+
+import numpy as np
+import torch
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+MARKS = (0.8, 0.9, 0.95)
+
+
+def evaluate_actor(act, episodes: int) -> dict:
+    """Success / collision of act(obs) -> action on the first held-out seeds."""
+    from rl_nav_agent.core import outcomes
+    from rl_nav_common.episodes import eval_seeds
+    from rl_nav_tools.nav_task import NavTask
+    env = NavTask(seed=12345)
+    counts = {outcomes.GOAL: 0, outcomes.COLLISION: 0, outcomes.TIMEOUT: 0}
+    for seed in eval_seeds(episodes):
+        obs, done = env.reset(seed), False
+        while not done:
+            obs, _, term, trunc, outcome = env.step(act(obs))
+            done = term or trunc
+        counts[outcome] = counts.get(outcome, 0) + 1
+    return {'success': counts[outcomes.GOAL] / episodes,
+            'collision': counts[outcomes.COLLISION] / episodes}
+
+
+def time_to_marks(points) -> dict:
+    return {f'{m:.0%}': next((p['wall_s'] for p in points if p['success'] >= m), None)
+            for m in MARKS}
+
+
+# ---- rl_nav through ROS ---------------------------------------------------------------
+def run_rl_nav(args) -> list:
+    import rclpy
+    from rl_nav_agent.core.policy import Policy
+    from rl_nav_agent.nodes.messages import msg_to_bundle
+    from rl_nav_common.qos import LATCHED
+    from rl_nav_msgs.msg import PolicyWeights
+
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    os.environ.setdefault('ROS_DOMAIN_ID', str(random.SystemRandom().randint(1, 100)))
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node('time_to_skill', context=context)
+    latest = {}
+    node.create_subscription(PolicyWeights, 'policy_weights',
+                             lambda m: latest.update(msg=m), LATCHED)
+    executor = rclpy.executors.SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    demo = ROOT / 'ros_ws' / 'install' / 'rl_nav_tools' / 'lib' / 'rl_nav_tools' / 'demo'
+    cmd = [str(demo), '--name', args.name, '--runs', args.runs, '--budget', str(args.budget),
+           '--seed', str(args.seed), '--cross-eval', 'none', '--eval-episodes', '10',
+           '--fresh']
+    start = time.monotonic()
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+    kept, mark = [], args.every
+    while proc.poll() is None:
+        executor.spin_once(timeout_sec=0.1)
+        now = time.monotonic() - start
+        if now >= mark:
+            if 'msg' in latest:
+                kept.append((round(now, 1), latest['msg']))
+            mark += args.every
+    if 'msg' in latest:                    # the final policy
+        kept.append((round(time.monotonic() - start, 1), latest['msg']))
+    node.destroy_node()
+    rclpy.shutdown(context=context)
+    points = []
+    for wall, msg in kept:
+        policy = Policy(msg.observation_dim, msg.action_dim)
+        policy.load(msg_to_bundle(msg))
+        point = {'system': 'rl_nav', 'wall_s': wall, 'policy_version': msg.version,
+                 'updates': msg.gradient_steps, 'env_steps': msg.env_steps,
+                 **evaluate_actor(lambda o: policy.act(o, deterministic=True)[0],
+                                  args.eval_episodes)}
+        print(json.dumps(point), flush=True)
+        points.append(point)
+    return points
+
+
+# ---- stable-baselines3 in one process ------------------------------------------------
+def run_sb3(args) -> list:
+    from stable_baselines3 import SAC
+    from stable_baselines3.common.callbacks import BaseCallback
+    from rl_nav_tools.gym_task import NavTaskEnv
+
+    torch.set_num_threads(2)
+
+    class Snapshots(BaseCallback):
+        def __init__(self):
+            super().__init__()
+            self.kept, self.paused, self.mark = [], 0.0, args.every
+
+        def _on_training_start(self):
+            self.start = time.monotonic()
+
+        def clock(self):
+            return time.monotonic() - self.start - self.paused
+
+        def _on_step(self):
+            if self.clock() >= self.mark:
+                t0 = time.monotonic()
+                self.kept.append((round(self.clock(), 1), self.num_timesteps,
+                                  copy.deepcopy(self.model.policy.actor.state_dict())))
+                self.paused += time.monotonic() - t0
+                self.mark += args.every
+            return self.clock() < args.sb3_budget
+
+    env = NavTaskEnv(seed=args.seed)
+    model = SAC('MlpPolicy', env, policy_kwargs={'net_arch': [128, 128]}, batch_size=256,
+                learning_starts=2000, seed=args.seed, device='cpu', verbose=0)
+    snaps = Snapshots()
+    model.learn(total_timesteps=10 ** 8, callback=snaps)
+    if not snaps.kept or snaps.kept[-1][1] != model.num_timesteps:     # the final policy
+        snaps.kept.append((round(snaps.clock(), 1), model.num_timesteps,
+                           copy.deepcopy(model.policy.actor.state_dict())))
+    points = []
+    for wall, steps, state in snaps.kept:
+        model.policy.actor.load_state_dict(state)
+        point = {'system': 'sb3_sac', 'wall_s': wall, 'env_steps': steps,
+                 **evaluate_actor(lambda o: model.predict(o, deterministic=True)[0],
+                                  args.eval_episodes)}
+        print(json.dumps(point), flush=True)
+        points.append(point)
+    return points
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--budget', type=float, default=600.0, help="rl_nav's demo budget, s")
+    ap.add_argument('--sb3-budget', type=float, default=1200.0, help='SB3 training, s')
+    ap.add_argument('--every', type=float, default=60.0, help='seconds between policies kept')
+    ap.add_argument('--eval-episodes', type=int, default=50)
+    ap.add_argument('--seed', type=int, default=0)
+    ap.add_argument('--only', choices=('rl_nav', 'sb3'), default=None)
+    ap.add_argument('--name', default='time_to_skill', help="rl_nav's run folder name")
+    ap.add_argument('--runs', default='runs')
+    ap.add_argument('--out', default='runs/time_to_skill.json')
+    args = ap.parse_args()
+    result = {'config': vars(args)}
+    if args.only in (None, 'rl_nav'):
+        points = run_rl_nav(args)
+        result['rl_nav'] = {'time_to': time_to_marks(points), 'points': points}
+    if args.only in (None, 'sb3'):
+        points = run_sb3(args)
+        result['sb3_sac'] = {'time_to': time_to_marks(points), 'points': points}
+    summary = {k: v['time_to'] for k, v in result.items() if k != 'config'}
+    ours, theirs = (result.get(k, {}).get('time_to', {}).get('90%') for k in ('rl_nav',
+                                                                              'sb3_sac'))
+    if ours:
+        summary['speed-up at 90 %'] = (round(theirs / ours, 2) if theirs else
+                                       f'> {round(args.sb3_budget / ours, 2)} (SB3 never '
+                                       f'reached 90 % in {args.sb3_budget:.0f} s)')
+    pathlib.Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    pathlib.Path(args.out).write_text(json.dumps(result, indent=2))
+    print(json.dumps({'time_to_success': summary}), flush=True)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
