@@ -53,6 +53,8 @@ def main():
     ap.add_argument('--bc', type=float, default=0.0, help='behaviour-cloning weight')
     ap.add_argument('--bc-updates', type=int, default=20_000)
     ap.add_argument('--step-cost', type=float, default=TaskConfig().step_cost)
+    ap.add_argument('--policy-averaging', type=float, default=0.0,
+                    help='EMA rate of the published actor (also evaluates the latest one)')
     ap.add_argument('--label', default='')
     args = ap.parse_args()
     torch.set_num_threads(1)
@@ -61,7 +63,8 @@ def main():
                         batch_size=args.batch, updates_per_step=args.utd, gamma=args.gamma,
                         lr=args.lr, learning_starts=args.learning_starts, seed=args.seed,
                         n_step=args.n_step, demo_fraction=args.demo_fraction,
-                        bc_weight=args.bc, bc_updates=args.bc_updates)
+                        bc_weight=args.bc, bc_updates=args.bc_updates,
+                        policy_averaging=args.policy_averaging)
     obs_cfg = ObservationConfig(sectors=args.sectors)
     task_cfg = TaskConfig(step_cost=args.step_cost)
     demos = list(expert_transitions(args.demos, 1000 + args.seed, args.demo_noise,

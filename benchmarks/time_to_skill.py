@@ -3,9 +3,10 @@
 for rl_nav through ROS and for stable-baselines3 SAC in one process, on the same task.
 
 - rl_nav: `demo` with its defaults (sim_node, agent_node and trainer_node as processes,
-  demonstrations made inside the budget), `--budget` seconds. This process listens to the
-  latched policy_weights topic and keeps the policy current at every `--every` seconds
-  after the demo started.
+  demonstrations made inside the budget, early stop at the target, then its own
+  evaluations; runs/<--name>/ and runs/<--name>.demo.log), `--budget` seconds. This
+  process listens to the latched policy_weights topic and keeps the policy current at
+  every `--every` seconds after the demo started, and the final one.
 - stable-baselines3: SAC on rl_nav_tools.gym_task.NavTaskEnv (the agent's own observation,
   reward and episode code over the same simulator core), the same network ([128, 128]),
   batch 256, learning_starts 2000, both cores (torch threads 2), SB3's other defaults
@@ -74,25 +75,28 @@ def run_rl_nav(args) -> list:
     node = rclpy.create_node('time_to_skill', context=context)
     latest = {}
     node.create_subscription(PolicyWeights, 'policy_weights',
-                             lambda m: latest.update(msg=m), LATCHED)
+                             lambda m: latest.update(msg=m, at=time.monotonic()), LATCHED)
     executor = rclpy.executors.SingleThreadedExecutor(context=context)
     executor.add_node(node)
     demo = ROOT / 'ros_ws' / 'install' / 'rl_nav_tools' / 'lib' / 'rl_nav_tools' / 'demo'
     cmd = [str(demo), '--name', args.name, '--runs', args.runs, '--budget', str(args.budget),
-           '--seed', str(args.seed), '--cross-eval', 'none', '--eval-episodes', '10',
-           '--fresh']
+           '--seed', str(args.seed), '--fresh']      # make demo's defaults otherwise
     start = time.monotonic()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+    log = open(pathlib.Path(args.runs) / f'{args.name}.demo.log', 'w')
+    proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT)
     kept, mark = [], args.every
-    while proc.poll() is None:
+
+    def keep(wall):
+        if 'msg' in latest and (not kept or kept[-1][1].version != latest['msg'].version):
+            kept.append((round(wall, 1), latest['msg']))
+
+    while proc.poll() is None:           # (the demo's evaluation publishes no new policy)
         executor.spin_once(timeout_sec=0.1)
-        now = time.monotonic() - start
-        if now >= mark:
-            if 'msg' in latest:
-                kept.append((round(now, 1), latest['msg']))
+        if time.monotonic() - start >= mark:
+            keep(time.monotonic() - start)
             mark += args.every
-    if 'msg' in latest:                    # the final policy
-        kept.append((round(time.monotonic() - start, 1), latest['msg']))
+    if 'msg' in latest:                  # the final policy, at the time it was published
+        keep(latest['at'] - start)
     node.destroy_node()
     rclpy.shutdown(context=context)
     points = []

@@ -98,3 +98,30 @@ def test_cloning_pulls_the_actor_to_the_demonstrated_action(algorithm):
 
     cloned, free = distance_after(5.0), distance_after(0.0)
     assert cloned < 0.15 and free > 2 * cloned
+
+
+def test_policy_averaging_publishes_an_ema_of_the_actor_and_checkpoints_it():
+    from rl_nav_agent.training.learner import LearnerBase
+    lr = learner(policy_averaging=0.25, demo_fraction=0.0, n_step=1)
+    before = {k: v.clone() for k, v in lr.algo.actor.state_dict().items()}
+    for i in range(20):
+        lr.add('robot', i, np.random.default_rng(i).normal(size=3), np.zeros(2), 1.0,
+               np.zeros(3), False)
+    lr.update(1)
+    live = lr.algo.actor.state_dict()
+    published = lr.published_actor().state_dict()
+    for k in before:          # one update: avg = before + 0.25 (live - before)
+        assert torch.allclose(published[k], before[k] + 0.25 * (live[k] - before[k]),
+                              atol=1e-6)
+    assert any(not torch.equal(published[k], live[k]) for k in live)
+    bundle = lr.new_policy_version()
+    assert all(np.allclose(bundle.tensors[k], published[k].numpy()) for k in published)
+    state = lr.state()
+    assert all(np.allclose(LearnerBase.policy_from_state(state).tensors[k],
+                           published[k].numpy()) for k in published)
+    again = learner(policy_averaging=0.25, demo_fraction=0.0, n_step=1)
+    again.restore(state)
+    assert all(torch.equal(again.published_actor().state_dict()[k], published[k])
+               for k in published)
+    plain = learner(demo_fraction=0.0)
+    assert plain.published_actor() is plain.algo.actor

@@ -27,5 +27,6 @@
     demo_fraction: 0.25
     bc_weight: 0.0
     bc_updates: 20000
+    policy_averaging: 0.0
     torch_threads: 1
     tensorboard: true

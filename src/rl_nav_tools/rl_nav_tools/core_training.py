@@ -5,6 +5,7 @@ tests, sample-efficiency studies and benchmarks; wall-clock figures come from ma
 
 from __future__ import annotations
 
+import copy
 import time
 
 import numpy as np
@@ -66,6 +67,11 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
             point = {'steps': step, 'updates': learner.updates,
                      'wall_s': round(time.monotonic() - t0, 1),
                      **evaluate(policy, eval_episodes, obs_cfg, world, task_cfg)}
+            if learner.published_actor() is not learner.algo.actor:   # averaged weights
+                raw = Policy(env.obs_dim, 2)
+                raw.actor = copy.deepcopy(learner.algo.actor).requires_grad_(False)
+                latest = evaluate(raw, eval_episodes, obs_cfg, world, task_cfg)
+                point.update({'latest_weights_' + k: v for k, v in latest.items()})
             curve.append(point)
             if on_point:
                 on_point(point)

@@ -47,6 +47,8 @@ def parse(argv):
     ap.add_argument('--target-success', type=float, default=0.95,
                     help='stop early when the success rate of the last --window episodes '
                     'reaches this')
+    ap.add_argument('--target-collision', type=float, default=0.03,
+                    help='... and its collision rate is at most this')
     ap.add_argument('--window', type=int, default=100)
     ap.add_argument('--eval-episodes', type=int, default=100)
     ap.add_argument('--seed', type=int, default=0)
@@ -179,7 +181,8 @@ def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
             for mark in THRESHOLDS:
                 if success >= mark and mark not in thresholds:
                     thresholds[mark] = round(now - start, 1)
-            if success >= args.target_success:
+            collision = monitor.rate(EpisodeResult.OUTCOME_COLLISION)
+            if success >= args.target_success and collision <= args.target_collision:
                 reached = True
                 break
     summary.update({'train_wall_s': round(time.monotonic() - start, 1),
@@ -218,11 +221,13 @@ def main(argv=None):
                     'ros_domain_id': int(os.environ['ROS_DOMAIN_ID'])})
     if not args.eval_only:
         summary.update({'simulator': args.sim, 'budget_s': args.budget,
-                        'target_success': args.target_success})
+                        'target_success': args.target_success,
+                        'target_collision': args.target_collision})
     print(f'demo: run folder {run}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, ' + (
         'evaluation only' if args.eval_only else
-        f'budget {args.budget:.0f} s, target {args.target_success:.0%} success over the '
-        f'last {args.window} episodes'), flush=True)
+        f'budget {args.budget:.0f} s, target {args.target_success:.0%} success and '
+        f'<= {args.target_collision:.0%} collision over the last {args.window} episodes'),
+        flush=True)
     code = 1
     try:
         launcher.start('sim', 'rl_nav_sim', args.sim, ros_args=[

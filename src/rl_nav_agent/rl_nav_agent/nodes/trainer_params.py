@@ -42,6 +42,9 @@ PARAMS = [
     Param('bc_weight', 0.0, 'Behaviour-cloning weight on demonstration rows at the first '
           'update, times mean |Q| (scale-free, as TD3+BC); 0 = no cloning', low=0.0),
     Param('bc_updates', 20_000, 'Updates over which bc_weight falls linearly to 0', low=0),
+    Param('policy_averaging', 0.0, 'Off-policy: publish (and checkpoint as the policy) an '
+          'exponential moving average of the actor weights, this rate per update; 0 = the '
+          'latest weights', low=0.0, high=1.0),
     Param('torch_threads', 1, 'torch intra-op threads', low=1),
     Param('tensorboard', True, 'Also log to <run_dir>/tensorboard when tensorboard is '
           'installed'),
@@ -56,4 +59,4 @@ def learner_config(p: dict) -> LearnerConfig:
         tau=p['tau'], lr=p['learning_rate'], seed=p['seed'], n_steps=p['n_steps'],
         epochs=p['epochs'], minibatch_size=p['minibatch_size'], n_step=p['n_step'],
         demo_fraction=p['demo_fraction'], bc_weight=p['bc_weight'],
-        bc_updates=p['bc_updates'])
+        bc_updates=p['bc_updates'], policy_averaging=p['policy_averaging'])

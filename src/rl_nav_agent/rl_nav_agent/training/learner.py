@@ -19,6 +19,7 @@ transitions), policy versions, weights export and checkpoints. The trainer asks 
 
 from __future__ import annotations
 
+import copy
 import time
 from dataclasses import dataclass
 
@@ -57,6 +58,7 @@ class LearnerConfig:
     demo_fraction: float = 0.0         # off-policy: share of each minibatch from demonstrations
     bc_weight: float = 0.0             # behaviour cloning on demonstration rows, at update 0
     bc_updates: int = 20_000           # ... annealed linearly to 0 over this many updates
+    policy_averaging: float = 0.0      # off-policy: publish an EMA of the actor (rate/update)
 
 
 class SequenceTracker:
@@ -173,10 +175,14 @@ class LearnerBase:
     def obs_statistics(self) -> dict:
         return {}
 
+    def published_actor(self):
+        """The actor that agents get (and checkpoints name as the policy)."""
+        return self.algo.actor
+
     def new_policy_version(self) -> PolicyBundle:
-        """Bump the policy version and export the actor as that version."""
+        """Bump the policy version and export the published actor as that version."""
         self.version += 1
-        return export_actor(self.algo.actor, self.version, self.cfg.algorithm,
+        return export_actor(self.published_actor(), self.version, self.cfg.algorithm,
                             self.network(), self.obs_dim, self.act_dim,
                             gradient_steps=self.updates, env_steps=self.env_steps,
                             **self.obs_statistics())
@@ -186,7 +192,8 @@ class LearnerBase:
         return {'format': CHECKPOINT_FORMAT, 'algorithm': self.cfg.algorithm,
                 'obs_dim': self.obs_dim, 'act_dim': self.act_dim, 'network': self.network(),
                 'algo': self.algo.state_dict(), 'env_steps': self.env_steps,
-                'version': self.version, 'lost': self.sequences.lost}
+                'version': self.version, 'lost': self.sequences.lost,
+                'published_actor': self.published_actor().state_dict()}
 
     def restore(self, state: dict):
         """Load a checkpoint's state; ValueError naming what differs from this learner."""
@@ -203,7 +210,8 @@ class LearnerBase:
     @staticmethod
     def policy_from_state(state: dict) -> PolicyBundle:
         """The actor stored in a checkpoint, as the bundle agents load."""
-        tensors = {k: v.numpy().astype(np.float32) for k, v in state['algo']['actor'].items()}
+        actor = state.get('published_actor') or state['algo']['actor']
+        tensors = {k: v.numpy().astype(np.float32) for k, v in actor.items()}
         rms = state['algo'].get('obs_rms')
         return PolicyBundle(int(state['version']), state['algorithm'], state['network'],
                             int(state['obs_dim']), int(state['act_dim']), tensors,
@@ -221,6 +229,20 @@ class OffPolicyLearner(LearnerBase):
         self.nstep = {}                 # (buffer, publisher) -> NStep (n_step > 1)
         self.demos = None               # ReplayBuffer of demonstrations, once given some
         self._rate = (time.monotonic(), 0)
+        self.averaged = None            # EMA of the actor's weights (policy_averaging > 0)
+        if cfg.policy_averaging > 0:
+            self.averaged = copy.deepcopy(self.algo.actor).requires_grad_(False)
+            self._average_pairs = (list(self.averaged.parameters()),
+                                   list(self.algo.actor.parameters()))
+
+    def published_actor(self):
+        return self.averaged if self.averaged is not None else self.algo.actor
+
+    def restore(self, state: dict):
+        super().restore(state)
+        if self.averaged is not None:
+            self.averaged.load_state_dict(state.get('published_actor')
+                                          or state['algo']['actor'])
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
               publisher, sequence, buffer=None):
@@ -296,6 +318,9 @@ class OffPolicyLearner(LearnerBase):
 
     def update_on(self, batch: dict):
         self.last_stats = self.algo.update(batch)
+        if self.averaged is not None:
+            with torch.no_grad():
+                torch._foreach_lerp_(*self._average_pairs, self.cfg.policy_averaging)
         now = time.monotonic()
         t0, u0 = self._rate
         if now - t0 >= 2.0:
