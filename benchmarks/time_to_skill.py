@@ -80,7 +80,7 @@ def run_rl_nav(args) -> list:
     executor.add_node(node)
     demo = ROOT / 'ros_ws' / 'install' / 'rl_nav_tools' / 'lib' / 'rl_nav_tools' / 'demo'
     cmd = [str(demo), '--name', args.name, '--runs', args.runs, '--budget', str(args.budget),
-           '--seed', str(args.seed), '--fresh']      # make demo's defaults otherwise
+           '--seed', str(args.seed), '--fresh', *args.demo_args.split()]
     start = time.monotonic()
     log = open(pathlib.Path(args.runs) / f'{args.name}.demo.log', 'w')
     proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT)
@@ -170,6 +170,8 @@ def main():
     ap.add_argument('--name', default='time_to_skill', help="rl_nav's run folder name")
     ap.add_argument('--runs', default='runs')
     ap.add_argument('--out', default='runs/time_to_skill.json')
+    ap.add_argument('--demo-args', default='', help="more demo arguments (a smoke test: "
+                    "'--eval-episodes 2 --demonstrations 3 --cross-eval none')")
     args = ap.parse_args()
     result = {'config': vars(args)}
     if args.only in (None, 'rl_nav'):
@@ -181,7 +183,7 @@ def main():
     summary = {k: v['time_to'] for k, v in result.items() if k != 'config'}
     ours, theirs = (result.get(k, {}).get('time_to', {}).get('90%') for k in ('rl_nav',
                                                                               'sb3_sac'))
-    if ours:
+    if ours and 'sb3_sac' in result:
         summary['speed-up at 90 %'] = (round(theirs / ours, 2) if theirs else
                                        f'> {round(args.sb3_budget / ours, 2)} (SB3 never '
                                        f'reached 90 % in {args.sb3_budget:.0f} s)')
