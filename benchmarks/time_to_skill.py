@@ -86,17 +86,18 @@ def run_rl_nav(args) -> list:
     proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT)
     kept, mark = [], args.every
 
-    def keep(wall):
+    def keep():
+        """The current policy, stamped with the time it arrived (at most ~1 s after the
+        trainer made it: it publishes every 200 updates)."""
         if 'msg' in latest and (not kept or kept[-1][1].version != latest['msg'].version):
-            kept.append((round(wall, 1), latest['msg']))
+            kept.append((round(latest['at'] - start, 1), latest['msg']))
 
     while proc.poll() is None:           # (the demo's evaluation publishes no new policy)
         executor.spin_once(timeout_sec=0.1)
         if time.monotonic() - start >= mark:
-            keep(time.monotonic() - start)
+            keep()
             mark += args.every
-    if 'msg' in latest:                  # the final policy, at the time it was published
-        keep(latest['at'] - start)
+    keep()                               # the final policy
     node.destroy_node()
     rclpy.shutdown(context=context)
     points = []

@@ -17,5 +17,6 @@ setup(
         'evaluate = rl_nav_tools.evaluate:main',
         'demo = rl_nav_tools.demo:main',
         'demonstrations = rl_nav_tools.demonstrations:main',
+        'export_policy = rl_nav_tools.export_policy:main',
     ]},
 )

@@ -30,3 +30,4 @@
     max_angular_velocity: 2.0
     transition_batch: 16
     exploration_noise: 0.1
+    policy_file: ""

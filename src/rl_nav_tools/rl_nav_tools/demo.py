@@ -220,7 +220,7 @@ def main(argv=None):
     summary.update({'world': args.world, 'algorithm': 'sac', 'eval_simulator': args.sim,
                     'ros_domain_id': int(os.environ['ROS_DOMAIN_ID'])})
     if not args.eval_only:
-        summary.update({'simulator': args.sim, 'budget_s': args.budget,
+        summary.update({'simulator': args.sim, 'seed': args.seed, 'budget_s': args.budget,
                         'target_success': args.target_success,
                         'target_collision': args.target_collision})
     print(f'demo: run folder {run}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, ' + (

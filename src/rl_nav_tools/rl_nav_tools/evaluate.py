@@ -2,6 +2,7 @@
 
     evaluate --checkpoint runs/demo/checkpoint.pt --episodes 50 --out runs/demo/eval.json \
         [--render runs/demo/trajectory.png --world random_obstacles] [--ros-args ...]
+    evaluate --checkpoint policies/sac_random_obstacles.npz     # a policy file works too
 
 Needs a running simulator (sim_node) on the same ROS domain. Reports success, collision and
 timeout rates, mean steps and path length, and SPL (success weighted by path length, with
@@ -24,6 +25,7 @@ from rl_nav_common.episodes import eval_seeds
 from rl_nav_msgs.msg import EpisodeResult
 from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.policy import Policy
+from rl_nav_agent.core.policy_file import load_policy
 from rl_nav_agent.core.weights import WeightsError
 from rl_nav_agent.nodes.agent_node import AgentNode
 from rl_nav_agent.training.checkpoint import CheckpointError, load_checkpoint
@@ -68,9 +70,13 @@ def table(summary: dict) -> str:
 
 
 def policy_from_checkpoint(path, obs_dim: int) -> Policy:
-    state = load_checkpoint(path)
+    """The published policy of a trainer checkpoint (.pt) or a policy file (.npz)."""
+    if str(path).endswith('.npz'):
+        bundle = load_policy(path)[0]
+    else:
+        bundle = LearnerBase.policy_from_state(load_checkpoint(path))
     policy = Policy(obs_dim, 2)
-    policy.load(LearnerBase.policy_from_state(state))
+    policy.load(bundle)
     return policy
 
 

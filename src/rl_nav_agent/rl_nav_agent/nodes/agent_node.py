@@ -24,13 +24,14 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from rl_nav_common.episodes import EVAL_SEED_BASE
-from rl_nav_common.node_main import run
+from rl_nav_common.node_main import ConfigError, run
 from rl_nav_common.qos import LATCHED
 from rl_nav_common.ros_params import declare_table
 from rl_nav_common.stamps import stamp_ns
 from rl_nav_msgs.msg import PolicyWeights
 from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.policy import Policy
+from rl_nav_agent.core.policy_file import load_policy
 from rl_nav_agent.core.session import EpisodeSchedule, Phase, RobotSession
 from rl_nav_agent.core.task import action_to_command
 from rl_nav_agent.core.weights import WeightsError
@@ -56,6 +57,8 @@ class AgentNode(Node):
         self.obs_cfg = agent_params.observation_config(p)
         self.task_cfg = agent_params.task_config(p)
         self.policy = policy or Policy(self.obs_cfg.dim, 2, seed=p['seed'])
+        if p['policy_file']:
+            self._load_policy_file(p['policy_file'])
         self.rng = np.random.default_rng([p['seed'], 7])
         self.schedule = EpisodeSchedule([s for s in p['episode_seeds'] if s], p['episodes'],
                                         self.rng, EVAL_SEED_BASE)
@@ -65,7 +68,9 @@ class AgentNode(Node):
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)   # housekeeping: wall time
         group = ReentrantCallbackGroup()
         self.sender = TransitionSender(self, p['transition_batch'])
-        self.create_subscription(PolicyWeights, 'policy_weights', self._on_weights, LATCHED)
+        if not p['policy_file']:
+            self.create_subscription(PolicyWeights, 'policy_weights', self._on_weights,
+                                     LATCHED)
         self.robots, self.io = [], {}
         for name in p['robots']:
             r = RobotSession(name, self.obs_cfg, self.task_cfg)
@@ -221,6 +226,16 @@ class AgentNode(Node):
         self._request_reset(r)
 
     # ---- weights ----------------------------------------------------------------------
+    def _load_policy_file(self, path: str):
+        try:
+            bundle, provenance = load_policy(path)
+            self.policy.load(bundle)
+        except WeightsError as exc:
+            raise ConfigError(f'parameter policy_file: {exc}') from None
+        self.get_logger().info(
+            f'policy from {path}: {bundle.algorithm}, {bundle.gradient_steps} updates'
+            + (f", trained by: {provenance['command']}" if 'command' in provenance else ''))
+
     def _on_weights(self, msg: PolicyWeights):
         if msg.version <= self.policy.version:
             return

@@ -57,6 +57,9 @@ PARAMS = [
           'messages on transitions', low=1),
     Param('exploration_noise', 0.1, 'Gaussian action noise std for deterministic actors '
           '(TD3, DDPG) when training', low=0.0),
+    Param('policy_file', '', "A trained policy (.npz, e.g. the shipped policies/*.npz) to "
+          "act with from the start; policy_weights are then not subscribed ('' = wait "
+          'for a trainer)'),
 ]
 
 

@@ -90,7 +90,9 @@ class TrainerNode(Node):
     # ---- learner ----------------------------------------------------------------------
     def _make_learner(self, obs_dim: int, act_dim: int, learner=None):
         self.learner = learner or make_learner(self.cfg, obs_dim, act_dim)
-        for name, into_replay in (('warm_start_bags', True), ('demonstration_bags', False)):
+        # demonstrations with demo_fraction 0 would never be sampled: a plain warm start then
+        as_demos = self.cfg.demo_fraction > 0
+        for name, into_replay in (('warm_start_bags', True), ('demonstration_bags', not as_demos)):
             bags = [b for b in self.p[name] if b]
             if bags and self.learner.on_policy:
                 self.get_logger().warning(f'{name} ignored: on-policy learners use only '

@@ -1,0 +1,60 @@
+#!/usr/bin/env python3
+"""Success of trained policies in world families they were not trained on.
+
+Loads each run's checkpoint.pt (the published policy, as `evaluate` does) and evaluates
+it, deterministic and unchanged, on the first --episodes held-out seeds of each world in
+the simulator core (rl_nav_tools/nav_task.py: sim_node's physics and lidar, the agent's
+observation and episode code). Prints one JSON line per (run, world) and a markdown table.
+
+    python benchmarks/unseen_worlds.py runs/d200s0 runs/d200s1 runs/d200s2
+"""
+
+import argparse
+import json
+import pathlib
+import sys
+
+import torch
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+for package in ('rl_nav_tools', 'rl_nav_agent', 'rl_nav_sim', 'rl_nav_common'):
+    sys.path.insert(0, str(ROOT / 'src' / package))
+
+from rl_nav_agent.core.policy import Policy  # noqa: E402
+from rl_nav_agent.training.checkpoint import load_checkpoint  # noqa: E402
+from rl_nav_agent.training.learner import LearnerBase  # noqa: E402
+from rl_nav_tools.core_training import evaluate  # noqa: E402
+
+WORLDS = ('random_obstacles', 'maze', 'warehouse', 'moving_obstacles')
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('runs', nargs='+', help='run folders with a checkpoint.pt')
+    ap.add_argument('--worlds', default=','.join(WORLDS))
+    ap.add_argument('--episodes', type=int, default=100)
+    args = ap.parse_args()
+    torch.set_num_threads(1)
+    worlds = args.worlds.split(',')
+    rows = {}
+    for run in args.runs:
+        bundle = LearnerBase.policy_from_state(
+            load_checkpoint(pathlib.Path(run) / 'checkpoint.pt'))
+        policy = Policy(bundle.obs_dim, bundle.act_dim)
+        policy.load(bundle)
+        for world in worlds:
+            result = evaluate(policy, args.episodes, world=world)
+            print(json.dumps({'run': run, 'world': world, 'episodes': args.episodes,
+                              **result}), flush=True)
+            rows.setdefault(run, {})[world] = result
+    print('\n| run | ' + ' | '.join(worlds) + ' |')
+    print('| --- |' + ' --- |' * len(worlds))
+    for run, results in rows.items():
+        print(f'| {run} | ' + ' | '.join(
+            f"{results[w]['success']:.0%} / {results[w]['collision']:.0%}" for w in worlds)
+            + ' |')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
