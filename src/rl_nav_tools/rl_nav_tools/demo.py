@@ -7,6 +7,7 @@ kinematic_sim: other physics, other lidar), and leaves a run folder:
 
     runs/<name>/checkpoint.pt  metrics.csv  learning_curve.png  eval.json  cross_eval.json
                 trajectory.png  summary.json  eval_bag/ (rosbag2, MCAP)  logs/<process>.log
+                demonstrations/ (the expert's bag, made first, inside the budget)
 
 --eval-only re-evaluates an existing run folder's checkpoint without training.
 """
