@@ -98,6 +98,7 @@ def run_rl_nav(args) -> list:
             keep()
             mark += args.every
     keep()                               # the final policy
+    log.close()
     node.destroy_node()
     rclpy.shutdown(context=context)
     points = []

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from rl_nav_agent.core import outcomes
+from rl_nav_agent.core.episode import Transition
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.core.task import TaskConfig
 from rl_nav_common.episodes import EVAL_SEED_BASE
@@ -37,21 +38,12 @@ ROBOT_ID = 'expert'
 
 
 @dataclass
-class Record:
-    """The fields of rl_nav_msgs/Transition that learners read."""
-    robot_id: str
-    episode_id: int
-    step: int
-    sequence: int
-    observation: np.ndarray
-    action: np.ndarray
-    reward: float
-    next_observation: np.ndarray
-    terminated: bool
-    truncated: bool
+class Record(Transition):
+    """The agent's own transition record (core/episode.py) with what a bag's
+    rl_nav_msgs/Transition adds: who published it, its sequence number and its stamp."""
+    robot_id: str = ROBOT_ID
+    sequence: int = 0
     stamp_ns: int = 0
-    policy_version: int = 0
-    log_prob: float = math.nan
 
 
 @dataclass
@@ -86,8 +78,9 @@ def expert_transitions(episodes: int, seed: int = 0, noise: float = 0.1,
                 action = np.clip(action + rng.normal(0.0, noise, 2), -1, 1)
             action = action.astype(np.float32)
             nxt, reward, term, trunc, outcome = env.step(action)
-            yield Record(ROBOT_ID, episode, step, sequence, obs, action, float(reward), nxt,
-                         bool(term), bool(trunc), int(round(env.sim.time * 1e9)))
+            yield Record(episode, step, obs, action, float(reward), nxt, bool(term),
+                         bool(trunc), policy_version=0, log_prob=math.nan, value=math.nan,
+                         sequence=sequence, stamp_ns=int(round(env.sim.time * 1e9)))
             sequence += 1
             summary.transitions += 1
             obs = nxt
