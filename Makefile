@@ -22,14 +22,15 @@ help:
 	@echo "                SIM_SYNC=latest for sources whose scan and odom stamps differ;"
 	@echo "                without SIM: both rl_nav_sim simulators)"
 	@echo "make bench-sim - simulator throughput figures (one JSON line)"
-	@echo "make bench-learn - learner figures vs stable-baselines3 (installs it; one JSON line)"
+	@echo "make bench-learn - learner figures vs stable-baselines3 (one JSON line)"
 	@echo "make bench-skill - wall seconds to 80/90/95 % success: rl_nav via ROS vs SB3 SAC"
 	@echo "make clean  - remove the colcon build; distclean also removes $(VENV)"
 
 setup: $(BUILD_STAMP)
 
-$(DEPS_STAMP): requirements.txt constraints.txt scripts/setup_venv.sh scripts/fix_cmake_include_paths.py
+$(DEPS_STAMP): requirements.txt constraints.txt scripts/setup_venv.sh scripts/fix_cmake_include_paths.py scripts/setup_browser.sh
 	scripts/setup_venv.sh $(PYTHON) $(VENV)
+	scripts/setup_browser.sh
 	touch $@
 
 $(BUILD_STAMP): $(DEPS_STAMP) $(SRC_FILES)
@@ -61,11 +62,9 @@ bench-sim: setup
 	$(ENV) python benchmarks/bench_sim.py
 
 bench-learn: setup
-	$(ENV) python -m pip install --quiet stable-baselines3==2.9.2 -c constraints.txt
 	$(ENV) python benchmarks/bench_learn.py $(BENCH_ARGS)
 
 bench-skill: setup
-	$(ENV) python -m pip install --quiet stable-baselines3==2.9.2 -c constraints.txt
 	$(ENV) python benchmarks/time_to_skill.py $(BENCH_ARGS)
 
 clean:

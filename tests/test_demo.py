@@ -6,6 +6,8 @@ import json
 import pytest
 from rosharness import RosProcess
 
+from rl_nav_agent.training.tensorboard_log import read_scalars
+
 pytestmark = pytest.mark.ros
 
 
@@ -34,6 +36,15 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
         assert (run / name).stat().st_size > 0, name
     assert list((run / 'eval_bag').glob('*/metadata.yaml'))
     assert 'the same policy, unchanged, in kinematic_sim' in demo.output()
+    scalars = read_scalars(run / 'tensorboard')          # TensorBoard's own reader
+    for tag in ('charts/success_rate', 'charts/updates_per_second', 'losses/critic_loss',
+                'losses/actor_loss', 'losses/alpha', 'losses/entropy', 'losses/q'):
+        assert scalars.get(tag), (tag, sorted(scalars))
+    assert max(step for step, _ in scalars['losses/critic_loss']) <= summary['env_steps']
+    for key, sim in (('eval', 'sim_node'), ('cross_eval', 'kinematic_sim')):
+        for rate in ('success_rate', 'collision_rate'):
+            assert scalars[f'eval/{sim}/{rate}'] == [
+                (summary['env_steps'], pytest.approx(summary[key][rate]))]
 
     again = RosProcess('rl_nav_tools', 'demo', args=[
         '--runs', str(tmp_path), '--name', 'short', '--eval-only', '--eval-episodes', '2',

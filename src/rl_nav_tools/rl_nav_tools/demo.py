@@ -7,6 +7,7 @@ kinematic_sim: other physics, other lidar), and leaves a run folder:
 
     runs/<name>/checkpoint.pt  metrics.csv  learning_curve.png  eval.json  cross_eval.json
                 trajectory.png  summary.json  eval_bag/ (rosbag2, MCAP)  logs/<process>.log
+                tensorboard/ (the trainer's curves and the evaluations: tensorboard --logdir)
                 demonstrations/ (the expert's bag, made first, inside the budget)
 
 --eval-only re-evaluates an existing run folder's checkpoint without training.
@@ -197,6 +198,9 @@ def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
                     'gradient_steps': monitor.stats.gradient_steps if monitor.stats else 0})
     launcher.stop('agent')
     launcher.stop('trainer')          # writes checkpoint.pt and learning_curve.png
+    if (run / 'checkpoint.pt').exists():  # the evaluated policy's own step count
+        from rl_nav_agent.training.checkpoint import load_checkpoint
+        summary['env_steps'] = int(load_checkpoint(run / 'checkpoint.pt')['env_steps'])
     print(f"demo: training stopped after {summary['train_wall_s']:.0f} s "
           f"({'target reached' if reached else 'time budget'}); evaluating on "
           f'{args.eval_episodes} held-out seeds', flush=True)
@@ -271,8 +275,29 @@ def main(argv=None):
         launcher.stop_all()
         monitor.close()
         (run / 'summary.json').write_text(json.dumps(summary, indent=2))
+    log_evaluations(run, summary)
     print(f'demo: results in {run}/', flush=True)
     return code
+
+
+def log_evaluations(run: pathlib.Path, summary: dict):
+    """The held-out evaluations as TensorBoard points (eval/<simulator>/...) at the
+    run's final environment step, beside the trainer's curves."""
+    evaluations = [(summary.get('eval_simulator'), summary.get('eval')),
+                   ((summary.get('cross_eval') or {}).get('simulator'),
+                    summary.get('cross_eval'))]
+    evaluations = [(sim, result) for sim, result in evaluations if sim and result]
+    if not evaluations:
+        return
+    try:
+        from rl_nav_agent.training.tensorboard_log import TensorBoardLog
+        log = TensorBoardLog(run / 'tensorboard', '.eval')
+    except ImportError as exc:
+        print(f'demo: evaluations not logged to TensorBoard ({exc})', flush=True)
+        return
+    for simulator, result in evaluations:
+        log.write_eval(result, simulator, int(summary.get('env_steps', 0)))
+    log.close()
 
 
 if __name__ == '__main__':

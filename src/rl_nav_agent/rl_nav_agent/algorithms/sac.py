@@ -102,7 +102,8 @@ class SAC:
         self.updates += 1
         return {'critic_loss': critic_loss.item(), 'actor_loss': actor_loss.item(),
                 'alpha_loss': alpha_loss.item(), 'alpha': self.alpha,
-                'entropy': -logp.mean().item(), 'q': q[0].mean().item()}
+                'entropy': -logp.mean().item(), 'q': q[0].mean().item(),
+                'q_std': q[0].std().item()}
 
     # ---- checkpoints ----------------------------------------------------------------
     def state_dict(self) -> dict:

@@ -87,7 +87,7 @@ class TD3:
                 torch._foreach_lerp_(list(self.actor_target.parameters()),
                                      list(self.actor.parameters()), self.cfg.tau)
         return {'critic_loss': critic_loss.item(), 'actor_loss': self._actor_loss,
-                'q': q[0].mean().item()}
+                'q': q[0].mean().item(), 'q_std': q[0].std().item()}
 
     def state_dict(self) -> dict:
         return {'actor': self.actor.state_dict(), 'actor_target': self.actor_target.state_dict(),

@@ -31,6 +31,7 @@ from rl_nav_agent.nodes.trainer_params import PARAMS, learner_config
 from rl_nav_agent.training.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from rl_nav_agent.training.learner import make_learner
 from rl_nav_agent.training.metrics import MetricsLog, plot_learning_curve
+from rl_nav_agent.training.tensorboard_log import TensorBoardLog
 
 
 class TrainerNode(Node):
@@ -53,11 +54,10 @@ class TrainerNode(Node):
         self.metrics = MetricsLog(self.run_dir / 'metrics.csv')
         self.tensorboard = None
         if p['tensorboard']:
-            try:   # optional: only where the tensorboard package is installed
-                from torch.utils.tensorboard import SummaryWriter
-                self.tensorboard = SummaryWriter(str(self.run_dir / 'tensorboard'))
-            except ImportError:
-                self.get_logger().info('tensorboard not installed: CSV and PNG only')
+            try:   # set-up installs tensorboard; an apt install may lack it
+                self.tensorboard = TensorBoardLog(self.run_dir / 'tensorboard', '.trainer')
+            except ImportError as exc:
+                self.get_logger().warning(f'tensorboard not usable ({exc}): CSV and PNG only')
         self.weights_pub = self.create_publisher(PolicyWeights, 'policy_weights', LATCHED)
         self.stats_pub = self.create_publisher(TrainingStats, 'training_stats', STREAM)
         # Agents send batches (TransitionBatch on transition_batches) or single transitions;
@@ -71,6 +71,7 @@ class TrainerNode(Node):
         self.create_timer(0.002, self._train, clock=steady)
         self.create_timer(p['stats_period'], self._stats, clock=steady)
         self._started = time.monotonic()
+        self._last_rate = None       # (monotonic s, env steps) of the last statistics row
         if resumed is not None:
             self._make_learner(resumed.obs_dim, resumed.act_dim, learner=resumed)
             self.last_published = self.last_checkpoint = self.learner.updates
@@ -201,9 +202,12 @@ class TrainerNode(Node):
         row.update({k: round(v, 5) for k, v in self.learner.last_stats.items()})
         self.metrics.write(row)
         if self.tensorboard is not None:
-            for key, value in row.items():
-                if key not in ('wall_time', 'env_steps'):
-                    self.tensorboard.add_scalar(key, float(value), self.learner.env_steps)
+            now, steps = time.monotonic(), self.learner.env_steps
+            if self._last_rate is not None:
+                last_time, last_steps = self._last_rate
+                row['env_steps_per_second'] = (steps - last_steps) / max(now - last_time, 1e-9)
+            self._last_rate = (now, steps)
+            self.tensorboard.write(row, steps)
         msg = TrainingStats()
         msg.header.stamp = self.get_clock().now().to_msg()
         msg.algorithm = self.cfg.algorithm

@@ -46,8 +46,8 @@ PARAMS = [
           'exponential moving average of the actor weights, this rate per update; 0 = the '
           'latest weights', low=0.0, high=1.0),
     Param('torch_threads', 1, 'torch intra-op threads', low=1),
-    Param('tensorboard', True, 'Also log to <run_dir>/tensorboard when tensorboard is '
-          'installed'),
+    Param('tensorboard', True, 'Also log the statistics to <run_dir>/tensorboard as '
+          'TensorBoard scalars (losses/, charts/; tensorboard --logdir runs)'),
 ]
 
 

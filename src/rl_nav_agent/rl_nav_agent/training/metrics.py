@@ -8,7 +8,7 @@ import pathlib
 FIELDS = ['wall_time', 'env_steps', 'gradient_steps', 'policy_version', 'episodes',
           'success_rate', 'collision_rate', 'mean_return', 'updates_per_second',
           'transitions_lost', 'critic_loss', 'actor_loss', 'alpha', 'policy_loss',
-          'value_loss', 'entropy', 'approx_kl']
+          'value_loss', 'entropy', 'approx_kl', 'q', 'q_std']
 
 
 class MetricsLog:
@@ -16,14 +16,19 @@ class MetricsLog:
         self.path = pathlib.Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         new = not self.path.exists() or self.path.stat().st_size == 0
+        fields = FIELDS
+        if not new:     # appending after a restart: keep the file's own columns
+            with open(self.path, newline='') as f:
+                fields = next(csv.reader(f), None) or FIELDS
+        self._fields = fields
         self._file = open(self.path, 'a', newline='')
-        self._writer = csv.DictWriter(self._file, fieldnames=FIELDS, extrasaction='ignore')
+        self._writer = csv.DictWriter(self._file, fieldnames=fields, extrasaction='ignore')
         if new:
             self._writer.writeheader()
             self._file.flush()
 
     def write(self, row: dict):
-        self._writer.writerow({k: row.get(k, '') for k in FIELDS})
+        self._writer.writerow({k: row.get(k, '') for k in self._fields})
         self._file.flush()
 
     def close(self):
