@@ -6,6 +6,10 @@ task the nodes learn over ROS, without the topics.
     env = NavTask(seed=0)
     obs = env.reset(seed=123)
     obs, reward, terminated, truncated, outcome = env.step(action)   # action in [-1, 1]^2
+
+    env = NavTask(seed=0, n_robots=8)       # several robots in one simulator, one step
+    obs = env.reset_robot(i, seed=None)     # each robot's episode starts on its own
+    obs, rewards, terminated, truncated, outcomes = env.step_all(actions)   # (8, 2)
 """
 
 from __future__ import annotations
@@ -24,43 +28,69 @@ from rl_nav_sim.physics.simulator import Simulator
 class NavTask:
     def __init__(self, world: str = 'random_obstacles', seed: int = 0,
                  obs_cfg: ObservationConfig = ObservationConfig(),
-                 task_cfg: TaskConfig = TaskConfig()):
-        self.sim = Simulator(world, 1, seed=seed)
+                 task_cfg: TaskConfig = TaskConfig(), n_robots: int = 1):
+        self.sim = Simulator(world, n_robots, seed=seed)
+        self.n_robots = n_robots
         self.obs_cfg, self.task_cfg = obs_cfg, task_cfg
-        self.episode = Episode(obs_cfg, task_cfg)
+        self.episodes = [Episode(obs_cfg, task_cfg) for _ in range(n_robots)]
         self.rng = np.random.default_rng([seed, 11])
         self.lidar = self.sim.lidar_cfg
-        self._last = None
-        self.poses = []
+        self._last = [None] * n_robots
+        self.trajectories = [[] for _ in range(n_robots)]
 
     @property
     def obs_dim(self) -> int:
         return self.obs_cfg.dim
 
-    def _observe(self, o):
-        scan = {'ranges': o.scans[0], 'angle_min': self.lidar.angle_min,
+    @property
+    def poses(self) -> list:
+        """Robot 0's poses (x, y, yaw) this episode."""
+        return self.trajectories[0]
+
+    def _observe(self, o, i: int):
+        scan = {'ranges': o.scans[i], 'angle_min': self.lidar.angle_min,
                 'angle_increment': self.lidar.angle_increment,
                 'range_min': self.lidar.range_min, 'range_max': self.lidar.range_max}
-        pose = tuple(float(v) for v in o.poses[0])
-        self.poses.append(pose)
-        obs, distance = self.episode.observe(scan, pose, int(round(o.time * 1e9)))
-        return obs, distance, bool(o.contact[0])
+        pose = tuple(float(v) for v in o.poses[i])
+        self.trajectories[i].append(pose)
+        obs, distance = self.episodes[i].observe(scan, pose, int(round(o.time * 1e9)))
+        return obs, distance, bool(o.contact[i])
 
-    def reset(self, seed: int | None = None) -> np.ndarray:
+    def reset_robot(self, i: int, seed: int | None = None) -> np.ndarray:
+        """Start robot i's next episode (reset seed `seed`, else a training seed drawn)."""
         seed = int(self.rng.integers(0, EVAL_SEED_BASE)) if seed is None else seed
-        result = self.sim.reset(0, seed=seed)
-        self.episode.start(result.episode_id, result.goal, int(round(result.time * 1e9)))
-        self.poses = []
-        obs, distance, _ = self._observe(self.sim.observe())
-        self._last = (obs, distance)
+        result = self.sim.reset(i, seed=seed)
+        self.episodes[i].start(result.episode_id, result.goal, int(round(result.time * 1e9)))
+        self.trajectories[i] = []
+        obs, distance, _ = self._observe(self.sim.observe(), i)
+        self._last[i] = (obs, distance)
         return obs
 
+    def step_all(self, actions):
+        """One simulator step for every robot: (obs (n, dim), rewards (n,), terminated (n,),
+        truncated (n,), outcomes [n]). A robot whose episode ended stays where it is until
+        reset_robot(i)."""
+        actions = np.asarray(actions, np.float32).reshape(self.n_robots, 2)
+        commands = np.zeros((self.n_robots, 2))
+        for i, (obs, distance) in enumerate(self._last):
+            self.episodes[i].act(obs, distance, actions[i], 0.0, math.nan, 0)
+            commands[i] = action_to_command(self.task_cfg, np.clip(actions[i], -1.0, 1.0))
+        o = self.sim.step(commands)
+        out = ([], np.zeros(self.n_robots), np.zeros(self.n_robots, bool),
+               np.zeros(self.n_robots, bool), [])
+        for i in range(self.n_robots):
+            nxt, distance, contact = self._observe(o, i)
+            _, step = self.episodes[i].close_step(nxt, distance, contact)
+            self._last[i] = (nxt, distance)
+            out[0].append(nxt)
+            out[1][i], out[2][i], out[3][i] = step.reward, step.terminated, step.truncated
+            out[4].append(step.outcome)
+        return np.stack(out[0]), out[1], out[2], out[3], out[4]
+
+    def reset(self, seed: int | None = None) -> np.ndarray:
+        return self.reset_robot(0, seed)
+
     def step(self, action):
-        obs, distance = self._last
-        action = np.asarray(action, np.float32)
-        self.episode.act(obs, distance, action, 0.0, math.nan, 0)
-        v, w = action_to_command(self.task_cfg, np.clip(action, -1.0, 1.0))
-        nxt, distance, contact = self._observe(self.sim.step(np.array([[v, w]])))
-        _, out = self.episode.close_step(nxt, distance, contact)
-        self._last = (nxt, distance)
-        return nxt, out.reward, out.terminated, out.truncated, out.outcome
+        """step_all for a one-robot task: (obs, reward, terminated, truncated, outcome)."""
+        obs, rewards, terminated, truncated, outcomes = self.step_all([action])
+        return obs[0], float(rewards[0]), bool(terminated[0]), bool(truncated[0]), outcomes[0]
