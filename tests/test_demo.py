@@ -4,6 +4,7 @@ simulator and in the other one, and can re-evaluate a run folder without trainin
 import json
 
 import pytest
+from pagecheck import check_page
 from rosharness import RosProcess
 
 from rl_nav_agent.training.tensorboard_log import read_scalars
@@ -14,7 +15,8 @@ pytestmark = pytest.mark.ros
 def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
     short = ['--runs', str(tmp_path), '--name', 'short', '--budget', '20',
              '--eval-episodes', '2', '--learning-starts', '200', '--hidden', '32,32',
-             '--window', '10', '--progress-every', '2', '--demonstrations', '3']
+             '--window', '10', '--progress-every', '2', '--demonstrations', '3',
+             '--unseen-episodes', '2']
     demo = RosProcess('rl_nav_tools', 'demo', args=short)
     assert demo.wait(timeout=400) == 0, demo.output()[-3000:]
     run = tmp_path / 'short'
@@ -36,6 +38,14 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
         assert (run / name).stat().st_size > 0, name
     assert list((run / 'eval_bag').glob('*/metadata.yaml'))
     assert 'the same policy, unchanged, in kinematic_sim' in demo.output()
+    assert set(summary['unseen_worlds']) == {'maze', 'warehouse', 'moving_obstacles'}
+    assert all(w['episodes'] == 2 for w in summary['unseen_worlds'].values())
+    assert summary['examples'] and all((run / 'trajectories' / e['file']).stat().st_size
+                                       for e in summary['examples'])
+    assert summary['demo_args']['seed'] == 0
+    keys, _ = check_page(run, summary, tmp_path / 'report.png')     # headless Chromium
+    assert {'eval.success_rate', 'cross_eval.collision_rate',
+            'unseen_worlds.maze.success_rate', 'env_steps'} <= keys
     scalars = read_scalars(run / 'tensorboard')          # TensorBoard's own reader
     for tag in ('charts/success_rate', 'charts/updates_per_second', 'losses/critic_loss',
                 'losses/actor_loss', 'losses/alpha', 'losses/entropy', 'losses/q'):

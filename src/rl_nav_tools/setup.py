@@ -18,5 +18,6 @@ setup(
         'demo = rl_nav_tools.demo:main',
         'demonstrations = rl_nav_tools.demonstrations:main',
         'export_policy = rl_nav_tools.export_policy:main',
+        'report = rl_nav_tools.report:main',
     ]},
 )

@@ -14,6 +14,7 @@ fresh profile; the protocol goes over a local WebSocket (the websockets package)
 from __future__ import annotations
 
 import base64
+import contextlib
 import itertools
 import json
 import os
@@ -144,7 +145,7 @@ class Browser:
         self.timeout = timeout
         self._profile = tempfile.mkdtemp(prefix='rl_nav_chromium_')
         self._proc = None
-        self._sockets = []
+        self._sockets = contextlib.ExitStack()
 
     def __enter__(self):
         self._proc = subprocess.Popen(
@@ -166,9 +167,8 @@ class Browser:
                                          method='PUT')
         with urllib.request.urlopen(request, timeout=self.timeout) as response:
             target = json.loads(response.read())
-        ws = connect(target['webSocketDebuggerUrl'], max_size=None,
-                     open_timeout=self.timeout)
-        self._sockets.append(ws)
+        ws = self._sockets.enter_context(connect(target['webSocketDebuggerUrl'],
+                                                 max_size=None, open_timeout=self.timeout))
         page = Page(ws)
         for domain in ('Page.enable', 'Runtime.enable', 'Log.enable'):
             page.call(domain)
@@ -178,8 +178,7 @@ class Browser:
         return page
 
     def close(self):
-        for ws in self._sockets:
-            ws.close()
+        self._sockets.close()
         if self._proc is not None and self._proc.poll() is None:
             self._proc.terminate()
             try:

@@ -8,6 +8,7 @@ kinematic_sim: other physics, other lidar), and leaves a run folder:
     runs/<name>/checkpoint.pt  metrics.csv  learning_curve.png  eval.json  cross_eval.json
                 trajectory.png  summary.json  eval_bag/ (rosbag2, MCAP)  logs/<process>.log
                 tensorboard/ (the trainer's curves and the evaluations: tensorboard --logdir)
+                unseen_worlds.json  trajectories/ (successes and failures)  report.html
                 demonstrations/ (the expert's bag, made first, inside the budget)
 
 --eval-only re-evaluates an existing run folder's checkpoint without training.
@@ -28,11 +29,12 @@ import rclpy
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from rl_nav_msgs.msg import EpisodeResult, TrainingStats
-from rl_nav_tools.evaluate import render_first, run_evaluation, table
+from rl_nav_tools.evaluate import render_examples, render_first, run_evaluation, table
 from rl_nav_tools.launcher import Launcher
 
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 SIMULATORS = ('sim_node', 'kinematic_sim')
+WORLDS = ('random_obstacles', 'maze', 'warehouse', 'moving_obstacles')
 THRESHOLDS = (0.8, 0.9, 0.95)     # rolling success marks whose first time summary.json gives
 
 
@@ -53,6 +55,9 @@ def parse(argv):
                     help='... and its collision rate is at most this')
     ap.add_argument('--window', type=int, default=100)
     ap.add_argument('--eval-episodes', type=int, default=100)
+    ap.add_argument('--unseen-episodes', type=int, default=100,
+                    help='held-out episodes per world family not trained on, evaluated in '
+                    'the simulator core after the ROS evaluations; 0 = skip')
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--hidden', default='128,128', help='hidden layer widths')
     ap.add_argument('--nice', type=int, default=5, help='lower the CPU priority of sim and '
@@ -222,8 +227,11 @@ def main(argv=None):
     summary = {}
     if args.eval_only and (run / 'summary.json').exists():   # keep the training figures
         summary = json.loads((run / 'summary.json').read_text())
+        for key in ('eval', 'cross_eval', 'unseen_worlds', 'examples'):   # redone now
+            summary.pop(key, None)
     summary.update({'world': args.world, 'algorithm': 'sac', 'eval_simulator': args.sim,
                     'ros_domain_id': int(os.environ['ROS_DOMAIN_ID'])})
+    summary['demo_args' if not args.eval_only else 'eval_args'] = vars(args)
     if not args.eval_only:
         summary.update({'simulator': args.sim, 'seed': args.seed, 'budget_s': args.budget,
                         'target_success': args.target_success,
@@ -257,6 +265,7 @@ def main(argv=None):
         (run / 'eval.json').write_text(json.dumps(result, indent=2))
         render_first(agent, args.world, run / 'trajectory.png')
         summary['eval'] = {k: v for k, v in result.items() if k not in ('seeds', 'outcomes')}
+        summary['examples'] = render_examples(agent, args.world, run / 'trajectories')
         print(table(result) if result.get('episodes') else 'no evaluation episode finished')
         code = 0 if result.get('episodes') == args.eval_episodes else 1
         if args.cross_eval == 'other':
@@ -268,6 +277,7 @@ def main(argv=None):
             print(table(cross) if cross.get('episodes') else 'no evaluation episode finished')
             if cross.get('episodes') != args.eval_episodes:
                 code = 1
+        evaluate_unseen(run, args, summary)
     except KeyboardInterrupt:
         print('demo: interrupted, stopping', flush=True)
         code = 130
@@ -276,8 +286,47 @@ def main(argv=None):
         monitor.close()
         (run / 'summary.json').write_text(json.dumps(summary, indent=2))
     log_evaluations(run, summary)
-    print(f'demo: results in {run}/', flush=True)
+    mark_evaluations(run, summary)
+    from rl_nav_tools.report import write_report
+    print(f'demo: results in {run}/ (open {write_report(run)})', flush=True)
     return code
+
+
+def evaluate_unseen(run: pathlib.Path, args, summary: dict):
+    """The same policy on the world families it did not train in (simulator core, the
+    first --unseen-episodes held-out seeds of each): unseen_worlds.json and the summary."""
+    if args.unseen_episodes <= 0:
+        return
+    from rl_nav_agent.core.observation import ObservationConfig
+    from rl_nav_tools.core_training import evaluate
+    from rl_nav_tools.evaluate import policy_from_checkpoint
+    policy = policy_from_checkpoint(run / 'checkpoint.pt', ObservationConfig().dim)
+    results = {}
+    for world in (w for w in WORLDS if w != args.world):
+        r = evaluate(policy, args.unseen_episodes, world=world)
+        results[world] = {'episodes': args.unseen_episodes, 'success_rate': r['success'],
+                          'collision_rate': r['collision'],
+                          'timeout_rate': round(1.0 - r['success'] - r['collision'], 6)}
+        print(f"demo: unseen world {world}: {r['success']:.0%} success, "
+              f"{r['collision']:.0%} collision ({args.unseen_episodes} episodes, core)",
+              flush=True)
+    (run / 'unseen_worlds.json').write_text(json.dumps(results, indent=2))
+    summary['unseen_worlds'] = results
+
+
+def mark_evaluations(run: pathlib.Path, summary: dict):
+    """Redraw learning_curve.png with the held-out evaluations marked at the final step."""
+    from rl_nav_agent.training.metrics import plot_learning_curve
+    marks = [(summary.get('env_steps', 0), result['success_rate'], result['collision_rate'],
+              simulator) for simulator, result in (
+                 (summary.get('eval_simulator'), summary.get('eval')),
+                 ((summary.get('cross_eval') or {}).get('simulator'), summary.get('cross_eval')))
+             if simulator and result and result.get('episodes')]
+    if (run / 'metrics.csv').exists():
+        try:
+            plot_learning_curve(run / 'metrics.csv', run / 'learning_curve.png', marks)
+        except Exception as exc:      # a picture must never fail the run
+            print(f'demo: learning curve not redrawn: {exc}', flush=True)
 
 
 def log_evaluations(run: pathlib.Path, summary: dict):

@@ -89,6 +89,7 @@ def run_evaluation(checkpoint, episodes: int, timeout: float, overrides=None,
     params = {'mode': 'evaluate', 'episodes': episodes, 'episode_seeds': seeds}
     params.update(overrides or {})
     probe = AgentNode('evaluator', overrides=params, context=context)
+    probe.keep_records = episodes          # every episode's path, for pictures
     obs_dim = probe.obs_cfg.dim
     try:
         probe.policy = policy_from_checkpoint(checkpoint, obs_dim)
@@ -111,6 +112,23 @@ def render_first(agent: AgentNode, world: str, path) -> pathlib.Path | None:
         return None
     record = agent.trajectories[0]
     return render_record(world, record.seed, record.poses, record.goal, path)
+
+
+def render_examples(agent: AgentNode, world: str, folder, per_outcome: int = 3) -> list[dict]:
+    """Pictures of the first `per_outcome` episodes of each outcome (successes and each kind
+    of failure) in folder/<outcome>_<seed>.png; [{'outcome', 'seed', 'file'}]."""
+    folder = pathlib.Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    shown, counts = [], {}
+    for record in agent.trajectories:
+        name = outcomes.name(record.outcome)
+        if counts.get(name, 0) >= per_outcome or len(record.poses) < 1:
+            continue
+        counts[name] = counts.get(name, 0) + 1
+        path = folder / f'{name}_{record.seed}.png'
+        render_record(world, record.seed, record.poses, record.goal, path)
+        shown.append({'outcome': name, 'seed': int(record.seed), 'file': path.name})
+    return shown
 
 
 def main(argv=None):

@@ -63,7 +63,8 @@ class AgentNode(Node):
         self.schedule = EpisodeSchedule([s for s in p['episode_seeds'] if s], p['episodes'],
                                         self.rng, EVAL_SEED_BASE)
         self.results = []            # EpisodeResult messages (kept for `evaluate`)
-        self.trajectories = []       # session.Record of the last KEEP_RECORDS episodes
+        self.trajectories = []       # session.Record of the last keep_records episodes
+        self.keep_records = KEEP_RECORDS
         self.rejected_weights = 0
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)   # housekeeping: wall time
         group = ReentrantCallbackGroup()
@@ -212,7 +213,7 @@ class AgentNode(Node):
                                  not self.training, r.seed)
         self.sender.result(msg)
         self.results.append(msg)
-        self.trajectories = (self.trajectories + [record])[-KEEP_RECORDS:]
+        self.trajectories = (self.trajectories + [record])[-self.keep_records:]
         self.schedule.done += 1
         # Without a reset service: stop the robot (with one, the reset does that, and a
         # command now would make a lockstep simulator step).

@@ -40,8 +40,10 @@ def read_metrics(path) -> list[dict]:
         return list(csv.DictReader(f))
 
 
-def plot_learning_curve(csv_path, png_path) -> pathlib.Path | None:
-    """Success rate and mean return against environment steps; None if no data yet."""
+def plot_learning_curve(csv_path, png_path, evaluations=()) -> pathlib.Path | None:
+    """Success rate and mean return against environment steps; None if no data yet.
+    evaluations: (env_steps, success, collision, label) of held-out evaluations, marked
+    on the rates (filled: success, open: collision)."""
     rows = [r for r in read_metrics(csv_path) if r.get('episodes') not in ('', '0')]
     if not rows:
         return None
@@ -53,11 +55,17 @@ def plot_learning_curve(csv_path, png_path) -> pathlib.Path | None:
     collision = [float(r['collision_rate'] or 0) for r in rows]
     ret = [float(r['mean_return'] or 0) for r in rows]
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    ax1.plot(steps, success, label='success')
-    ax1.plot(steps, collision, label='collision')
+    ax1.plot(steps, success, label='training success')
+    ax1.plot(steps, collision, label='training collision')
+    for k, (at, ok, bad, label) in enumerate(evaluations):
+        marker = 'osD^'[k % 4]
+        ax1.scatter([at], [ok], marker=marker, s=60, color='tab:blue', edgecolor='black',
+                    zorder=5, label=f'held-out, {label}: success {ok:.0%}')
+        ax1.scatter([at], [bad], marker=marker, s=60, facecolor='white',
+                    edgecolor='tab:orange', zorder=5, label=f'held-out, {label}: collision {bad:.0%}')
     ax1.set_ylabel('rate (last episodes)')
     ax1.set_ylim(0, 1)
-    ax1.legend(loc='upper left')
+    ax1.legend(loc='upper left', fontsize='small')
     ax1.grid(alpha=0.3)
     ax2.plot(steps, ret, color='tab:green')
     ax2.set_ylabel('mean episode return')
