@@ -31,3 +31,38 @@ python3-gymnasium-pip:
   ubuntu:
     pip:
       packages: [gymnasium]
+python3-foxglove-sdk-pip:
+  debian:
+    pip:
+      packages: [foxglove-sdk]
+  ubuntu:
+    pip:
+      packages: [foxglove-sdk]
+python3-tensorboard-pip:
+  debian:
+    pip:
+      packages: [tensorboard]
+  ubuntu:
+    pip:
+      packages: [tensorboard]
+python3-stable-baselines3-pip:
+  debian:
+    pip:
+      packages: [stable-baselines3]
+  ubuntu:
+    pip:
+      packages: [stable-baselines3]
+python3-websockets-pip:
+  debian:
+    pip:
+      packages: [websockets]
+  ubuntu:
+    pip:
+      packages: [websockets]
+python3-protobuf-pip:
+  debian:
+    pip:
+      packages: [protobuf]
+  ubuntu:
+    pip:
+      packages: [protobuf]

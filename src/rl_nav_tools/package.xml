@@ -5,8 +5,9 @@
   <version>0.1.0</version>
   <description>Tools around the rl_nav nodes: recorder_node (rosbag2 bags with rosbags, QoS
     matched to the publishers), relay_node, bag_summary, evaluate (held-out seeds, SPL,
-    trajectory pictures) and demo (train through the real nodes, evaluate in both
-    simulators), with the process launcher the pip environment needs.</description>
+    trajectory pictures), demo (train through the real nodes, evaluate in both
+    simulators, an HTML report), viz_node (a live Foxglove view), the gymnasium task
+    RlNav-v0, with the process launcher the pip environment needs.</description>
   <maintainer email="maintainers@rl-nav.dev">rl_nav maintainers</maintainer>
   <license>Apache-2.0</license>
 
@@ -16,12 +17,20 @@
   <exec_depend>rl_nav_agent</exec_depend>
   <exec_depend>rl_nav_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-gymnasium-pip</exec_depend>
+  <exec_depend>python3-foxglove-sdk-pip</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-flake8</test_depend>
+  <test_depend>python3-websockets-pip</test_depend>
+  <test_depend>python3-protobuf-pip</test_depend>
+  <test_depend>python3-stable-baselines3-pip</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

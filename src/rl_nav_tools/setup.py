@@ -19,5 +19,6 @@ setup(
         'demonstrations = rl_nav_tools.demonstrations:main',
         'export_policy = rl_nav_tools.export_policy:main',
         'report = rl_nav_tools.report:main',
+        'viz_node = rl_nav_tools.viz_node:main',
     ]},
 )

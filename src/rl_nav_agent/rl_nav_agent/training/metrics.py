@@ -62,7 +62,8 @@ def plot_learning_curve(csv_path, png_path, evaluations=()) -> pathlib.Path | No
         ax1.scatter([at], [ok], marker=marker, s=60, color='tab:blue', edgecolor='black',
                     zorder=5, label=f'held-out, {label}: success {ok:.0%}')
         ax1.scatter([at], [bad], marker=marker, s=60, facecolor='white',
-                    edgecolor='tab:orange', zorder=5, label=f'held-out, {label}: collision {bad:.0%}')
+                    edgecolor='tab:orange', zorder=5,
+                    label=f'held-out, {label}: collision {bad:.0%}')
     ax1.set_ylabel('rate (last episodes)')
     ax1.set_ylim(0, 1)
     ax1.legend(loc='upper left', fontsize='small')

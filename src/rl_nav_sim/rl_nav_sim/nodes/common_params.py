@@ -70,3 +70,12 @@ def config_from(cls, values: dict, prefix: str = '', **names):
         if key in values:
             kwargs[f.name] = values[key]
     return cls(**kwargs)
+
+
+def map_params() -> list[Param]:
+    return [
+        Param('publish_map', True, 'Publish each robot\'s room as nav_msgs/OccupancyGrid on '
+              'map (transient local; at start, and at resets while someone subscribes), for '
+              'viewers such as viz_node'),
+        Param('map_resolution', 0.05, 'Cell size of the map, m', low=0.01, high=1.0),
+    ]

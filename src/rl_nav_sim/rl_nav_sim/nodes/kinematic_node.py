@@ -36,6 +36,9 @@ class KinematicSimNode(SimNodeBase):
     def reset_core(self, index: int, **request):
         return self.sim.reset(**request)
 
+    def world_of(self, i: int):
+        return self.sim.world
+
     def robot_state(self, obs, i: int):
         clearance = 0.0
         if self.v['publish_contact']:

@@ -7,7 +7,7 @@ from rl_nav_common.param_table import Param, check_values
 from rl_nav_sim.kinematic.ray_lidar import RayLidarConfig
 from rl_nav_sim.kinematic.simulator import KinematicConfig
 from rl_nav_sim.nodes.common_params import (config_from, episode_params, frame_params,
-                                            lidar_params, stepping_params)
+                                            lidar_params, map_params, stepping_params)
 
 K, L = KinematicConfig(), RayLidarConfig()
 
@@ -24,6 +24,7 @@ PARAMS = [
     Param('max_move', K.max_move, 'Collision-check resolution along a step, m', low=1e-4,
           high=1.0),
     *lidar_params(L, min_beams=2),
+    *map_params(),
     Param('lidar_x_offset', L.x_offset, 'Laser position ahead of the base origin, m (also '
           'the base -> laser transform)', low=-1.0, high=1.0),
     Param('sensor_qos', 'reliable', "QoS of scan and odom: 'reliable' (depth 10) or "

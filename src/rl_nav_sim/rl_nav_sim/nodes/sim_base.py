@@ -3,6 +3,8 @@
 Per robot (relative names; with several robots under their namespace):
   publishes  scan (sensor_msgs/LaserScan), odom (nav_msgs/Odometry),
              goal_pose (geometry_msgs/PoseStamped, reliable + transient local),
+             map (nav_msgs/OccupancyGrid, transient local: the room's static obstacles, in
+             the odometry frame; at start and at resets while subscribed; publish_map),
              contact (rl_nav_msgs/Contact) when the node offers it
   subscribes cmd_vel (geometry_msgs/Twist, or TwistStamped with cmd_vel_stamped)
   serves     reset (rl_nav_msgs/ResetEpisode)
@@ -25,7 +27,7 @@ import math
 
 import numpy as np
 from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
-from nav_msgs.msg import Odometry
+from nav_msgs.msg import OccupancyGrid, Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.node import Node
@@ -38,6 +40,7 @@ from rl_nav_common.stamps import time_msg
 from rl_nav_msgs.msg import Contact
 from rl_nav_msgs.srv import ResetEpisode
 from rl_nav_sim.environment.episode import ResetError, ResetResult
+from rl_nav_sim.environment.occupancy import occupancy_grid
 from rl_nav_sim.environment.world import WorldError
 from rl_nav_sim.nodes.sim_messages import (TFMessage, fill_odometry, pose_stamped,
                                            robot_messages, transform)
@@ -54,6 +57,8 @@ class SimRobot:
         self.rejected = 0
         self.msgs = None              # reused scan, odom, contact messages
         self.scan_pub = self.odom_pub = self.contact_pub = self.goal_pub = None
+        self.map_pub = None
+        self.map_world = None         # the world whose grid map_pub last sent
 
 
 class SimNodeBase(Node):
@@ -85,6 +90,8 @@ class SimNodeBase(Node):
             if self.contact_topic:
                 r.contact_pub = self._publisher(Contact, r.ns + 'contact', sensor)
             r.goal_pub = self._publisher(PoseStamped, r.ns + 'goal_pose', LATCHED)
+            if v.get('publish_map', False):
+                r.map_pub = self._publisher(OccupancyGrid, r.ns + 'map', LATCHED)
             self.create_subscription(twist_type, r.ns + 'cmd_vel',
                                      lambda m, r=r: self._on_cmd(r, m), COMMAND)
             self.create_service(ResetEpisode, r.ns + 'reset',
@@ -102,6 +109,7 @@ class SimNodeBase(Node):
         obs = self.sim.observe()
         for r in self.robots:
             self._publish_goal(r)
+            self._publish_map(r, always=True)
         self._publish(obs)
         self.get_logger().info(
             f"{self.describe()}; tf {'on' if self.tf_pub else 'off (tf2_msgs not installed)'}")
@@ -122,6 +130,10 @@ class SimNodeBase(Node):
 
     def robot_state(self, obs, index: int):
         """(ranges, (x, y, theta), (v, w), (in_contact, contact_count, clearance), goal)."""
+        raise NotImplementedError
+
+    def world_of(self, index: int):
+        """The World robot `index` is in now (for the map)."""
         raise NotImplementedError
 
     def describe(self) -> str:
@@ -195,6 +207,7 @@ class SimNodeBase(Node):
         response.goal_pose = pose_stamped(odom, result.goal, 0.0, stamp)
         obs = self.sim.observe()
         self._publish_goal(robot, obs)
+        self._publish_map(robot)
         self._publish(obs, only=robot)           # first observation of the episode
         self._last_step_wall = self.steady.now().nanoseconds   # lockstep wait starts anew
         return response
@@ -207,6 +220,27 @@ class SimNodeBase(Node):
         goal = self.robot_state(obs or self.sim.observe(), robot.index)[4]
         robot.goal_pub.publish(pose_stamped(self._frame(robot, 'odom_frame'), goal, 0.0,
                                             self._stamp()))
+
+    def _publish_map(self, robot: SimRobot, always: bool = False):
+        """The robot's room as an occupancy grid, when its world changed and someone listens
+        (a late subscriber gets the last one sent: transient local)."""
+        world = self.world_of(robot.index)
+        if robot.map_pub is None or world is robot.map_world or not (
+                always or robot.map_pub.get_subscription_count() > 0):
+            return
+        resolution = self.v['map_resolution']
+        cells, origin = occupancy_grid(world, resolution)
+        msg = OccupancyGrid()
+        msg.header.frame_id = self._frame(robot, 'odom_frame')
+        msg.header.stamp = self._stamp()
+        msg.info.map_load_time = msg.header.stamp
+        msg.info.resolution = float(resolution)
+        msg.info.height, msg.info.width = cells.shape
+        msg.info.origin.position.x, msg.info.origin.position.y = origin
+        msg.info.origin.orientation.w = 1.0
+        msg.data = array.array('b', cells.tobytes())
+        robot.map_pub.publish(msg)
+        robot.map_world = world
 
     def _messages(self, robot: SimRobot):
         if robot.msgs is None:

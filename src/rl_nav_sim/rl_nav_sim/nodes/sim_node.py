@@ -34,6 +34,9 @@ class SimNode(SimNodeBase):
         return (obs.scans[i], obs.poses[i].tolist(), obs.twists[i].tolist(),
                 (obs.contact[i], obs.contact_count[i], obs.clearance[i]), obs.goals[i])
 
+    def world_of(self, i: int):
+        return self.sim.arenas[self.sim.arena_of[i]].world
+
     def describe(self) -> str:
         v = self.v
         return (f"simulating {v['n_robots']} robot(s) in '{v['world']}' ({v['mode']}, "

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from rl_nav_common.param_table import Param, check_values
 from rl_nav_sim.nodes.common_params import (config_from, episode_params, frame_params,
-                                            lidar_params, stepping_params)
+                                            lidar_params, map_params, stepping_params)
 from rl_nav_sim.physics.lidar import LidarConfig
 from rl_nav_sim.physics.robot import RobotConfig
 from rl_nav_sim.physics.simulator import SimConfig
@@ -36,6 +36,7 @@ PARAMS = [
     Param('max_linear_acceleration', R.max_linear_acceleration, 'm/s^2', low=0.0),
     Param('max_angular_acceleration', R.max_angular_acceleration, 'rad/s^2', low=0.0),
     *lidar_params(L, min_beams=1),
+    *map_params(),
     *frame_params('base_link', 'laser', ' (at the base origin, same heading)'),
     Param('publish_tf', True, 'Publish /tf and /tf_static (when tf2_msgs is installed)'),
 ]
