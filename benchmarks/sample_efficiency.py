@@ -53,6 +53,9 @@ def main():
     ap.add_argument('--bc', type=float, default=0.0, help='behaviour-cloning weight')
     ap.add_argument('--bc-updates', type=int, default=20_000)
     ap.add_argument('--step-cost', type=float, default=TaskConfig().step_cost)
+    ap.add_argument('--proximity-penalty', type=float, default=0.0)
+    ap.add_argument('--proximity-distance', type=float,
+                    default=TaskConfig().proximity_distance)
     ap.add_argument('--policy-averaging', type=float, default=0.0,
                     help='EMA rate of the published actor (also evaluates the latest one)')
     ap.add_argument('--label', default='')
@@ -66,7 +69,8 @@ def main():
                         bc_weight=args.bc, bc_updates=args.bc_updates,
                         policy_averaging=args.policy_averaging)
     obs_cfg = ObservationConfig(sectors=args.sectors)
-    task_cfg = TaskConfig(step_cost=args.step_cost)
+    task_cfg = TaskConfig(step_cost=args.step_cost, proximity_penalty=args.proximity_penalty,
+                          proximity_distance=args.proximity_distance)
     demos = list(expert_transitions(args.demos, 1000 + args.seed, args.demo_noise,
                                     obs_cfg=obs_cfg, task_cfg=task_cfg)) if args.demos else []
     _, curve = train(cfg, args.steps, obs_cfg, args.seed, demonstrations=demos,

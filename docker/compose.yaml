@@ -1,4 +1,4 @@
-# sim, trainer and agent as three containers on one DDS domain (the actor/learner split),
+# sim, trainer and agent as three containers (and viz_node with --profile viz) on one DDS domain (the actor/learner split),
 # from the image docker/Dockerfile builds:
 #   docker build -f docker/Dockerfile -t rl_nav .
 #   docker compose -f docker/compose.yaml up            # RL_NAV_SIM=kinematic_sim for the other
@@ -32,3 +32,7 @@ services:
     command: ["ros2", "run", "rl_nav_agent", "agent_node", "--ros-args",
               "-p", "use_sim_time:=true"]
     depends_on: [sim, trainer]
+  viz:                          # live view: Foxglove app -> ws://localhost:8765
+    <<: *ros
+    command: ["ros2", "run", "rl_nav_tools", "viz_node"]
+    profiles: [viz]             # docker compose --profile viz up

@@ -30,7 +30,7 @@ def test_dockerfile_builds_with_colcon_on_the_official_image_without_ros_wheels(
 def test_compose_runs_sim_trainer_and_agent_from_real_executables():
     compose = yaml.safe_load((ROOT / 'docker' / 'compose.yaml').read_text())
     services = compose['services']
-    assert set(services) == {'sim', 'trainer', 'agent'}
+    assert set(services) == {'sim', 'trainer', 'agent', 'viz'}
     scripts = {p: console_scripts(p) for p in ('rl_nav_sim', 'rl_nav_agent', 'rl_nav_tools')}
     for name, service in services.items():
         cmd = service['command']

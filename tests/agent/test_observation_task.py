@@ -85,6 +85,32 @@ def test_reward_termination_and_truncation_are_kept_apart():
     assert out.truncated and not out.terminated and out.outcome == TIMEOUT
 
 
+def test_proximity_penalty_falls_linearly_with_clearance_and_is_off_by_default():
+    cfg = TaskConfig(proximity_penalty=0.2, proximity_distance=0.4)
+    base = evaluate_step(cfg, 1.0, 1.0, False, 1, clearance=1.0).reward
+    assert base == pytest.approx(-cfg.step_cost)                       # clear: no penalty
+    assert evaluate_step(cfg, 1.0, 1.0, False, 1, clearance=0.0).reward == \
+        pytest.approx(base - 0.2)
+    assert evaluate_step(cfg, 1.0, 1.0, False, 1, clearance=0.1).reward == \
+        pytest.approx(base - 0.15)
+    assert evaluate_step(TaskConfig(), 1.0, 1.0, False, 1, clearance=0.0).reward == \
+        pytest.approx(-TaskConfig().step_cost)
+
+
+def test_episode_takes_the_clearance_from_the_closest_sector():
+    from rl_nav_agent.core.episode import Episode
+    obs_cfg = ObservationConfig(sectors=4, max_range=2.0)
+    episode = Episode(obs_cfg, TaskConfig(proximity_penalty=1.0, proximity_distance=0.5))
+    episode.start(1, (5.0, 0.0), 0)
+    scan = {'ranges': [0.25, 2.0, 2.0, 2.0], 'angle_min': -np.pi, 'angle_increment': np.pi / 2,
+            'range_min': 0.1, 'range_max': 3.0}
+    obs, distance = episode.observe(scan, (0.0, 0.0, 0.0), 0)
+    episode.act(obs, distance, [0.0, 0.0], 0.0, np.nan, 0)
+    nxt, distance = episode.observe(scan, (0.0, 0.0, 0.0), 100)
+    _, out = episode.close_step(nxt, distance, False)
+    assert out.reward == pytest.approx(-0.01 - 0.5)              # 0.25 m of 0.5 m: half
+
+
 def test_collision_from_scan_fallback():
     assert collided_from_scan([1.0, 0.15, np.inf], 0.1, 0.2)
     assert collided_from_scan([1.0, -np.inf], 0.1, 0.2)

@@ -55,7 +55,7 @@ def test_driving_straight_to_the_goal_in_an_empty_room_reaches_it():
 
 def test_registered_with_gymnasium():
     register()
-    env = gym.make('RlNav-v0', world='maze')
+    env = gym.make('RlNavSim-v0', world='maze')
     obs, _ = env.reset(seed=1)
     assert obs['scan'].shape == (360,)
 

@@ -28,6 +28,8 @@
     max_linear_velocity: 0.5
     min_linear_velocity: 0.0
     max_angular_velocity: 2.0
+    proximity_penalty: 0.0
+    proximity_distance: 0.35
     transition_batch: 16
     exploration_noise: 0.1
     policy_file: ""

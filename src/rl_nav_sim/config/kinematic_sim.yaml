@@ -22,6 +22,8 @@
     lidar_range_min: 0.05
     lidar_range_max: 6.0
     lidar_noise_std: 0.01
+    publish_map: true
+    map_resolution: 0.05
     lidar_x_offset: 0.0
     sensor_qos: "reliable"
     publish_contact: false

@@ -29,6 +29,8 @@
     lidar_range_min: 0.12
     lidar_range_max: 3.5
     lidar_noise_std: 0.0
+    publish_map: true
+    map_resolution: 0.05
     odom_frame: "odom"
     base_frame: "base_link"
     laser_frame: "laser"

@@ -98,6 +98,7 @@ class NavEnv(gym.Env):
 
 
 def register():
-    """Register 'RlNav-v0' with gymnasium (idempotent)."""
-    if 'RlNav-v0' not in gym.registry:
-        gym.register('RlNav-v0', entry_point='rl_nav_sim.gym_env:NavEnv')
+    """Register 'RlNavSim-v0' (this raw env) with gymnasium (idempotent); the agent's task is
+    rl_nav_tools' 'RlNav-v0'."""
+    if 'RlNavSim-v0' not in gym.registry:
+        gym.register('RlNavSim-v0', entry_point='rl_nav_sim.gym_env:NavEnv')

@@ -5,6 +5,7 @@ launcher.
     ros2 launch rl_nav_tools train.launch.py algorithm:=td3 world:=maze run_dir:=runs/maze
     ros2 launch rl_nav_tools train.launch.py simulator:=kinematic_sim
     ros2 launch rl_nav_tools train.launch.py simulator:=none   # = rl_nav_agent learn.launch.py
+    ros2 launch rl_nav_tools train.launch.py viz:=true   # + viz_node (Foxglove, port 8765)
 """
 
 import os
@@ -43,4 +44,9 @@ def generate_launch_description():
                                                            'use_sim_time': True}]),
         Node(package='rl_nav_agent', executable='agent_node', name='agent', output='screen',
              parameters=[agent_config, {'use_sim_time': True}]),
+        DeclareLaunchArgument('viz', default_value='false',
+                              description='also start viz_node: a live Foxglove view on '
+                              'ws://localhost:8765'),
+        Node(package='rl_nav_tools', executable='viz_node', name='viz', output='screen',
+             condition=IfCondition(arg('viz'))),
     ])

@@ -85,7 +85,10 @@ class Episode:
             return None
         p_obs, p_act, p_logp, p_value, p_version, p_distance = self.prev
         self.steps += 1
-        out = evaluate_step(self.task_cfg, p_distance, distance, in_contact, self.steps)
+        clearance = (float(np.min(obs[:self.obs_cfg.sectors])) * self.obs_cfg.max_range
+                     if self.task_cfg.proximity_penalty > 0 else math.inf)
+        out = evaluate_step(self.task_cfg, p_distance, distance, in_contact, self.steps,
+                            clearance)
         self.ret += out.reward
         tr = Transition(self.episode_id, self.steps - 1, p_obs, p_act, out.reward, obs,
                         out.terminated, out.truncated, p_version, p_logp, p_value)

@@ -4,6 +4,8 @@ reward = progress_weight * (previous goal distance - goal distance)
          + goal_reward        when the goal is reached (terminated)
          - collision_penalty  on contact (terminated)
          - step_cost          every step
+         - proximity_penalty * max(0, 1 - clearance / proximity_distance)   every step
+                              (clearance: the closest lidar sector, m; off when 0)
 Truncation (time limit) is kept apart from termination: learners bootstrap through it.
 A collision comes from the simulator's contact signal when it has one, else from the scan
 (any valid range closer than collision_distance).
@@ -31,6 +33,8 @@ class TaskConfig:
     max_linear_velocity: float = 0.5   # m/s at action +1
     min_linear_velocity: float = 0.0   # m/s at action -1 (0: no reversing)
     max_angular_velocity: float = 2.0  # rad/s at action +-1
+    proximity_penalty: float = 0.0     # per step at clearance 0, falling to 0 at ...
+    proximity_distance: float = 0.35   # m of clearance (from the lidar, the base centre)
 
 
 @dataclass(frozen=True)
@@ -50,9 +54,12 @@ def collided_from_scan(ranges, range_min: float, collision_distance: float) -> b
 
 
 def evaluate_step(cfg: TaskConfig, previous_distance: float, distance: float,
-                  in_contact: bool, steps: int) -> StepOutcome:
-    """Reward and end-of-episode flags for a step that has now been taken `steps` times."""
+                  in_contact: bool, steps: int, clearance: float = math.inf) -> StepOutcome:
+    """Reward and end-of-episode flags for a step that has now been taken `steps` times;
+    clearance: distance to the closest obstacle after the step, m (for proximity_penalty)."""
     reward = cfg.progress_weight * (previous_distance - distance) - cfg.step_cost
+    if cfg.proximity_penalty > 0 and cfg.proximity_distance > 0:
+        reward -= cfg.proximity_penalty * max(0.0, 1.0 - clearance / cfg.proximity_distance)
     if distance <= cfg.goal_tolerance:
         return StepOutcome(reward + cfg.goal_reward, True, False, GOAL)
     if in_contact:

@@ -52,6 +52,11 @@ PARAMS = [
     Param('max_linear_velocity', 0.5, 'v at action +1, m/s'),
     Param('min_linear_velocity', 0.0, 'v at action -1, m/s'),
     Param('max_angular_velocity', 2.0, '|w| at action +-1, rad/s', low=0.0),
+    Param('proximity_penalty', 0.0, 'Penalty per step at zero clearance, falling linearly '
+          'to 0 at proximity_distance (clearance: the closest lidar sector); 0 = off',
+          low=0.0),
+    Param('proximity_distance', 0.35, 'Clearance from which proximity_penalty applies, m',
+          low=1e-3),
     Param('transition_batch', 16, 'Transitions per TransitionBatch on transition_batches '
           '(sent when full, at episode ends and every 0.5 s); 1 = single Transition '
           'messages on transitions', low=1),
@@ -72,4 +77,5 @@ def task_config(p: dict) -> TaskConfig:
     return TaskConfig(p['goal_tolerance'], p['progress_weight'], p['goal_reward'],
                       p['collision_penalty'], p['step_cost'], p['max_steps'],
                       p['collision_distance'], p['max_linear_velocity'],
-                      p['min_linear_velocity'], p['max_angular_velocity'])
+                      p['min_linear_velocity'], p['max_angular_velocity'],
+                      p['proximity_penalty'], p['proximity_distance'])
