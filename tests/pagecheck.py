@@ -29,7 +29,7 @@ def check_page(run, summary, screenshot):
         expected = lookup(summary, key)
         assert value == repr(expected), key
         if isinstance(expected, float) and 'rate' in key:
-            assert text == f'{expected:.1%}', (key, text)
+            assert text == f'{expected + 0.0:.1%}', (key, text)
     assert images and all(width > 0 for _, width in images), images
     assert screenshot.stat().st_size > 10_000
     return {key for key, _, _ in shown}, headings

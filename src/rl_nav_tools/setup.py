@@ -20,5 +20,6 @@ setup(
         'export_policy = rl_nav_tools.export_policy:main',
         'report = rl_nav_tools.report:main',
         'viz_node = rl_nav_tools.viz_node:main',
+        'fuzz = rl_nav_tools.fuzz.harness:main',
     ]},
 )

@@ -250,3 +250,15 @@ def test_learner_counts_gaps_keeps_the_ratio_and_resumes(tmp_path):
     assert isinstance(bundle, PolicyBundle) and bundle.gradient_steps == 22
     with pytest.raises(ValueError, match='obs_dim'):
         OffPolicyLearner(cfg, 4, 2).restore(learner.state())
+
+
+def test_weights_of_an_unknown_algorithm_are_refused_and_the_lists_agree():
+    from rl_nav_agent.core.weights import ALGORITHMS, WeightsError, import_actor
+    from rl_nav_agent.training.learner import ALGORITHMS as LEARNERS
+    from rl_nav_agent.training.learner import LearnerConfig, make_learner
+    assert set(ALGORITHMS) == set(LEARNERS)
+    bundle = make_learner(LearnerConfig(hidden=(8, 8)), 5, 2).new_policy_version()
+    import_actor(bundle)                                          # as published: fine
+    bundle.algorithm = 'alphago'
+    with pytest.raises(WeightsError, match="unknown algorithm 'alphago'"):
+        import_actor(bundle)

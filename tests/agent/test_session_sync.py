@@ -67,6 +67,15 @@ def test_latest_sync_drops_a_scan_waiting_across_a_reset():
     assert sync.add('odom', 400 * MS, 'o4') is None
 
 
+def test_stamp_sync_cap_holds_under_a_flood_of_unmatched_messages():
+    sync = StampSync(lambda: False, max_pending=8)
+    for k in range(10_000):                  # scans whose odometry never comes
+        assert sync.add('scan', k, object()) is None
+        assert len(sync.pending) <= 8
+    assert sync.pruned >= 10_000 - 8
+    assert sync.add('odom', 9_999, object()) is not None      # the newest still completes
+
+
 def test_make_sync_refuses_unknown_modes():
     assert isinstance(make_sync('stamp', lambda: False, 0), StampSync)
     with pytest.raises(ValueError, match='sometimes'):

@@ -13,6 +13,8 @@
     sensor_qos: "reliable"
     sync: "stamp"
     max_odom_age: 0.1
+    warn_period: 5.0
+    max_pending_steps: 20
     use_contact: "auto"
     sectors: 20
     sector_fov: 6.283185307179586

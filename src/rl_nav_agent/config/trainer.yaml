@@ -29,4 +29,6 @@
     bc_updates: 20000
     policy_averaging: 0.0
     torch_threads: 1
+    warn_period: 5.0
+    max_batch_transitions: 4096
     tensorboard: true

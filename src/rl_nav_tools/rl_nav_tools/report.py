@@ -62,7 +62,7 @@ def cell(summary: dict, key: str, kind: str = 'pct') -> str:
     if value is None:
         return '<td>-</td>'
     if kind == 'pct':
-        text = f'{float(value):.1%}'
+        text = f'{float(value) + 0.0:.1%}'          # + 0.0: no '-0.0 %'
     elif kind == 's':
         text = f'{float(value):.0f} s'
     elif kind == 'int':

@@ -43,7 +43,9 @@ from rclpy.node import Node
 from sensor_msgs.msg import LaserScan
 
 from rl_nav_agent.core import outcomes
+from rl_nav_agent.core.inputs import odom_problem, scan_problem
 from rl_nav_agent.core.observation import yaw_from_quaternion
+from rl_nav_common.complaints import Complaints
 from rl_nav_common.node_main import run
 from rl_nav_common.param_table import Param
 from rl_nav_common.qos import LATCHED, STREAM, sensor_qos
@@ -63,6 +65,7 @@ PARAMS = [
     Param('robot_radius', 0.18, 'Radius the robots are drawn with, m', low=0.01),
     Param('layout_spacing', 10.0, 'Distance between the robots\' rooms in the world frame '
           '(each robot\'s odometry frame is placed on a grid), m', low=0.0),
+    Param('warn_period', 5.0, 'Seconds between warnings of one kind about bad input', low=0.0),
     Param('map_period', 2.0, 'Wall seconds between re-sends of each room (viewers that join '
           'late get it then)', low=0.1),
 ]
@@ -130,6 +133,7 @@ class VizNode(Node):
         self.results = collections.deque(maxlen=100)
         self.episodes = 0
         self.rejected = 0
+        self.complaints = Complaints(self.get_logger(), p['warn_period'])
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(1.0 / p['publish_rate'], self._publish, clock=steady)
         self.create_timer(p['map_period'], self._publish_maps, clock=steady)
@@ -140,13 +144,15 @@ class VizNode(Node):
     # ---- inputs ----------------------------------------------------------------------
     def _reject(self, what: str, why: str):
         self.rejected += 1
-        self.get_logger().warning(f'{what} skipped: {why}', throttle_duration_sec=5.0)
+        kind = (what, ''.join(c for c in why if c.isalpha())[:40])
+        self.complaints.warn(kind, f'{what} skipped: {why}')
 
     def _on_odom(self, view: RobotView, msg: Odometry):
         p, q = msg.pose.pose.position, msg.pose.pose.orientation
-        yaw = yaw_from_quaternion(q.x, q.y, q.z, q.w)
-        if not np.all(np.isfinite([p.x, p.y, yaw])):
-            return self._reject(f'{view.label} odom', 'non-finite pose')
+        problem, unit = odom_problem((p.x, p.y), (q.x, q.y, q.z, q.w))
+        if problem:
+            return self._reject(f'{view.label} odom', problem)
+        yaw = yaw_from_quaternion(*unit)
         view.frame = msg.header.frame_id or view.frame or 'odom'
         view.pose = (p.x, p.y, yaw)
         if not view.path or np.hypot(view.path[-1][0] - p.x, view.path[-1][1] - p.y) > 0.02:
@@ -156,11 +162,11 @@ class VizNode(Node):
         view.stamp_ns = _stamp_ns(msg.header)
 
     def _on_scan(self, view: RobotView, msg: LaserScan):
-        n = len(msg.ranges)
-        if not (np.isfinite(msg.angle_min) and np.isfinite(msg.angle_increment)
-                and np.isfinite(msg.range_max) and 0 < n <= 100_000):
-            return self._reject(f'{view.label} scan', f'{n} beams, angle_min {msg.angle_min}, '
-                                f'angle_increment {msg.angle_increment}')
+        problem, _ = scan_problem(msg.ranges, msg.angle_min, msg.angle_max,
+                                  msg.angle_increment, msg.range_min, msg.range_max,
+                                  len(msg.intensities))
+        if problem:
+            return self._reject(f'{view.label} scan', problem)
         view.scan = (np.asarray(msg.ranges, np.float32), msg.angle_min, msg.angle_increment,
                      msg.range_max, _stamp_ns(msg.header))
 

@@ -18,15 +18,16 @@ from __future__ import annotations
 
 from typing import Callable
 
-PRUNE_ABOVE = 20        # partial steps kept before the oldest are dropped ...
-PRUNE_TO = 10           # ... down to this many
+MAX_PENDING = 20        # partial steps kept (a cap: the oldest are dropped, down to half)
 
 
 class StampSync:
-    def __init__(self, expects_contact: Callable[[], bool]):
+    def __init__(self, expects_contact: Callable[[], bool], max_pending: int = MAX_PENDING):
         self.expects_contact = expects_contact
+        self.max_pending = max(int(max_pending), 2)
         self.pending: dict[int, dict] = {}      # stamp -> {part: message}
         self.skipped = 0
+        self.pruned = 0                         # partial steps dropped by the cap
 
     def add(self, part: str, stamp_ns: int, msg) -> dict | None:
         entry = self.pending.setdefault(stamp_ns, {})
@@ -36,9 +37,10 @@ class StampSync:
             for old in [k for k in self.pending if k <= stamp_ns]:
                 del self.pending[old]
             return entry
-        if len(self.pending) > PRUNE_ABOVE:     # stale partial steps (lost messages)
-            for old in sorted(self.pending)[:-PRUNE_TO]:
+        if len(self.pending) > self.max_pending:    # stale partial steps (lost messages)
+            for old in sorted(self.pending)[:-(self.max_pending // 2)]:
                 del self.pending[old]
+                self.pruned += 1
         return None
 
     def on_reset(self):
@@ -95,9 +97,10 @@ class LatestSync:
             self.latest.pop('scan')
 
 
-def make_sync(mode: str, expects_contact: Callable[[], bool], max_age_ns: int):
+def make_sync(mode: str, expects_contact: Callable[[], bool], max_age_ns: int,
+              max_pending: int = MAX_PENDING):
     if mode == 'stamp':
-        return StampSync(expects_contact)
+        return StampSync(expects_contact, max_pending)
     if mode == 'latest':
         return LatestSync(expects_contact, max_age_ns)
     raise ValueError(f"sync {mode!r} is not 'stamp' or 'latest'")

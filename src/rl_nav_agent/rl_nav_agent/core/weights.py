@@ -38,10 +38,16 @@ def export_actor(actor: torch.nn.Module, version: int, algorithm: str, network: 
     return PolicyBundle(version, algorithm, network, obs_dim, act_dim, tensors, **extra)
 
 
+ALGORITHMS = ('sac', 'td3', 'ddpg', 'ppo', 'a2c', 'reinforce')   # what trainers publish
+
+
 def import_actor(bundle: PolicyBundle, expected_obs_dim: int | None = None,
                  expected_act_dim: int | None = None) -> torch.nn.Module:
     """Build the actor a bundle describes and load its tensors; WeightsError if anything is
     inconsistent (the caller keeps its current policy)."""
+    if bundle.algorithm not in ALGORITHMS:
+        raise WeightsError(f'unknown algorithm {bundle.algorithm!r} (known: '
+                           f"{', '.join(ALGORITHMS)})")
     if expected_obs_dim is not None and bundle.obs_dim != expected_obs_dim:
         raise WeightsError(f'policy expects {bundle.obs_dim} observation values, this agent '
                            f'builds {expected_obs_dim}')

@@ -15,6 +15,7 @@ what happens without a reset service, a goal topic or a contact topic).
 
 from __future__ import annotations
 
+import collections
 import time
 
 import numpy as np
@@ -23,6 +24,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
+from rl_nav_common.complaints import Complaints
 from rl_nav_common.episodes import EVAL_SEED_BASE
 from rl_nav_common.node_main import ConfigError, run
 from rl_nav_common.qos import LATCHED
@@ -44,6 +46,7 @@ from rl_nav_agent.nodes.transition_sender import TransitionSender
 
 RESET_TIMEOUT = 5.0           # wall s before a reset request is sent again
 KEEP_RECORDS = 20
+KEEP_RESULTS = 1000
 WHY = {outcomes.GOAL: 'goal reached', outcomes.COLLISION: 'collision'}
 
 
@@ -53,6 +56,7 @@ class AgentNode(Node):
         super().__init__(name, context=context, parameter_overrides=[
             Parameter(k, value=v) for k, v in (overrides or {}).items()])
         self.p = p = declare_table(self, agent_params.PARAMS)
+        self.complaints = Complaints(self.get_logger(), p['warn_period'], error=True)
         self.training = p['mode'] == 'train'
         self.obs_cfg = agent_params.observation_config(p)
         self.task_cfg = agent_params.task_config(p)
@@ -62,7 +66,9 @@ class AgentNode(Node):
         self.rng = np.random.default_rng([p['seed'], 7])
         self.schedule = EpisodeSchedule([s for s in p['episode_seeds'] if s], p['episodes'],
                                         self.rng, EVAL_SEED_BASE)
-        self.results = []            # EpisodeResult messages (kept for `evaluate`)
+        # EpisodeResult messages: all of an evaluation (for `evaluate`), the last
+        # KEEP_RESULTS when training (a day of training must not grow the agent)
+        self.results = (collections.deque(maxlen=KEEP_RESULTS) if self.training else [])
         self.trajectories = []       # session.Record of the last keep_records episodes
         self.keep_records = KEEP_RECORDS
         self.rejected_weights = 0
@@ -238,14 +244,19 @@ class AgentNode(Node):
             + (f", trained by: {provenance['command']}" if 'command' in provenance else ''))
 
     def _on_weights(self, msg: PolicyWeights):
-        if msg.version <= self.policy.version:
+        if msg.version == self.policy.version:      # the latched copy of what we have
             return
+        if msg.version < self.policy.version:       # a trainer restarted from an older
+            self.get_logger().warning(              # checkpoint, or a bogus version before
+                f'policy weights went back from v{self.policy.version} to v{msg.version}: '
+                'taking them (trainer restarted?)', throttle_duration_sec=10.0)
         try:
             self.policy.load(msg_to_bundle(msg))
         except WeightsError as exc:
             self.rejected_weights += 1
-            self.get_logger().error(f'rejected policy weights v{msg.version} '
-                                    f'({msg.algorithm}): {exc}; keeping v{self.policy.version}')
+            self.complaints.warn(('weights', ''.join(c for c in str(exc) if c.isalpha())[:40]),
+                                 f'rejected policy weights v{msg.version} ({msg.algorithm}): '
+                                 f'{exc}; keeping v{self.policy.version}')
             return
         self.get_logger().info(f'policy v{msg.version} ({msg.algorithm}, '
                                f'{msg.gradient_steps} updates)', throttle_duration_sec=10.0)

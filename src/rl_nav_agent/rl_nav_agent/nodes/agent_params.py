@@ -35,6 +35,12 @@ PARAMS = [
           'simulators)', choices=('stamp', 'latest')),
     Param('max_odom_age', 0.1, "With sync 'latest': odometry (or contact) stamped more than "
           'this from the scan, s, cannot complete its step', low=0.0),
+    Param('warn_period', 5.0, 'Seconds between warnings of one kind about bad input (scans, '
+          'odometry, weights; the others are counted and the count logged with the next)',
+          low=0.0),
+    Param('max_pending_steps', 20, "With sync 'stamp': partial steps (a scan without its "
+          'odometry, or the reverse) kept waiting for their other half; a cap: beyond it the '
+          'oldest are dropped', low=2),
     Param('use_contact', 'auto', "Collision signal: 'auto' (contact topic when published, "
           "else scan), 'contact', or 'scan'", choices=('auto', 'contact', 'scan')),
     Param('sectors', 20, 'Lidar sectors in the observation', low=1),

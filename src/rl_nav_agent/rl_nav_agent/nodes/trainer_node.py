@@ -21,6 +21,7 @@ import torch
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
+from rl_nav_common.complaints import Complaints
 from rl_nav_common.node_main import ConfigError, run
 from rl_nav_common.qos import LATCHED, STREAM
 from rl_nav_common.ros_params import declare_table
@@ -32,12 +33,14 @@ from rl_nav_agent.training.checkpoint import CheckpointError, load_checkpoint, s
 from rl_nav_agent.training.learner import make_learner
 from rl_nav_agent.training.metrics import MetricsLog, plot_learning_curve
 from rl_nav_agent.training.tensorboard_log import TensorBoardLog
+from rl_nav_agent.training.validation import usable, why_unusable
 
 
 class TrainerNode(Node):
     def __init__(self):
         super().__init__('trainer')
         self.p = p = declare_table(self, PARAMS)
+        self.complaints = Complaints(self.get_logger(), p['warn_period'])
         torch.set_num_threads(int(p['torch_threads']))
         self.cfg = learner_config(p)
         self.run_dir = pathlib.Path(p['run_dir'])
@@ -134,6 +137,13 @@ class TrainerNode(Node):
         return learner
 
     def _on_batch(self, msg: TransitionBatch):
+        cap = self.p['max_batch_transitions']
+        if len(msg.transitions) > cap:
+            self.dropped += len(msg.transitions)
+            self.complaints.warn('batch size', (
+                f'dropped a TransitionBatch of {len(msg.transitions)} transitions (more than '
+                f'max_batch_transitions {cap})'))
+            return
         self._take(msg.transitions)
 
     def _on_transition(self, msg: Transition):
@@ -142,16 +152,30 @@ class TrainerNode(Node):
     def _take(self, transitions):
         if not transitions:
             return
-        if self.learner is None:
-            first = transitions[0]
+        if self.learner is None:   # the first usable transition tells the dimensions
+            first = next((t for t in transitions if t.observation and t.action and usable(
+                len(t.observation), len(t.action), t.observation, t.action, t.reward,
+                t.next_observation)), None)
+            if first is None:
+                self.dropped += len(transitions)
+                self.complaints.warn('before the first', (
+                    f'dropped {len(transitions)} unusable transition(s) from '
+                    f'{transitions[-1].robot_id!r} before the first usable one (empty or '
+                    'non-finite values, or observation and next observation of different '
+                    'sizes)'))
+                return
             self._make_learner(len(first.observation), len(first.action))
-        if self.learner.take(transitions):
+        rejected = self.learner.take(transitions)
+        if rejected:
+            learner = self.learner
+            why = next((w for w in (why_unusable(
+                learner.obs_dim, learner.act_dim, t.observation, t.action, t.reward,
+                t.next_observation, t.log_prob if learner.on_policy else 0.0)
+                for t in transitions) if w), 'unusable')
             t = transitions[-1]
-            self.get_logger().warning(
-                f'dropped malformed transition(s) from {t.robot_id!r} (up to seq '
-                f'{t.sequence}; this learner takes {self.learner.obs_dim} observation and '
-                f'{self.learner.act_dim} action values, all finite; last had '
-                f'{len(t.observation)} and {len(t.action)})', throttle_duration_sec=5.0)
+            self.complaints.warn(('transition', ''.join(c for c in why if c.isalpha())), (
+                f'dropped {rejected} of {len(transitions)} transition(s) from '
+                f'{t.robot_id!r} (up to seq {t.sequence}): {why}'))
 
     def _on_result(self, msg: EpisodeResult):
         self.episodes += 1
@@ -215,7 +239,7 @@ class TrainerNode(Node):
         msg.gradient_steps = self.learner.updates
         msg.env_steps = self.learner.env_steps
         msg.transitions_lost = self.learner.sequences.lost
-        msg.transitions_dropped = self.learner.rejected + self.learner.dropped
+        msg.transitions_dropped = self.learner.rejected + self.learner.dropped + self.dropped
         msg.buffer_size = len(self.learner.buffer)
         msg.episodes = self.episodes
         msg.success_rate = float(row['success_rate'])

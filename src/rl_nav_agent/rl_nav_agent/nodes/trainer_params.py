@@ -46,6 +46,10 @@ PARAMS = [
           'exponential moving average of the actor weights, this rate per update; 0 = the '
           'latest weights', low=0.0, high=1.0),
     Param('torch_threads', 1, 'torch intra-op threads', low=1),
+    Param('warn_period', 5.0, 'Seconds between warnings of one kind about bad input (the '
+          'others are counted and the count logged with the next)', low=0.0),
+    Param('max_batch_transitions', 4096, 'A TransitionBatch with more transitions than this '
+          'is dropped whole (and logged): bounds what one message can push', low=1),
     Param('tensorboard', True, 'Also log the statistics to <run_dir>/tensorboard as '
           'TensorBoard scalars (losses/, charts/; tensorboard --logdir runs)'),
 ]

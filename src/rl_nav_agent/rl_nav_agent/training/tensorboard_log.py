@@ -78,3 +78,26 @@ def read_scalars(folder) -> dict[str, list[tuple[int, float]]]:
     for values in scalars.values():
         values.sort()
     return scalars
+
+
+def main(argv=None):
+    """python -m rl_nav_agent.training.tensorboard_log runs/<name>/tensorboard: every tag,
+    its number of points and its last (step, value), read with TensorBoard's reader."""
+    import sys
+    args = sys.argv[1:] if argv is None else argv
+    if len(args) != 1:
+        print('usage: python -m rl_nav_agent.training.tensorboard_log <folder>',
+              file=sys.stderr)
+        return 2
+    scalars = read_scalars(args[0])
+    if not scalars:
+        print(f'{args[0]}: no TensorBoard scalars', file=sys.stderr)
+        return 1
+    for tag, values in sorted(scalars.items()):
+        step, value = values[-1]
+        print(f'{tag:40s} {len(values):5d} points, last {value:.6g} at step {step}')
+    return 0
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

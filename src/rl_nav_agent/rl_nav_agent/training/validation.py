@@ -17,3 +17,17 @@ def usable(obs_dim: int, act_dim: int, obs, act, reward, next_obs, log_prob=0.0)
                     and np.all(np.isfinite(act)))):
         return None
     return obs, act, next_obs
+
+
+def why_unusable(obs_dim: int, act_dim: int, obs, act, reward, next_obs,
+                 log_prob=0.0) -> str:
+    """The reason usable() refuses a transition, for the log ('' when it is usable)."""
+    sizes = (len(obs), len(act), len(next_obs))
+    if sizes != (obs_dim, act_dim, obs_dim):
+        return (f'observation, action, next observation of {sizes[0]}, {sizes[1]}, '
+                f'{sizes[2]} values (this learner takes {obs_dim}, {act_dim}, {obs_dim})')
+    for name, values in (('reward', [reward]), ('log-prob', [log_prob]), ('observation', obs),
+                         ('action', act), ('next observation', next_obs)):
+        if not np.all(np.isfinite(np.asarray(values, np.float64))):
+            return f'non-finite {name}'
+    return ''

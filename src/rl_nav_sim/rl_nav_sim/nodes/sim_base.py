@@ -34,6 +34,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import LaserScan
 
+from rl_nav_common.complaints import Complaints
 from rl_nav_common.qos import COMMAND, LATCHED, SENSOR, sensor_qos
 from rl_nav_common.ros_params import declare_table
 from rl_nav_common.stamps import time_msg
@@ -44,6 +45,9 @@ from rl_nav_sim.environment.occupancy import occupancy_grid
 from rl_nav_sim.environment.world import WorldError
 from rl_nav_sim.nodes.sim_messages import (TFMessage, fill_odometry, pose_stamped,
                                            robot_messages, transform)
+
+
+GROSS = 10.0                  # a command this many times the limits gets a warning
 
 
 class SimRobot:
@@ -70,6 +74,7 @@ class SimNodeBase(Node):
         # every step; subscribers still report incompatible QoS on their side.
         self._pub_events = PublisherEventCallbacks(use_default_callbacks=False)
         self.v = v = declare_table(self, table)
+        self.complaints = Complaints(self.get_logger())
         self.sim = self.make_core(v)
         self.period_ns = int(round(v['control_period'] * 1e9))
         self.cmd_timeout_ns = int(round(v['cmd_timeout'] * 1e9))
@@ -159,6 +164,12 @@ class SimNodeBase(Node):
                 f'{robot.ns}cmd_vel: rejected non-finite command (v={v}, w={w}); robot '
                 f'stopped ({robot.rejected} rejected so far)', throttle_duration_sec=2.0)
             v, w = 0.0, 0.0
+        elif (abs(v) > GROSS * self.v.get('max_linear_velocity', math.inf)
+              or abs(w) > GROSS * self.v.get('max_angular_velocity', math.inf)):
+            self.complaints.warn((robot.ns, 'gross'), (
+                f'{robot.ns}cmd_vel: (v={v:g}, w={w:g}) is far beyond the limits '
+                f"({self.v.get('max_linear_velocity')} m/s, "
+                f"{self.v.get('max_angular_velocity')} rad/s): clamped to them"))
         robot.command = (v, w)
         robot.last_command_ns = self.sim_time_ns()
         robot.fresh = True
