@@ -11,7 +11,7 @@ SRC_FILES := $(shell find src -type f -not -path '*/__pycache__/*' -not -name '*
 ENV := source env.sh &&
 PYTEST_ARGS ?=
 
-.PHONY: help setup build test lint demo conformance bench-sim bench-learn bench-skill fuzz clean distclean
+.PHONY: help setup build test lint demo conformance bench-sim bench-learn bench-skill fuzz soak clean distclean
 
 help:
 	@echo "make demo   - set up, train SAC through the ROS nodes, evaluate (runs/<name>/)"
@@ -25,6 +25,7 @@ help:
 	@echo "make bench-learn - learner figures vs stable-baselines3 (one JSON line)"
 	@echo "make bench-skill - wall seconds to 80/90/95 % success: rl_nav via ROS vs SB3 SAC"
 	@echo "make fuzz   - hostile messages to every node input (REPEAT=20); runs/fuzz/fuzz_report.json"
+	@echo "make soak   - train for MINUTES=60 sampling memory, CPU, rates, losses; runs/soak/"
 	@echo "make clean  - remove the colcon build; distclean also removes $(VENV)"
 
 setup: $(BUILD_STAMP)
@@ -71,6 +72,10 @@ bench-skill: setup
 REPEAT ?= 20
 fuzz: setup
 	$(ENV) ros_ws/install/rl_nav_tools/lib/rl_nav_tools/fuzz --out runs/fuzz --repeat $(REPEAT)
+
+MINUTES ?= 60
+soak: setup
+	$(ENV) ros_ws/install/rl_nav_tools/lib/rl_nav_tools/soak --minutes $(MINUTES) --out runs/soak --progress
 
 clean:
 	rm -rf ros_ws/build ros_ws/install ros_ws/log

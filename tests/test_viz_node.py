@@ -42,9 +42,11 @@ def test_viz_node_serves_the_scene_scans_room_and_outcomes(ros_processes, ros_pr
         assert channels['/episodes']['schemaName'] == 'foxglove.Log'
         assert channels['/episode_stats']['encoding'] == 'json'
         client.subscribe(channels.values())
-        seeds = eval_seeds(2)
-        ros_processes('rl_nav_agent', 'agent_node', ros_args=[
-            '-p', f'policy_file:={POLICY}', '-p', 'mode:=evaluate', '-p', 'episodes:=2',
+        # more episodes than are checked: the first ones can end before DDS has matched the
+        # new agent's publisher with viz_node's subscription (volatile: those are not seen)
+        seeds = eval_seeds(8)
+        agent = ros_processes('rl_nav_agent', 'agent_node', ros_args=[
+            '-p', f'policy_file:={POLICY}', '-p', 'mode:=evaluate', '-p', 'episodes:=8',
             '-p', f"episode_seeds:=[{','.join(map(str, seeds))}]"])
         seen = {}
         for topic, _, msg in client.messages(60.0):
@@ -53,7 +55,8 @@ def test_viz_node_serves_the_scene_scans_room_and_outcomes(ros_processes, ros_pr
                 break
     finally:
         client.close()
-    assert set(seen) == set(TOPICS), sorted(seen)
+    assert set(seen) == set(TOPICS), (sorted(seen), agent.output()[-2000:],
+                                      viz.output()[-2000:])
     ids = {e.id for update in seen['/scene'] for e in update.entities}
     assert {'robot/robot', 'goal/robot', 'path/robot'} <= ids
     robot = next(e for update in seen['/scene'] for e in update.entities

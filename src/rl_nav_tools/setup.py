@@ -21,5 +21,6 @@ setup(
         'report = rl_nav_tools.report:main',
         'viz_node = rl_nav_tools.viz_node:main',
         'fuzz = rl_nav_tools.fuzz.harness:main',
+        'soak = rl_nav_tools.soak:main',
     ]},
 )

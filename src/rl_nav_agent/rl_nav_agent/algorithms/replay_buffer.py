@@ -16,17 +16,26 @@ def discount_of(batch: dict, gamma: float):
     return batch['discount'] if 'discount' in batch else gamma
 
 
+def _committed(shape) -> np.ndarray:
+    array = np.empty(shape, np.float32)
+    array.fill(0.0)
+    return array
+
+
 class ReplayBuffer:
     def __init__(self, obs_dim: int, act_dim: int, capacity: int, seed: int = 0,
                  gamma: float = 0.99):
         if capacity < 1:
             raise ValueError(f'replay capacity must be >= 1, got {capacity}')
         self.capacity = capacity
-        self.obs = np.zeros((capacity, obs_dim), np.float32)
-        self.next_obs = np.zeros((capacity, obs_dim), np.float32)
-        self.act = np.zeros((capacity, act_dim), np.float32)
-        self.rew = np.zeros(capacity, np.float32)
-        self.terminated = np.zeros(capacity, np.float32)
+        # committed up front (written, not just mapped): the memory a buffer_size costs is
+        # taken at start, so an oversized buffer fails then and not hours into a run, and
+        # the trainer's resident memory stays flat as the buffer fills
+        self.obs = _committed((capacity, obs_dim))
+        self.next_obs = _committed((capacity, obs_dim))
+        self.act = _committed((capacity, act_dim))
+        self.rew = _committed(capacity)
+        self.terminated = _committed(capacity)
         self.discount = np.full(capacity, gamma, np.float32)
         self.gamma = gamma
         self.size = 0

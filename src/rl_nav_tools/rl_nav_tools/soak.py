@@ -1,0 +1,283 @@
+"""soak (make soak, MINUTES=60): simulator, agent, trainer and recorder train together for a
+long time while every --sample seconds this program records, per process, RSS and CPU, and
+the message rates, transitions sent (sequence numbers on transition_batches, gaps counted)
+and received (the trainer's statistics), the replay buffer size, checkpoint writes and bag
+splits.
+
+    soak --minutes 60 --out runs/soak
+
+At the end it stops every process, reads every bag split back, and writes
+<out>/soak_report.json and <out>/rss.png. Pass criteria (printed, and the exit code):
+
+  - RSS growth after the warm-up (the first --warmup-minutes, default a fifth of the run
+    up to 10 min) under --max-rss-growth (10 %) for every process;
+  - no transition lost between agent and trainer (no sequence gap seen here, and none
+    counted by the trainer);
+  - no process exited or was restarted during the run, and each stopped cleanly;
+  - every bag split readable (rosbags), with the message count of each.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import pathlib
+import random
+import shutil
+import sys
+import time
+
+import rclpy
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+
+from rl_nav_msgs.msg import EpisodeResult, TrainingStats, TransitionBatch
+from rl_nav_tools.launcher import Launcher
+
+STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+TICKS = os.sysconf('SC_CLK_TCK')
+
+
+def proc_stat(pid: int) -> tuple[float, float]:
+    """(RSS MB, CPU seconds used) of a process; NaN when it is gone."""
+    try:
+        rss = next(int(line.split()[1]) / 1024.0 for line in
+                   pathlib.Path(f'/proc/{pid}/status').read_text().splitlines()
+                   if line.startswith('VmRSS:'))
+        fields = pathlib.Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
+        cpu = (int(fields[11]) + int(fields[12])) / TICKS       # utime + stime
+        return rss, cpu
+    except (OSError, StopIteration, IndexError, ValueError):
+        return math.nan, math.nan
+
+
+class Monitor:
+    def __init__(self):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node('soak_monitor', context=self.context)
+        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.stats = None
+        self.clock_msgs = self.episodes = self.sent = self.gaps = 0
+        self.last_sequence = {}
+        self.node.create_subscription(TrainingStats, 'training_stats',
+                                      lambda m: setattr(self, 'stats', m), STREAM)
+        self.node.create_subscription(EpisodeResult, 'episode_results', self._on_result,
+                                      STREAM)
+        self.node.create_subscription(TransitionBatch, 'transition_batches', self._on_batch,
+                                      STREAM)
+        self.node.create_subscription(Clock, '/clock', self._on_clock, 10)
+
+    def _on_clock(self, _):
+        self.clock_msgs += 1
+
+    def _on_result(self, _):
+        self.episodes += 1
+
+    def _on_batch(self, msg: TransitionBatch):
+        for t in msg.transitions:
+            self.sent += 1
+            last = self.last_sequence.get(t.robot_id)
+            if last is not None and t.sequence != last + 1:
+                self.gaps += max(int(t.sequence) - int(last) - 1, 1)
+            self.last_sequence[t.robot_id] = int(t.sequence)
+
+    def spin(self, seconds: float):
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=min(0.1, max(deadline - time.monotonic(), 0)))
+
+    def close(self):
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+def read_splits(bag: pathlib.Path) -> list[dict]:
+    """Every split of the recording, read back message by message."""
+    from rosbags.rosbag2 import Reader
+
+    from rl_nav_agent.bags.writer import split_paths
+    splits = []
+    if not bag.exists():
+        return splits
+    listed = split_paths(bag)
+    for path in sorted(set(p for p in bag.iterdir() if p.is_dir()) - set(listed)):
+        splits.append({'split': path.name, 'readable': False,
+                       'error': 'no metadata.yaml (a split left unfinished)'})
+    for path in listed:
+        try:
+            with Reader(path) as reader:
+                count = sum(1 for _ in reader.messages())
+            splits.append({'split': path.name, 'messages': count, 'readable': True})
+        except Exception as exc:            # a torn or unreadable split: say which
+            splits.append({'split': path.name, 'readable': False, 'error': str(exc)[:200]})
+    return splits
+
+
+def plot_rss(samples: list[dict], names, warmup_s: float, path: pathlib.Path):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    t = [s['t'] / 60.0 for s in samples]
+    for name in names:
+        ax.plot(t, [s['rss_mb'][name] for s in samples], label=name)
+    ax.axvline(warmup_s / 60.0, color='grey', linestyle='--', label='end of warm-up')
+    ax.set_xlabel('minutes')
+    ax.set_ylabel('RSS, MB')
+    ax.set_title('soak: resident memory per process')
+    ax.grid(alpha=0.3)
+    ax.legend(loc='center right', fontsize='small')
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def run(args) -> dict:
+    out = pathlib.Path(args.out)
+    if out.exists():
+        shutil.rmtree(out)
+    out.mkdir(parents=True)
+    duration = args.minutes * 60.0
+    warmup = (args.warmup_minutes * 60.0 if args.warmup_minutes is not None
+              else min(duration / 5.0, 600.0))
+    launcher = Launcher(out / 'logs')
+    monitor = Monitor()
+    checkpoint = out / 'trainer' / 'checkpoint.pt'
+    samples, events = [], []
+    try:
+        launcher.start('sim', 'rl_nav_sim', 'sim_node', ros_args=[
+            '-p', f'seed:={args.seed}', '-p', f'n_robots:={args.robots}'], nice=5)
+        launcher.start('recorder', 'rl_nav_tools', 'recorder_node', ros_args=[
+            '-p', f"output:={out / 'bag'}", '-p', f'split_max_bytes:={args.split_mb << 20}',
+            '-p', 'use_sim_time:=true'])
+        launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=[
+            '-p', f"run_dir:={out / 'trainer'}", '-p', f'seed:={args.seed}',
+            '-p', 'hidden:=[128,128]', '-p', 'use_sim_time:=true'])
+        robots = ("['" + "','".join(f'robot_{i}' for i in range(args.robots)) + "']"
+                  if args.robots > 1 else "['']")
+        launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=[
+            '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true', '-p', f'robots:={robots}'],
+            nice=5)
+        names = list(launcher.procs)
+        pids = {n: p.pid for n, p in launcher.procs.items()}
+        start = time.monotonic()
+        last_cpu = {n: proc_stat(pid)[1] for n, pid in pids.items()}
+        last = {'t': 0.0, 'clock': 0, 'episodes': 0, 'env_steps': 0}
+        checkpoint_mtime, checkpoint_writes = None, 0
+        while time.monotonic() - start < duration:
+            monitor.spin(args.sample)
+            t = time.monotonic() - start
+            stats = monitor.stats
+            rss, cpu = {}, {}
+            for n, pid in pids.items():
+                r, c = proc_stat(pid)
+                rss[n] = round(r, 1)
+                cpu[n] = round(100.0 * (c - last_cpu[n]) / max(t - last['t'], 1e-9), 1)
+                last_cpu[n] = c
+            if checkpoint.exists() and checkpoint.stat().st_mtime != checkpoint_mtime:
+                checkpoint_mtime = checkpoint.stat().st_mtime
+                checkpoint_writes += 1
+            env_steps = stats.env_steps if stats else 0
+            dt = max(t - last['t'], 1e-9)
+            sample = {
+                't': round(t, 1), 'rss_mb': rss, 'cpu_percent': cpu,
+                'sim_steps_per_s': round((monitor.clock_msgs - last['clock']) / dt, 1),
+                'episodes_per_s': round((monitor.episodes - last['episodes']) / dt, 2),
+                'env_steps_per_s': round((env_steps - last['env_steps']) / dt, 1),
+                'transitions_sent': monitor.sent, 'sequence_gaps': monitor.gaps,
+                'transitions_received': env_steps + (stats.transitions_dropped if stats else 0),
+                'trainer_lost': stats.transitions_lost if stats else 0,
+                'buffer_size': stats.buffer_size if stats else 0,
+                'gradient_steps': stats.gradient_steps if stats else 0,
+                'success_rate': round(stats.success_rate, 3) if stats else 0.0,
+                'checkpoint_writes': checkpoint_writes,
+                'bag_splits': len(list((out / 'bag').glob('*'))) if (out / 'bag').exists()
+                else 0}
+            last = {'t': t, 'clock': monitor.clock_msgs, 'episodes': monitor.episodes,
+                    'env_steps': env_steps}
+            samples.append(sample)
+            down = [n for n in names if not launcher.running(n)]
+            if down:
+                events.append({'t': round(t, 1), 'exited': down})
+                break
+            if args.progress:
+                print(f"soak: [{t / 60:5.1f} min] rss {rss} cpu {cpu} steps/s "
+                      f"{sample['env_steps_per_s']} sent {monitor.sent} gaps {monitor.gaps} "
+                      f"success {sample['success_rate']}", flush=True)
+        codes = {}
+        for name in ('agent', 'trainer', 'recorder', 'sim'):
+            monitor.spin(0.5)
+            codes[name] = launcher.stop(name)
+    finally:
+        launcher.stop_all()
+        monitor.close()
+    after = [s for s in samples if s['t'] >= warmup]
+    growth = {}
+    if after:
+        for n in names:
+            first, final = after[0]['rss_mb'][n], after[-1]['rss_mb'][n]
+            growth[n] = round((final - first) / first, 4) if first else math.nan
+    splits = read_splits(out / 'bag')
+    final = samples[-1] if samples else {}
+    criteria = {
+        'rss_growth_after_warmup_below': bool(after) and all(
+            g < args.max_rss_growth for g in growth.values()),
+        'no_transition_lost': bool(samples) and final['sequence_gaps'] == 0
+        and final['trainer_lost'] == 0,
+        'no_process_restarted': not events and all(c == 0 for c in codes.values()),
+        'every_bag_split_readable': bool(splits) and all(s['readable'] for s in splits)}
+    report = {'minutes': args.minutes, 'sample_s': args.sample, 'warmup_s': warmup,
+              'robots': args.robots, 'rss_growth_after_warmup': growth,
+              'rss_mb_at_warmup_end': after[0]['rss_mb'] if after else {},
+              'rss_mb_final': final.get('rss_mb', {}),
+              'mean_cpu_percent': {n: round(sum(s['cpu_percent'][n] for s in samples)
+                                            / len(samples), 1) for n in names} if samples
+              else {},
+              'transitions_sent': final.get('transitions_sent'),
+              'transitions_received': final.get('transitions_received'),
+              'sequence_gaps': final.get('sequence_gaps'),
+              'trainer_lost': final.get('trainer_lost'),
+              'gradient_steps': final.get('gradient_steps'),
+              'final_success_rate': final.get('success_rate'),
+              'checkpoint_writes': final.get('checkpoint_writes'),
+              'exit_codes': codes, 'events': events, 'bag_splits': splits,
+              'criteria': criteria, 'passed': all(criteria.values()), 'samples': samples}
+    (out / 'soak_report.json').write_text(json.dumps(report, indent=2))
+    if samples:
+        plot_rss(samples, names, warmup, out / 'rss.png')
+    return report
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--minutes', type=float, default=60.0)
+    ap.add_argument('--out', default='runs/soak')
+    ap.add_argument('--sample', type=float, default=10.0, help='seconds between samples')
+    ap.add_argument('--warmup-minutes', type=float, default=None)
+    ap.add_argument('--max-rss-growth', type=float, default=0.10,
+                    help='fraction of the RSS at the end of the warm-up')
+    ap.add_argument('--robots', type=int, default=1)
+    ap.add_argument('--split-mb', type=int, default=64, help='bag split size, MB')
+    ap.add_argument('--seed', type=int, default=0)
+    ap.add_argument('--progress', action='store_true', help='a line per sample')
+    args = ap.parse_args(sys.argv[1:] if argv is None else argv)
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    os.environ.setdefault('ROS_DOMAIN_ID', str(random.SystemRandom().randint(1, 100)))
+    report = run(args)
+    summary = {k: v for k, v in report.items() if k not in ('samples', 'bag_splits')}
+    summary['bag_splits'] = [f"{s['split']}: {s.get('messages', s.get('error'))}"
+                             for s in report['bag_splits']]
+    print(json.dumps(summary, indent=2))
+    for name, ok in report['criteria'].items():
+        print(f"soak: {name.replace('_', ' ')}: {'yes' if ok else 'NO'}")
+    print(f"soak: {'passed' if report['passed'] else 'FAILED'}; {args.out}/soak_report.json, "
+          f'{args.out}/rss.png')
+    return 0 if report['passed'] else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
