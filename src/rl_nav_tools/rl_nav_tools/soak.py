@@ -30,6 +30,7 @@ import sys
 import time
 
 import rclpy
+from rclpy.signals import SignalHandlerOptions
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
@@ -56,7 +57,9 @@ def proc_stat(pid: int) -> tuple[float, float]:
 class Monitor:
     def __init__(self):
         self.context = rclpy.Context()
-        rclpy.init(context=self.context)
+        # Ctrl-C must reach this program (a KeyboardInterrupt: stop, report what was seen),
+        # not just shut the context down quietly
+        rclpy.init(context=self.context, signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node('soak_monitor', context=self.context)
         self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
@@ -169,7 +172,13 @@ def run(args) -> dict:
         last = {'t': 0.0, 'clock': 0, 'episodes': 0, 'env_steps': 0}
         checkpoint_mtime, checkpoint_writes = None, 0
         while time.monotonic() - start < duration:
-            monitor.spin(args.sample)
+            try:
+                monitor.spin(args.sample)
+            except KeyboardInterrupt:
+                events.append({'t': round(time.monotonic() - start, 1),
+                               'interrupted': 'SIGINT'})
+                print('soak: interrupted; stopping and reporting what was sampled', flush=True)
+                break
             t = time.monotonic() - start
             stats = monitor.stats
             rss, cpu = {}, {}
@@ -231,6 +240,7 @@ def run(args) -> dict:
         'no_process_restarted': not events and all(c == 0 for c in codes.values()),
         'every_bag_split_readable': bool(splits) and all(s['readable'] for s in splits)}
     report = {'minutes': args.minutes, 'sample_s': args.sample, 'warmup_s': warmup,
+              'ran_s': samples[-1]['t'] if samples else 0.0,
               'robots': args.robots, 'rss_growth_after_warmup': growth,
               'rss_mb_at_warmup_end': after[0]['rss_mb'] if after else {},
               'rss_mb_final': final.get('rss_mb', {}),

@@ -83,24 +83,28 @@ class Arena:
         self._touched_now = np.zeros(len(self.robot_ids), dtype=bool)
         self._touched_last = np.zeros(len(self.robot_ids), dtype=bool)
         self._static_shapes = []
+        self._static_body = None
         self.movers: list[_Mover] = []
         self.set_world(world)
 
     # ---- world ------------------------------------------------------------------------
     def set_world(self, world: World):
         """Replace the static and moving obstacles by those of world."""
-        for shape in self._static_shapes:
-            self.space.remove(shape)
+        if self._static_body is not None:
+            self.space.remove(self._static_body, *self._static_shapes)
         for mover in self.movers:
             self.space.remove(mover.body, mover.shape)
         self.world = world
-        static = self.space.static_body
+        # A static body of this world's own, removed with its shapes at the next world: a
+        # pymunk body keeps every shape ever attached to it, so shapes on the space's
+        # shared static body would pile up over a long run (the soak found ~0.1 MB/reset).
+        static = self._static_body = pymunk.Body(body_type=pymunk.Body.STATIC)
         shapes = [pymunk.Poly(static, [tuple(p) for p in poly]) for poly in world.polygons()]
         shapes += [pymunk.Circle(static, r, (cx, cy)) for cx, cy, r in world.circles()]
         for shape in shapes:
             shape.collision_type = OBSTACLE
             shape.friction = 0.0
-        self.space.add(*shapes)
+        self.space.add(static, *shapes)
         self._static_shapes = shapes
         self.movers = [_Mover(self.space, m) for m in world.moving]
         self.segments = world.segments()
