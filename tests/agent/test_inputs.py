@@ -6,7 +6,7 @@ import math
 import pytest
 
 from rl_nav_agent.core.inputs import odom_problem, quaternion_note, scan_problem
-from rl_nav_common.complaints import Complaints
+from rl_nav_common.complaints import Complaints, kind_of
 
 N = 360
 INC = 2 * math.pi / N
@@ -92,3 +92,8 @@ def test_complaints_of_two_severities_from_one_process_do_not_clash():
     Complaints(logger).warn('a', 'a warning')
     Complaints(logger, error=True).warn('b', 'an error')
     Complaints(logger).warn('c', 'a warning again')
+
+
+def test_kind_of_ignores_numbers_but_not_words():
+    assert kind_of('odom', 'stamp 3.1 s is before') == kind_of('odom', 'stamp 47.0 s is before')
+    assert kind_of('scan', 'no beams') != kind_of('scan', 'no usable reading')

@@ -16,6 +16,12 @@ import time
 from typing import Callable, Hashable
 
 
+def kind_of(*parts: str) -> tuple:
+    """A throttle key for a message: its words without the numbers in them, so that
+    'stamp 3.1 s ...' and 'stamp 4.7 s ...' are one kind and different problems are not."""
+    return tuple(''.join(c for c in str(p) if c.isalpha())[:40] for p in parts)
+
+
 class Complaints:
     def __init__(self, logger, period: float = 5.0, error: bool = False,
                  clock: Callable[[], float] = time.monotonic):

@@ -315,14 +315,18 @@ def evaluate_unseen(run: pathlib.Path, args, summary: dict):
     summary['unseen_worlds'] = results
 
 
+def evaluations_of(summary: dict) -> list[tuple[str, dict]]:
+    """(simulator, result) of each held-out evaluation in the summary that finished."""
+    pairs = [(summary.get('eval_simulator'), summary.get('eval')),
+             ((summary.get('cross_eval') or {}).get('simulator'), summary.get('cross_eval'))]
+    return [(sim, result) for sim, result in pairs if sim and result and result.get('episodes')]
+
+
 def mark_evaluations(run: pathlib.Path, summary: dict):
     """Redraw learning_curve.png with the held-out evaluations marked at the final step."""
     from rl_nav_agent.training.metrics import plot_learning_curve
     marks = [(summary.get('env_steps', 0), result['success_rate'], result['collision_rate'],
-              simulator) for simulator, result in (
-                 (summary.get('eval_simulator'), summary.get('eval')),
-                 ((summary.get('cross_eval') or {}).get('simulator'), summary.get('cross_eval')))
-             if simulator and result and result.get('episodes')]
+              simulator) for simulator, result in evaluations_of(summary)]
     if (run / 'metrics.csv').exists():
         try:
             plot_learning_curve(run / 'metrics.csv', run / 'learning_curve.png', marks)
@@ -333,10 +337,7 @@ def mark_evaluations(run: pathlib.Path, summary: dict):
 def log_evaluations(run: pathlib.Path, summary: dict):
     """The held-out evaluations as TensorBoard points (eval/<simulator>/...) at the
     run's final environment step, beside the trainer's curves."""
-    evaluations = [(summary.get('eval_simulator'), summary.get('eval')),
-                   ((summary.get('cross_eval') or {}).get('simulator'),
-                    summary.get('cross_eval'))]
-    evaluations = [(sim, result) for sim, result in evaluations if sim and result]
+    evaluations = evaluations_of(summary)
     if not evaluations:
         return
     try:

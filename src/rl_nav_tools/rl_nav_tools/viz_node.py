@@ -45,7 +45,7 @@ from sensor_msgs.msg import LaserScan
 from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.inputs import odom_problem, scan_problem
 from rl_nav_agent.core.observation import yaw_from_quaternion
-from rl_nav_common.complaints import Complaints
+from rl_nav_common.complaints import Complaints, kind_of
 from rl_nav_common.node_main import run
 from rl_nav_common.param_table import Param
 from rl_nav_common.qos import LATCHED, STREAM, sensor_qos
@@ -144,8 +144,7 @@ class VizNode(Node):
     # ---- inputs ----------------------------------------------------------------------
     def _reject(self, what: str, why: str):
         self.rejected += 1
-        kind = (what, ''.join(c for c in why if c.isalpha())[:40])
-        self.complaints.warn(kind, f'{what} skipped: {why}')
+        self.complaints.warn(kind_of(what, why), f'{what} skipped: {why}')
 
     def _on_odom(self, view: RobotView, msg: Odometry):
         p, q = msg.pose.pose.position, msg.pose.pose.orientation

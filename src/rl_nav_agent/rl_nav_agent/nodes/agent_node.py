@@ -24,7 +24,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from rl_nav_common.complaints import Complaints
+from rl_nav_common.complaints import Complaints, kind_of
 from rl_nav_common.episodes import EVAL_SEED_BASE
 from rl_nav_common.node_main import ConfigError, run
 from rl_nav_common.qos import LATCHED
@@ -254,7 +254,7 @@ class AgentNode(Node):
             self.policy.load(msg_to_bundle(msg))
         except WeightsError as exc:
             self.rejected_weights += 1
-            self.complaints.warn(('weights', ''.join(c for c in str(exc) if c.isalpha())[:40]),
+            self.complaints.warn(kind_of('weights', exc),
                                  f'rejected policy weights v{msg.version} ({msg.algorithm}): '
                                  f'{exc}; keeping v{self.policy.version}')
             return

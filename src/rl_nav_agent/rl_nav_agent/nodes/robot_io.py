@@ -8,7 +8,7 @@ from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 
-from rl_nav_common.complaints import Complaints
+from rl_nav_common.complaints import Complaints, kind_of
 from rl_nav_common.qos import LATCHED, SENSOR, sensor_qos
 from rl_nav_common.stamps import stamp_ns
 from rl_nav_msgs.msg import Contact
@@ -44,8 +44,7 @@ class RobotIO:
                              if p['use_reset'] else None)
 
     def _complain(self, what: str, problem: str, skipped: bool = True):
-        kind = ''.join(c for c in problem if c.isalpha())[:40]    # numbers aside
-        self.complaints.warn((what, kind, skipped),
+        self.complaints.warn(kind_of(what, problem, str(skipped)),
                              f"{self.ns}{what}: {problem}{': skipped' if skipped else ''}")
 
     def _check(self, part: str, msg, stamp: int) -> bool:

@@ -21,7 +21,7 @@ import torch
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
-from rl_nav_common.complaints import Complaints
+from rl_nav_common.complaints import Complaints, kind_of
 from rl_nav_common.node_main import ConfigError, run
 from rl_nav_common.qos import LATCHED, STREAM
 from rl_nav_common.ros_params import declare_table
@@ -173,7 +173,7 @@ class TrainerNode(Node):
                 t.next_observation, t.log_prob if learner.on_policy else 0.0)
                 for t in transitions) if w), 'unusable')
             t = transitions[-1]
-            self.complaints.warn(('transition', ''.join(c for c in why if c.isalpha())), (
+            self.complaints.warn(kind_of('transition', why), (
                 f'dropped {rejected} of {len(transitions)} transition(s) from '
                 f'{t.robot_id!r} (up to seq {t.sequence}): {why}'))
 
