@@ -11,7 +11,7 @@ SRC_FILES := $(shell find src -type f -not -path '*/__pycache__/*' -not -name '*
 ENV := source env.sh &&
 PYTEST_ARGS ?=
 
-.PHONY: help setup build test lint demo conformance bench-sim bench-learn bench-skill fuzz soak clean distclean
+.PHONY: help setup build test lint demo conformance bench-sim bench-learn bench-skill fuzz soak chaos study clean distclean
 
 help:
 	@echo "make demo   - set up, train SAC through the ROS nodes, evaluate (runs/<name>/)"
@@ -26,6 +26,8 @@ help:
 	@echo "make bench-skill - wall seconds to 80/90/95 % success: rl_nav via ROS vs SB3 SAC"
 	@echo "make fuzz   - hostile messages to every node input (REPEAT=20); runs/fuzz/fuzz_report.json"
 	@echo "make soak   - train for MINUTES=60 sampling memory, CPU, rates, losses; runs/soak/"
+	@echo "make chaos  - kill and restart a random process CYCLES=20 times; runs/chaos/"
+	@echo "make study  - every algorithm +-HER, dense/sparse, tuned by Optuna (STUDY=quick|full)"
 	@echo "make clean  - remove the colcon build; distclean also removes $(VENV)"
 
 setup: $(BUILD_STAMP)
@@ -76,6 +78,14 @@ fuzz: setup
 MINUTES ?= 60
 soak: setup
 	$(ENV) ros_ws/install/rl_nav_tools/lib/rl_nav_tools/soak --minutes $(MINUTES) --out runs/soak --progress
+
+STUDY ?= quick
+study: setup
+	$(ENV) ros_ws/install/rl_nav_tools/lib/rl_nav_tools/study --preset $(STUDY) --out runs/study_$(STUDY)
+
+CYCLES ?= 20
+chaos: setup
+	$(ENV) ros_ws/install/rl_nav_tools/lib/rl_nav_tools/chaos --cycles $(CYCLES) --out runs/chaos
 
 clean:
 	rm -rf ros_ws/build ros_ws/install ros_ws/log

@@ -5,9 +5,10 @@
    torch thread: rl_nav's SAC against stable-baselines3's SAC in the same process.
 2. End-to-end: env steps/s and updates/s while sim_node + agent_node + trainer_node train
    (a short run through the launcher).
-3. Pendulum-v1 at rl-zoo budgets (SAC, TD3, DDPG 20k steps; PPO 100k): mean return of the
-   final policy over 10 episodes, rl_nav against stable-baselines3, for --seeds seeds.
-stable-baselines3 is needed only here: `pip install stable-baselines3` into .venv.
+3. Pendulum-v1 at rl-zoo budgets (SAC, TD3, DDPG 20k steps; PPO, TRPO, Q-Prop 100k): mean
+   return of the final policy over 10 episodes, rl_nav against stable-baselines3 (TRPO:
+   sb3-contrib's, same hyper-parameters; Q-Prop has no counterpart there), for --seeds
+   seeds. Only the Pendulum part: `--algorithms trpo,qprop --skip-e2e`.
 """
 
 import argparse
@@ -26,7 +27,7 @@ import torch
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / 'src' / 'rl_nav_agent'))
 
-from rl_nav_agent.training.learner import LearnerConfig, make_learner  # noqa: E402
+from rl_nav_agent.training.learner import ON_POLICY, LearnerConfig, make_learner  # noqa: E402
 from rl_nav_agent.core.policy import Policy  # noqa: E402
 from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer  # noqa: E402
 from rl_nav_agent.algorithms.sac import SAC, SACConfig  # noqa: E402
@@ -122,7 +123,12 @@ def end_to_end(seconds):
 
 
 # ---- Pendulum-v1 ------------------------------------------------------------------------
-BUDGETS = {'sac': 20_000, 'td3': 20_000, 'ddpg': 20_000, 'ppo': 100_000}
+BUDGETS = {'sac': 20_000, 'td3': 20_000, 'ddpg': 20_000, 'ppo': 100_000, 'trpo': 100_000,
+           'qprop': 100_000}
+# TRPO on both sides (rl-zoo's Pendulum-v1 settings, without gSDE, which rl_nav lacks):
+# rollouts of 1024, gamma 0.9, GAE 0.95, max KL 0.01, 10 CG iterations, damping 0.1, line
+# search 10 x 0.8, value function 20 passes of minibatches of 128 at lr 1e-3
+TRPO = {'n_steps': 1024, 'gamma': 0.9, 'epochs': 20, 'minibatch_size': 128, 'lr': 1e-3}
 
 
 def evaluate_gym(env, act, episodes=10, seed=10_000):
@@ -141,11 +147,12 @@ def evaluate_gym(env, act, episodes=10, seed=10_000):
 def ours_pendulum(algorithm, seed):
     env = gym.make('Pendulum-v1')
     scale = float(env.action_space.high[0])
-    on_policy = algorithm == 'ppo'
+    on_policy = algorithm in ON_POLICY
     cfg = LearnerConfig(algorithm=algorithm, hidden=(64, 64) if on_policy else (256, 256),
                         learning_starts=1000 if not on_policy else 0, seed=seed,
                         lr=1e-3 if not on_policy else 3e-4, n_steps=1024, epochs=10,
-                        minibatch_size=64, gamma=0.98 if not on_policy else 0.9)
+                        minibatch_size=64, gamma=0.98 if not on_policy else 0.9,
+                        **(TRPO if algorithm in ('trpo', 'qprop') else {}))
     learner = make_learner(cfg, 3, 1)
     policy = Policy(3, 1, seed=seed)
     if on_policy:
@@ -175,8 +182,17 @@ def ours_pendulum(algorithm, seed):
 def sb3_pendulum(algorithm, seed):
     import stable_baselines3 as sb3
     env = gym.make('Pendulum-v1')
-    cls = {'sac': sb3.SAC, 'td3': sb3.TD3, 'ddpg': sb3.DDPG, 'ppo': sb3.PPO}[algorithm]
     kwargs = {'seed': seed, 'device': 'cpu', 'verbose': 0}
+    if algorithm == 'trpo':
+        from sb3_contrib import TRPO as SB3TRPO
+        model = SB3TRPO('MlpPolicy', env, n_steps=TRPO['n_steps'], gamma=TRPO['gamma'],
+                        gae_lambda=0.95, target_kl=0.01, cg_max_steps=10, cg_damping=0.1,
+                        line_search_shrinking_factor=0.8, line_search_max_iter=10,
+                        n_critic_updates=TRPO['epochs'], batch_size=TRPO['minibatch_size'],
+                        learning_rate=TRPO['lr'], **kwargs)
+        model.learn(BUDGETS[algorithm])
+        return evaluate_gym(env, lambda o: model.predict(o, deterministic=True)[0])
+    cls = {'sac': sb3.SAC, 'td3': sb3.TD3, 'ddpg': sb3.DDPG, 'ppo': sb3.PPO}[algorithm]
     if algorithm == 'ppo':       # rl-zoo hyperparameters for Pendulum-v1
         kwargs.update(n_steps=1024, gae_lambda=0.95, gamma=0.9, n_epochs=10, ent_coef=0.0,
                       learning_rate=1e-3, clip_range=0.2, use_sde=True, sde_sample_freq=4)
@@ -213,9 +229,11 @@ def main():
         for algorithm in args.algorithms.split(','):
             mine = [ours_pendulum(algorithm, s) for s in range(args.seeds)]
             out[f'pendulum_{algorithm}_return'] = round(float(np.mean(mine)), 1)
-            if 'sb3' not in out:
+            out[f'pendulum_{algorithm}_returns'] = [round(r, 1) for r in mine]
+            if 'sb3' not in out and algorithm != 'qprop':
                 base = [sb3_pendulum(algorithm, s) for s in range(args.seeds)]
                 out[f'pendulum_{algorithm}_sb3_return'] = round(float(np.mean(base)), 1)
+                out[f'pendulum_{algorithm}_sb3_returns'] = [round(r, 1) for r in base]
         out['pendulum_seeds'] = args.seeds
         out['pendulum_budgets'] = {a: BUDGETS[a] for a in args.algorithms.split(',')}
     print(json.dumps(out), flush=True)

@@ -11,6 +11,7 @@
 # Not built or run on our development machines (no Docker engine there).
 x-ros: &ros
   image: rl_nav
+  restart: unless-stopped       # a process that dies is started again (make chaos tests it)
   network_mode: host
   ipc: host                     # lets DDS use shared memory between the containers
   environment:

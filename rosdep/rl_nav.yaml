@@ -66,3 +66,10 @@ python3-protobuf-pip:
   ubuntu:
     pip:
       packages: [protobuf]
+python3-optuna-pip:
+  debian:
+    pip:
+      packages: [optuna]
+  ubuntu:
+    pip:
+      packages: [optuna]

@@ -68,9 +68,17 @@ def test_learning_loop_restarts_and_bad_weights(ros_probe, tmp_path):
         n = len(listen.transitions)
         wait_for(lambda: len(listen.transitions) > n + 50, 30.0,
                  message='transitions while the trainer is down')
+        published = max(w.version for w in listen.weights)
+        torn = run_dir / 'checkpoint.pt.x1y2.tmp'         # what a write cut short leaves
+        torn.write_bytes(b'PK\x03\x04 half a zip')
+        n_weights = len(listen.weights)
         train = trainer(run_dir)
         procs[1] = train
         wait_for(lambda: 'resumed at' in train.output(), 30.0, message='trainer resuming')
+        assert not torn.exists() and 'unfinished checkpoint write' in train.output()
+        # the resumed trainer numbers its versions above all the earlier ones
+        wait_for(lambda: len(listen.weights) > n_weights, 30.0, message='resumed weights')
+        assert listen.weights[n_weights].version > published
         wait_for(lambda: listen.version_seen() > before, 90.0,
                  message='a policy newer than before the restart')
 

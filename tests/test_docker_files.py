@@ -40,4 +40,5 @@ def test_compose_runs_sim_trainer_and_agent_from_real_executables():
         env = service['environment']
         assert env['ROS_AUTOMATIC_DISCOVERY_RANGE'].endswith(':-LOCALHOST}')
         assert service['network_mode'] == 'host'
+        assert service['restart'] == 'unless-stopped'     # what make chaos recovers from
     assert 'kinematic_sim' in scripts['rl_nav_sim']

@@ -15,6 +15,9 @@ def _value(type_str: str, depth: int, salt: int):
     if type_str.startswith('sequence<'):
         inner = type_str[len('sequence<'):-1]
         return [_value(inner, depth + 1, salt + i) for i in range(3)]
+    if type_str.endswith(']'):                 # a fixed-size array, e.g. float[3]
+        inner, size = type_str[:-1].split('[')
+        return [_value(inner, depth + 1, salt + i) for i in range(int(size))]
     if type_str == 'boolean':
         return salt % 2 == 0
     if type_str in ('uint8', 'octet', 'byte'):

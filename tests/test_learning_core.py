@@ -3,6 +3,9 @@ navigation task must learn to reach goals on held-out seeds. It fails if the def
 regresses badly (with one-step returns, the previous default, the same budget reaches about
 0 %: see docs/LEARNING.md's ablation table)."""
 
+import concurrent.futures
+import multiprocessing
+
 import torch
 
 from rl_nav_agent.nodes.trainer_params import PARAMS
@@ -10,6 +13,15 @@ from rl_nav_agent.training.learner import LearnerConfig
 from rl_nav_tools.core_training import train
 
 DEFAULTS = {p.name: p.default for p in PARAMS}
+# the HER test: the sparse task's collision penalty, the budget, and the floor
+HER_PENALTY, HER_STEPS, HER_FLOOR = 10.0, 20_000, 0.3
+
+
+def two_processes():
+    """A pool of two fresh interpreters (spawned: no torch state forked) for two runs
+    compared with each other."""
+    return concurrent.futures.ProcessPoolExecutor(
+        max_workers=2, mp_context=multiprocessing.get_context('spawn'))
 
 
 def test_default_sac_reaches_held_out_goals_within_30k_steps():
@@ -24,22 +36,50 @@ def test_default_sac_reaches_held_out_goals_within_30k_steps():
     assert final['success'] >= 0.25, final      # 0.75 when written (n_step 5, seed 0)
 
 
+def demo_final_success(demos: int) -> float:
+    """Final held-out success at 20k steps with `demos` expert episodes (0 = none)."""
+    from rl_nav_tools.demonstrations import expert_transitions
+    torch.set_num_threads(1)
+    cfg = LearnerConfig(algorithm='sac', hidden=(128, 128), batch_size=256,
+                        updates_per_step=0.42, learning_starts=2000, seed=0,
+                        n_step=DEFAULTS['n_step'], gamma=DEFAULTS['gamma'],
+                        lr=DEFAULTS['learning_rate'], tau=DEFAULTS['tau'],
+                        demo_fraction=DEFAULTS['demo_fraction'])
+    records = list(expert_transitions(demos, seed=1000)) if demos else ()
+    _, curve = train(cfg, 20_000, seed=0, eval_episodes=50, demonstrations=records)
+    return curve[-1]['success']
+
+
 def test_expert_demonstrations_lift_early_learning():
     """make demo's demonstrations (200 expert episodes, the trainer's demo_fraction) at a
     budget where learning alone is far from done: a floor that the same run without
-    demonstrations does not reach (docs/LEARNING.md: 60 % against 42 % at 20k steps)."""
-    from rl_nav_tools.demonstrations import expert_transitions
-    torch.set_num_threads(1)
-
-    def final_success(demos: int) -> float:
-        cfg = LearnerConfig(algorithm='sac', hidden=(128, 128), batch_size=256,
-                            updates_per_step=0.42, learning_starts=2000, seed=0,
-                            n_step=DEFAULTS['n_step'], gamma=DEFAULTS['gamma'],
-                            lr=DEFAULTS['learning_rate'], tau=DEFAULTS['tau'],
-                            demo_fraction=DEFAULTS['demo_fraction'])
-        records = list(expert_transitions(demos, seed=1000)) if demos else ()
-        _, curve = train(cfg, 20_000, seed=0, eval_episodes=50, demonstrations=records)
-        return curve[-1]['success']
-
-    with_demos, without = final_success(200), final_success(0)
+    demonstrations does not reach (docs/LEARNING.md: 60 % against 42 % at 20k steps). The
+    two runs go to two processes."""
+    with two_processes() as pool:
+        with_demos, without = pool.map(demo_final_success, [200, 0])
     assert with_demos >= 0.5 and with_demos >= without + 0.1, (with_demos, without)
+
+
+def her_final_success(her_k: int) -> float:
+    """Final held-out success of seeded SAC on the sparse-reward task, with HER (her_k
+    relabelled goals per transition) or without (0)."""
+    from rl_nav_agent.core.task import TaskConfig
+    torch.set_num_threads(1)
+    task = TaskConfig(reward='sparse', collision_penalty=HER_PENALTY)
+    cfg = LearnerConfig(algorithm='sac', hidden=(128, 128), batch_size=256,
+                        updates_per_step=0.42, learning_starts=2000, seed=0,
+                        n_step=DEFAULTS['n_step'], gamma=DEFAULTS['gamma'],
+                        lr=DEFAULTS['learning_rate'], tau=DEFAULTS['tau'], her_k=her_k,
+                        task=task)
+    _, curve = train(cfg, HER_STEPS, seed=0, eval_episodes=50, task_cfg=task)
+    return curve[-1]['success']
+
+
+def test_her_reaches_sparse_reward_goals_that_sac_alone_does_not():
+    """The sparse reward of the HER study (0 at the goal, -1 a step, the collision penalty
+    kept): at a fixed, seeded budget SAC with HER (future, k = 4) reaches a success floor
+    that the same SAC without relabelling does not (docs/LEARNING.md). The two runs go to
+    two processes."""
+    with two_processes() as pool:
+        with_her, without = pool.map(her_final_success, [4, 0])
+    assert with_her >= HER_FLOOR and without < HER_FLOOR, (with_her, without)

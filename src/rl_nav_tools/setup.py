@@ -22,5 +22,7 @@ setup(
         'viz_node = rl_nav_tools.viz_node:main',
         'fuzz = rl_nav_tools.fuzz.harness:main',
         'soak = rl_nav_tools.soak:main',
+        'chaos = rl_nav_tools.chaos:main',
+        'study = rl_nav_tools.study.cli:main',
     ]},
 )

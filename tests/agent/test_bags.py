@@ -25,7 +25,9 @@ def transition(i):
         step=i, sequence=i, observation=np.full(25, i, np.float32),
         action=np.array([0.5, -0.5], np.float32), reward=float(i), terminated=i % 7 == 6,
         next_observation=np.full(25, i + 1, np.float32), truncated=False, policy_version=1,
-        log_prob=-1.0, value=float('nan'))
+        log_prob=-1.0, value=float('nan'), pose=np.array([0.1 * i, 0.0, 0.0], np.float32),
+        next_pose=np.array([0.1 * i + 0.1, 0.0, 0.0], np.float32),
+        goal=np.array([3.0, 1.0], np.float32))
 
 
 def write(tmp_path, storage, n=25, max_messages=10):
@@ -86,6 +88,61 @@ def test_refuses_to_overwrite_and_unknown_storage(tmp_path):
         SplitBagWriter(tmp_path / 'rec', STORE)
     with pytest.raises(ValueError, match='storage'):
         SplitBagWriter(tmp_path / 'other', STORE, 'rosbag1')
+
+
+def test_a_recording_from_before_the_her_fields_still_replays(tmp_path):
+    """Bags carry their message definitions: one written when Transition had no pose,
+    next_pose and goal reads back with those (its transitions simply lack them)."""
+    from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+
+    from rl_nav_agent.bags.typestore import msg_dir
+    text = (msg_dir() / 'Transition.msg').read_text()
+    old_text = '\n'.join(line for line in text.splitlines()
+                         if not line.startswith(('float32[3] pose', 'float32[3] next_pose',
+                                                 'float32[2] goal')))
+    old = get_typestore(Stores.ROS2_JAZZY)
+    old.register(get_types_from_msg(old_text, T))
+    Transition, Header = old.types[T], old.types['std_msgs/msg/Header']
+    Time = old.types['builtin_interfaces/msg/Time']
+    writer = SplitBagWriter(tmp_path / 'old', old, 'mcap')
+    writer.add_topic('/transitions', T)
+    for i in range(5):
+        msg = Transition(
+            header=Header(stamp=Time(sec=i, nanosec=0), frame_id=''), robot_id='r',
+            episode_id=0, step=i, sequence=i, observation=np.full(25, i, np.float32),
+            action=np.zeros(2, np.float32), reward=1.0, terminated=False,
+            next_observation=np.full(25, i + 1, np.float32), truncated=False,
+            policy_version=1, log_prob=-1.0, value=0.0)
+        writer.write('/transitions', (i + 1) * 1000, bytes(old.serialize_cdr(msg, T)))
+    writer.close()
+    got = list(iter_transitions([tmp_path / 'old']))
+    assert [t.sequence for t in got] == list(range(5)) and not hasattr(got[0], 'goal')
+    buf = ReplayBuffer(25, 2, 10)
+    assert fill_replay_buffer(buf, [tmp_path / 'old']) == 5
+
+
+def test_append_continues_a_recording_and_sets_aside_a_split_cut_short(tmp_path):
+    """A recorder restarted by a supervisor: the finished splits stay as they are, new
+    ones are numbered after them, and one a crash left without metadata.yaml is renamed."""
+    first = write(tmp_path, 'mcap')                            # rec_0, rec_1, rec_2
+    cut = tmp_path / 'rec' / 'rec_3'
+    cut.mkdir()
+    (cut / 'rec_3.mcap').write_bytes(b'\x89MCAP0\r\n no footer')
+    writer = SplitBagWriter(tmp_path / 'rec', STORE, 'mcap', max_messages=10, append=True)
+    assert writer.earlier == first
+    assert [p.name for p in writer.set_aside] == ['rec_3.unfinished'] and not cut.exists()
+    writer.add_topic('/transitions', T)
+    for i in range(12):
+        writer.write('/transitions', (i + 1) * 100_000_000,
+                     bytes(STORE.serialize_cdr(transition(i), T)))
+    assert [p.name for p in writer.close()] == ['rec_4', 'rec_5']
+    listed = split_paths(tmp_path / 'rec')
+    assert [p.name for p in listed] == ['rec_0', 'rec_1', 'rec_2', 'rec_4', 'rec_5']
+    assert len(list(iter_transitions(listed))) == 25 + 12
+    again = SplitBagWriter(tmp_path / 'rec', STORE, append=True)   # set aside only once
+    assert [p.name for p in again.set_aside] == ['rec_3.unfinished']
+    with pytest.raises(FileExistsError, match='single bag'):
+        SplitBagWriter(listed[0], STORE, append=True)
 
 
 def test_a_type_filter_skips_splits_without_that_type(tmp_path):

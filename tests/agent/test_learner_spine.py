@@ -56,6 +56,32 @@ def test_a_checkpoint_of_another_configuration_is_refused_with_both_named():
         wide.restore(sac.state())
 
 
+def test_a_resumed_learner_refills_its_buffer_before_updating_and_owes_nothing():
+    """The replay buffer is not checkpointed: after a resume, learning_starts transitions
+    are gathered again before any update, and no burst of updates follows for them, however
+    many times the trainer was restarted."""
+    cfg = LearnerConfig(algorithm='sac', hidden=(8,), learning_starts=50, batch_size=8,
+                        n_step=1)
+    state = None
+    for restart in range(3):
+        learner = make_learner(cfg, 3, 2)
+        if state is not None:
+            learner.restore(state)
+            assert len(learner.buffer) == 0
+            for seq in range(49):
+                learner.take([record(seq)])
+                assert learner.updates_due() == 0
+        seqs = range(1000 * restart, 1000 * restart + 60)
+        for seq in seqs:
+            learner.take([record(seq)])
+            learner.update(learner.updates_due())
+        # one update per transition from the learning_starts-th (first or renewed) on:
+        # 11 of the first 60, then 59 more per restart (the 50th refill is the 1st of 60)
+        assert learner.updates == 11 + 59 * restart, restart
+        state = learner.state()
+    assert state['refill'] == 2 * 50
+
+
 def test_ddpg_is_td3_with_one_critic_no_smoothing_and_no_delay():
     ddpg = DDPG(3, 1, DDPGConfig(hidden=(8,)))
     assert isinstance(ddpg, TD3) and ddpg.algorithm == 'ddpg'

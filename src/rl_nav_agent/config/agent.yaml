@@ -25,6 +25,7 @@
     goal_reward: 10.0
     collision_penalty: 10.0
     step_cost: 0.01
+    reward: "dense"
     max_steps: 400
     collision_distance: 0.2
     max_linear_velocity: 0.5

@@ -18,6 +18,21 @@
     n_steps: 2048
     epochs: 10
     minibatch_size: 64
+    max_kl: 0.01
+    cg_damping: 0.1
+    qprop_eta: "conservative"
+    q_updates: 500
+    q_learning_rate: 0.001
+    her: false
+    her_k: 4
+    goal_tolerance: 0.3
+    progress_weight: 1.0
+    goal_reward: 10.0
+    collision_penalty: 10.0
+    step_cost: 0.01
+    reward: "dense"
+    sectors: 20
+    max_goal_distance: 10.0
     publish_every: 200
     checkpoint_every: 2000
     stats_period: 2.0
@@ -30,5 +45,6 @@
     policy_averaging: 0.0
     torch_threads: 1
     warn_period: 5.0
+    queue_depth: 1000
     max_batch_transitions: 4096
     tensorboard: true

@@ -5,6 +5,7 @@ of rl_nav_sim's.
 
     ros2 launch rl_nav_agent learn.launch.py algorithm:=td3 run_dir:=runs/robot
     ros2 launch rl_nav_agent learn.launch.py use_sim_time:=false   # a real robot
+    ros2 launch rl_nav_agent learn.launch.py respawn:=true   # restart what exits, 1 s later
 """
 
 import os
@@ -21,9 +22,13 @@ def generate_launch_description():
     config = os.path.join(get_package_share_directory('rl_nav_agent'), 'config')
     arg = LaunchConfiguration
     sim_time = ParameterValue(arg('use_sim_time'), value_type=bool)
+    supervised = {'respawn': arg('respawn'), 'respawn_delay': 1.0}
     return LaunchDescription([
+        DeclareLaunchArgument('respawn', default_value='false',
+                              description='start the trainer or the agent again when it '
+                              'exits, 1 s later (see make chaos)'),
         DeclareLaunchArgument('algorithm', default_value='sac',
-                              description='sac, td3, ddpg, ppo, a2c or reinforce'),
+                              description='sac, td3, ddpg, ppo, a2c, reinforce, trpo or qprop'),
         DeclareLaunchArgument('run_dir', default_value='runs/launch',
                               description='checkpoint, metrics and curve folder'),
         DeclareLaunchArgument('use_sim_time', default_value='true',
@@ -31,7 +36,8 @@ def generate_launch_description():
         Node(package='rl_nav_agent', executable='trainer_node', name='trainer',
              output='screen', parameters=[os.path.join(config, 'trainer.yaml'), {
                  'algorithm': arg('algorithm'), 'run_dir': arg('run_dir'),
-                 'use_sim_time': sim_time}]),
+                 'use_sim_time': sim_time}], **supervised),
         Node(package='rl_nav_agent', executable='agent_node', name='agent', output='screen',
-             parameters=[os.path.join(config, 'agent.yaml'), {'use_sim_time': sim_time}]),
+             parameters=[os.path.join(config, 'agent.yaml'), {'use_sim_time': sim_time}],
+             **supervised),
     ])

@@ -20,3 +20,7 @@ bool truncated             # episode cut by a limit (time limit, reset, abort): 
 uint32 policy_version      # PolicyWeights.version of the policy that chose a_t (0 = initial)
 float32 log_prob           # log pi(a_t | s_t) under that policy, in nats (NaN if not computed)
 float32 value              # V(s_t) estimated by that policy's critic (NaN if none)
+# For hindsight relabelling (HER), in the odometry frame of the robot's odom topic:
+float32[3] pose            # x (m), y (m), yaw (rad) of the robot when observation was taken
+float32[3] next_pose       # the same when next_observation was taken
+float32[2] goal            # x, y (m) of the episode's goal

@@ -14,7 +14,7 @@ from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.core.policy import Policy
 from rl_nav_agent.core.task import TaskConfig
-from rl_nav_agent.training.learner import LearnerConfig, make_learner
+from rl_nav_agent.training.learner import ON_POLICY, LearnerConfig, make_learner
 from rl_nav_common.episodes import eval_seeds
 from rl_nav_tools.nav_task import NavTask
 
@@ -41,10 +41,14 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
           seed: int = 0, on_point=None, eval_every: int = 0, eval_episodes: int = 50,
           world: str = 'random_obstacles', noise: float = 0.1, demonstrations=(),
           task_cfg: TaskConfig = TaskConfig()):
-    """Train an off-policy learner for `steps` environment steps; returns (policy, curve),
-    curve the evaluations every eval_every steps and at the end (on_point(point) each).
-    demonstrations: Transition-like records given to the learner first (demo_fraction > 0:
-    as demonstrations, else into the replay buffer)."""
+    """Train a learner for `steps` environment steps; returns (policy, curve), curve the
+    evaluations every eval_every steps and at the end (on_point(point) each).
+    demonstrations: Transition-like records given to an off-policy learner first
+    (demo_fraction > 0: as demonstrations, else into the replay buffer). On-policy learners
+    go through train_on_policy."""
+    if cfg.algorithm in ON_POLICY:
+        return train_on_policy(cfg, steps, obs_cfg, seed, on_point, eval_every, eval_episodes,
+                               world, task_cfg)
     env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
     learner = make_learner(cfg, env.obs_dim, 2)
     if demonstrations:
@@ -57,7 +61,9 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
         if policy.actor is not None and policy.actor.kind == 'deterministic':
             raw = np.clip(raw + rng.normal(0, noise, 2), -1, 1).astype(np.float32)
         nxt, reward, term, trunc, _ = env.step(raw)
-        learner.add('robot', step, obs, raw, reward, nxt, term, trunc, policy.version, logp)
+        tr = env.transitions[0]
+        learner.add('robot', step, obs, raw, reward, nxt, term, trunc, policy.version, logp,
+                    (tr.episode_id, tr.pose, tr.next_pose, tr.goal) if cfg.her_k else None)
         obs = env.reset() if (term or trunc) else nxt
         learner.update(learner.updates_due())
         if step % PUBLISH_EVERY == 0 and learner.updates:
@@ -72,6 +78,36 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
                 raw.actor = copy.deepcopy(learner.algo.actor).requires_grad_(False)
                 latest = evaluate(raw, eval_episodes, obs_cfg, world, task_cfg)
                 point.update({'latest_weights_' + k: v for k, v in latest.items()})
+            curve.append(point)
+            if on_point:
+                on_point(point)
+    return policy, curve
+
+
+def train_on_policy(cfg: LearnerConfig, steps: int,
+                    obs_cfg: ObservationConfig = ObservationConfig(), seed: int = 0,
+                    on_point=None, eval_every: int = 0, eval_episodes: int = 50,
+                    world: str = 'random_obstacles', task_cfg: TaskConfig = TaskConfig()):
+    """train() for PPO, A2C, REINFORCE, TRPO and Q-Prop, with the trainer's version
+    protocol: the policy acts with the latest version, the learner takes only that
+    version's transitions, and each update publishes the next version."""
+    env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
+    learner = make_learner(cfg, env.obs_dim, 2)
+    policy = Policy(env.obs_dim, 2, seed=seed)
+    policy.load(learner.new_policy_version())
+    obs, t0, curve = env.reset(), time.monotonic(), []
+    for step in range(1, steps + 1):
+        _, logp, raw = policy.act(obs)
+        nxt, reward, term, trunc, _ = env.step(raw)
+        learner.add('robot', step, obs, raw, reward, nxt, term, trunc, policy.version, logp)
+        obs = env.reset() if (term or trunc) else nxt
+        if learner.updates_due():
+            learner.update(1)
+            policy.load(learner.new_policy_version())
+        if (eval_every and step % eval_every == 0) or step == steps:
+            point = {'steps': step, 'updates': learner.updates,
+                     'wall_s': round(time.monotonic() - t0, 1),
+                     **evaluate(policy, eval_episodes, obs_cfg, world, task_cfg)}
             curve.append(point)
             if on_point:
                 on_point(point)

@@ -78,8 +78,10 @@ def expert_transitions(episodes: int, seed: int = 0, noise: float = 0.1,
                 action = np.clip(action + rng.normal(0.0, noise, 2), -1, 1)
             action = action.astype(np.float32)
             nxt, reward, term, trunc, outcome = env.step(action)
+            tr = env.transitions[0]
             yield Record(episode, step, obs, action, float(reward), nxt, bool(term),
                          bool(trunc), policy_version=0, log_prob=math.nan, value=math.nan,
+                         pose=tr.pose, next_pose=tr.next_pose, goal=tr.goal,
                          sequence=sequence, stamp_ns=int(round(env.sim.time * 1e9)))
             sequence += 1
             summary.transitions += 1
@@ -121,7 +123,9 @@ def write_bag(path, records, per_message: int = 64) -> int:
             action=np.asarray(r.action, np.float32), reward=float(r.reward),
             next_observation=np.asarray(r.next_observation, np.float32),
             terminated=bool(r.terminated), truncated=bool(r.truncated),
-            policy_version=0, log_prob=math.nan, value=math.nan))
+            policy_version=0, log_prob=math.nan, value=math.nan,
+            pose=np.asarray(r.pose, np.float32), next_pose=np.asarray(r.next_pose, np.float32),
+            goal=np.asarray(r.goal, np.float32)))
         count += 1
         if len(pending) >= per_message:
             flush()

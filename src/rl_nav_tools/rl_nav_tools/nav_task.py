@@ -37,6 +37,7 @@ class NavTask:
         self.lidar = self.sim.lidar_cfg
         self._last = [None] * n_robots
         self.trajectories = [[] for _ in range(n_robots)]
+        self.transitions = [None] * n_robots    # each robot's last Transition (HER's poses)
 
     @property
     def obs_dim(self) -> int:
@@ -80,7 +81,7 @@ class NavTask:
                np.zeros(self.n_robots, bool), [])
         for i in range(self.n_robots):
             nxt, distance, contact = self._observe(o, i)
-            _, step = self.episodes[i].close_step(nxt, distance, contact)
+            self.transitions[i], step = self.episodes[i].close_step(nxt, distance, contact)
             self._last[i] = (nxt, distance)
             out[0].append(nxt)
             out[1][i], out[2][i], out[3][i] = step.reward, step.terminated, step.truncated

@@ -27,11 +27,13 @@ from rl_nav_agent.bags.writer import SplitBagWriter
 
 DEFAULT_TOPICS = ['scan', 'odom', 'cmd_vel', 'goal_pose', 'contact', 'transition_batches',
                   'transitions', 'episode_results', '/clock']
-DEPTH = 1000
 
 PARAMS = [
     Param('output', 'bags/recording', 'Folder of the recording (one sub-folder per split); '
-          'must not exist or be empty'),
+          'must not exist or be empty, unless append'),
+    Param('append', False, 'Continue the recording in output (a recorder restarted by a '
+          'supervisor): new splits are numbered after the existing ones, and a split a crash '
+          'left unfinished (no metadata.yaml) is renamed <split>.unfinished'),
     Param('storage', 'mcap', "Bag storage: 'mcap' or 'sqlite3'", choices=('mcap', 'sqlite3')),
     Param('topics', DEFAULT_TOPICS, "Topics to record (relative names resolve in this "
           "node's namespace); each is subscribed once its type and a publisher are known "
@@ -40,19 +42,22 @@ PARAMS = [
           'limit)', low=0),
     Param('split_max_bytes', 64 * 1024 * 1024, 'Start a new split after this many bytes of '
           'messages (0 = no limit)', low=0),
+    Param('queue_depth', 1000, 'Messages of one topic that may wait to be written (the '
+          "subscription's history depth): what a slow disk can hold up; beyond it a reliable "
+          'publisher is held back, a best-effort one loses the oldest', low=1),
     Param('discovery_period', 0.5, 'Wall seconds between looks for new recordable topics',
           low=0.01),
 ]
 
 
-def matching_qos(publishers) -> QoSProfile:
+def matching_qos(publishers, depth: int = 1000) -> QoSProfile:
     """The QoS to record a topic with, from its publishers' offers (as rosbag2 does):
     reliable only if every publisher is reliable (a reliable reader matches no best-effort
     writer), transient local only if every publisher is (latched topics stay latched)."""
     offers = [info.qos_profile for info in publishers]
     reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in offers)
     latched = all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offers)
-    return QoSProfile(depth=DEPTH,
+    return QoSProfile(depth=depth,
                       reliability=(ReliabilityPolicy.RELIABLE if reliable
                                    else ReliabilityPolicy.BEST_EFFORT),
                       durability=(DurabilityPolicy.TRANSIENT_LOCAL if latched
@@ -72,9 +77,16 @@ class RecorderNode(Node):
         self.typestore = make_typestore()
         try:
             self.writer = SplitBagWriter(p['output'], self.typestore, p['storage'],
-                                         p['split_max_messages'], p['split_max_bytes'])
+                                         p['split_max_messages'], p['split_max_bytes'],
+                                         append=p['append'])
         except FileExistsError as exc:
             raise ConfigError(f'parameter output: {exc}') from None
+        if self.writer.earlier or self.writer.set_aside:
+            self.get_logger().warning(
+                f"appending to {p['output']}: {len(self.writer.earlier)} finished split(s)"
+                + (f", set aside {len(self.writer.set_aside)} unfinished: "
+                   f"{', '.join(x.name for x in self.writer.set_aside)}"
+                   if self.writer.set_aside else ''))
         self.wanted = {self.resolve_topic_name(t): t for t in p['topics']}
         self.subscribed = {}
         self.counts = {}
@@ -102,7 +114,7 @@ class RecorderNode(Node):
             publishers = self.get_publishers_info_by_topic(name)
             if not publishers:
                 continue                # the QoS to match is not known yet
-            qos = matching_qos(publishers)
+            qos = matching_qos(publishers, self.p['queue_depth'])
             self.writer.add_topic(name, msgtype)
             self.counts[name] = 0
             self.subscribed[name] = self.create_subscription(

@@ -29,95 +29,8 @@ import shutil
 import sys
 import time
 
-import rclpy
-from rclpy.signals import SignalHandlerOptions
-from rclpy.qos import QoSProfile, ReliabilityPolicy
-from rosgraph_msgs.msg import Clock
-
-from rl_nav_msgs.msg import EpisodeResult, TrainingStats, TransitionBatch
 from rl_nav_tools.launcher import Launcher
-
-STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-TICKS = os.sysconf('SC_CLK_TCK')
-
-
-def proc_stat(pid: int) -> tuple[float, float]:
-    """(RSS MB, CPU seconds used) of a process; NaN when it is gone."""
-    try:
-        rss = next(int(line.split()[1]) / 1024.0 for line in
-                   pathlib.Path(f'/proc/{pid}/status').read_text().splitlines()
-                   if line.startswith('VmRSS:'))
-        fields = pathlib.Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
-        cpu = (int(fields[11]) + int(fields[12])) / TICKS       # utime + stime
-        return rss, cpu
-    except (OSError, StopIteration, IndexError, ValueError):
-        return math.nan, math.nan
-
-
-class Monitor:
-    def __init__(self):
-        self.context = rclpy.Context()
-        # Ctrl-C must reach this program (a KeyboardInterrupt: stop, report what was seen),
-        # not just shut the context down quietly
-        rclpy.init(context=self.context, signal_handler_options=SignalHandlerOptions.NO)
-        self.node = rclpy.create_node('soak_monitor', context=self.context)
-        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self.stats = None
-        self.clock_msgs = self.episodes = self.sent = self.gaps = 0
-        self.last_sequence = {}
-        self.node.create_subscription(TrainingStats, 'training_stats',
-                                      lambda m: setattr(self, 'stats', m), STREAM)
-        self.node.create_subscription(EpisodeResult, 'episode_results', self._on_result,
-                                      STREAM)
-        self.node.create_subscription(TransitionBatch, 'transition_batches', self._on_batch,
-                                      STREAM)
-        self.node.create_subscription(Clock, '/clock', self._on_clock, 10)
-
-    def _on_clock(self, _):
-        self.clock_msgs += 1
-
-    def _on_result(self, _):
-        self.episodes += 1
-
-    def _on_batch(self, msg: TransitionBatch):
-        for t in msg.transitions:
-            self.sent += 1
-            last = self.last_sequence.get(t.robot_id)
-            if last is not None and t.sequence != last + 1:
-                self.gaps += max(int(t.sequence) - int(last) - 1, 1)
-            self.last_sequence[t.robot_id] = int(t.sequence)
-
-    def spin(self, seconds: float):
-        deadline = time.monotonic() + seconds
-        while time.monotonic() < deadline:
-            self.executor.spin_once(timeout_sec=min(0.1, max(deadline - time.monotonic(), 0)))
-
-    def close(self):
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.context)
-
-
-def read_splits(bag: pathlib.Path) -> list[dict]:
-    """Every split of the recording, read back message by message."""
-    from rosbags.rosbag2 import Reader
-
-    from rl_nav_agent.bags.writer import split_paths
-    splits = []
-    if not bag.exists():
-        return splits
-    listed = split_paths(bag)
-    for path in sorted(set(p for p in bag.iterdir() if p.is_dir()) - set(listed)):
-        splits.append({'split': path.name, 'readable': False,
-                       'error': 'no metadata.yaml (a split left unfinished)'})
-    for path in listed:
-        try:
-            with Reader(path) as reader:
-                count = sum(1 for _ in reader.messages())
-            splits.append({'split': path.name, 'messages': count, 'readable': True})
-        except Exception as exc:            # a torn or unreadable split: say which
-            splits.append({'split': path.name, 'readable': False, 'error': str(exc)[:200]})
-    return splits
+from rl_nav_tools.run_watch import Watch, proc_stat, read_splits
 
 
 def plot_rss(samples: list[dict], names, warmup_s: float, path: pathlib.Path):
@@ -148,7 +61,7 @@ def run(args) -> dict:
     warmup = (args.warmup_minutes * 60.0 if args.warmup_minutes is not None
               else min(duration / 5.0, 600.0))
     launcher = Launcher(out / 'logs')
-    monitor = Monitor()
+    monitor = Watch('soak_monitor')
     checkpoint = out / 'trainer' / 'checkpoint.pt'
     samples, events = [], []
     try:

@@ -1,5 +1,5 @@
-"""The policy-gradient family's shared machinery (PPO, A2C, REINFORCE with a baseline):
-a Gaussian actor and a value critic trained by one Adam, running observation
+"""The policy-gradient family's shared machinery (PPO, A2C, REINFORCE with a baseline;
+TRPO and Q-Prop): a Gaussian actor and a value critic trained by one Adam, running observation
 normalisation, and rollouts turned into (observation, action, old log-prob, old value,
 advantage, return) arrays with GAE. Subclasses define the loss and the passes per epoch.
 
@@ -41,6 +41,17 @@ class PGConfig:
     clip_vloss: bool = True        # PPO only: clip the value change like the ratio
     total_iterations: int = 0      # anneal lr linearly to 0 over these rollouts (0: off)
     target_kl: float | None = None  # stop an update's epochs once approx_kl exceeds it
+    max_kl: float = 0.01           # TRPO / Q-Prop: trust region, mean KL per step
+    cg_iters: int = 10             # TRPO / Q-Prop: conjugate-gradient iterations
+    cg_damping: float = 0.1        # TRPO / Q-Prop: added to the Fisher-vector products
+    line_search_steps: int = 10    # TRPO / Q-Prop: backtracking steps tried
+    line_search_shrink: float = 0.8  # TRPO / Q-Prop: step fraction per backtrack
+    qprop_eta: str = 'conservative'  # Q-Prop: 'conservative' or 'aggressive'
+    q_lr: float = 1e-3             # Q-Prop: critic learning rate
+    q_updates: int = 500           # Q-Prop: critic minibatch updates per rollout
+    q_batch_size: int = 256        # Q-Prop: critic minibatch
+    q_buffer_size: int = 200_000   # Q-Prop: the critic's replay buffer
+    tau: float = 0.005             # Q-Prop: Polyak factor of the critic's target
 
 
 class PolicyGradient:

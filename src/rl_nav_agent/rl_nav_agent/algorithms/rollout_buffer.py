@@ -48,6 +48,9 @@ class RolloutBuffer:
              bool(truncated)))
         self.count += 1
 
+    def __len__(self) -> int:
+        return self.count
+
     def full(self) -> bool:
         return self.count >= self.n_steps
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from rosbags.rosbag2 import Reader
+from rosbags.highlevel import AnyReader
 
 from rl_nav_agent.bags.typestore import make_typestore
 from rl_nav_agent.bags.writer import split_paths
@@ -13,17 +13,20 @@ BATCH = 'rl_nav_msgs/msg/TransitionBatch'
 
 
 def iter_messages(paths, msgtypes=None, typestore=None):
-    """(topic, msgtype, timestamp_ns, message) over every bag of every recording given."""
+    """(topic, msgtype, timestamp_ns, message) over every bag of every recording given.
+    Messages are read with the definitions the bag itself carries, so a recording made
+    before a message gained fields still reads (its messages simply lack them); the
+    typestore (ours by default) serves bags that carry none."""
     store = typestore or make_typestore()
     for root in paths:
         for bag in split_paths(root):
-            with Reader(bag) as reader:
+            with AnyReader([bag], default_typestore=store) as reader:
                 conns = [c for c in reader.connections
                          if msgtypes is None or c.msgtype in msgtypes]
                 if not conns:           # (rosbags reads every connection when given none)
                     continue
                 for conn, t, raw in reader.messages(connections=conns):
-                    yield conn.topic, conn.msgtype, t, store.deserialize_cdr(raw, conn.msgtype)
+                    yield conn.topic, conn.msgtype, t, reader.deserialize(raw, conn.msgtype)
 
 
 def iter_transitions(paths, typestore=None):

@@ -28,6 +28,9 @@ class Transition:
     policy_version: int
     log_prob: float
     value: float
+    pose: tuple = (0.0, 0.0, 0.0)          # x, y, yaw at observation (odometry frame)
+    next_pose: tuple = (0.0, 0.0, 0.0)     # ... at next_observation
+    goal: tuple = (0.0, 0.0)               # the episode's goal x, y
 
 
 @dataclass
@@ -83,7 +86,7 @@ class Episode:
         """The transition ending at this observation (None on the episode's first)."""
         if self.prev is None:
             return None
-        p_obs, p_act, p_logp, p_value, p_version, p_distance = self.prev
+        p_obs, p_act, p_logp, p_value, p_version, p_distance, p_pose = self.prev
         self.steps += 1
         clearance = (float(np.min(obs[:self.obs_cfg.sectors])) * self.obs_cfg.max_range
                      if self.task_cfg.proximity_penalty > 0 else math.inf)
@@ -91,11 +94,13 @@ class Episode:
                             clearance)
         self.ret += out.reward
         tr = Transition(self.episode_id, self.steps - 1, p_obs, p_act, out.reward, obs,
-                        out.terminated, out.truncated, p_version, p_logp, p_value)
+                        out.terminated, out.truncated, p_version, p_logp, p_value,
+                        tuple(p_pose), tuple(self.last_pose), self.goal)
         return tr, out
 
     def act(self, obs, distance, action, log_prob, value, version):
-        self.prev = (obs, np.asarray(action, np.float32), log_prob, value, version, distance)
+        self.prev = (obs, np.asarray(action, np.float32), log_prob, value, version, distance,
+                     self.last_pose)
         self.last_action = np.clip(np.asarray(action, np.float32), -1.0, 1.0)
 
     def finish(self, outcome: int, stamp_ns: int, version: int) -> EpisodeSummary:

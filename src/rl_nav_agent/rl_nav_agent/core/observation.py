@@ -78,12 +78,23 @@ def goal_in_robot_frame(pose, goal) -> tuple[float, float]:
     return math.hypot(dx, dy), (bearing + math.pi) % (2 * math.pi) - math.pi
 
 
+def goal_features(pose, goal, cfg: ObservationConfig) -> list[float]:
+    """The goal part of the observation (its entries sectors .. sectors + 2)."""
+    dist, bearing = goal_in_robot_frame(pose, goal)
+    return [min(dist / cfg.max_goal_distance, 1.0), math.cos(bearing), math.sin(bearing)]
+
+
+def with_goal(obs: np.ndarray, pose, goal, cfg: ObservationConfig) -> np.ndarray:
+    """A copy of obs seen toward another goal (hindsight relabelling)."""
+    out = np.array(obs, dtype=np.float32, copy=True)
+    out[cfg.sectors:cfg.sectors + 3] = goal_features(pose, goal, cfg)
+    return out
+
+
 def build_observation(sectors: np.ndarray, pose, goal, last_action,
                       cfg: ObservationConfig) -> np.ndarray:
-    dist, bearing = goal_in_robot_frame(pose, goal)
     return np.concatenate([
-        sectors,
-        [min(dist / cfg.max_goal_distance, 1.0), math.cos(bearing), math.sin(bearing)],
+        sectors, goal_features(pose, goal, cfg),
         np.asarray(last_action, dtype=np.float64).reshape(2),
     ]).astype(np.float32)
 

@@ -6,6 +6,8 @@ reward = progress_weight * (previous goal distance - goal distance)
          - step_cost          every step
          - proximity_penalty * max(0, 1 - clearance / proximity_distance)   every step
                               (clearance: the closest lidar sector, m; off when 0)
+or, with reward 'sparse' (as in the HER study): 0 when the goal is reached, -1 otherwise,
+and - collision_penalty on contact as well.
 Truncation (time limit) is kept apart from termination: learners bootstrap through it.
 A collision comes from the simulator's contact signal when it has one, else from the scan
 (any valid range closer than collision_distance).
@@ -19,6 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from rl_nav_agent.core.outcomes import ABORTED, COLLISION, GOAL, TIMEOUT  # noqa: F401
+
+
+REWARDS = ('dense', 'sparse')
 
 
 @dataclass(frozen=True)
@@ -35,6 +40,11 @@ class TaskConfig:
     max_angular_velocity: float = 2.0  # rad/s at action +-1
     proximity_penalty: float = 0.0     # per step at clearance 0, falling to 0 at ...
     proximity_distance: float = 0.35   # m of clearance (from the lidar, the base centre)
+    reward: str = 'dense'              # 'dense' (above) or 'sparse'
+
+    def __post_init__(self):
+        if self.reward not in REWARDS:
+            raise ValueError(f"reward must be one of {', '.join(REWARDS)}, got {self.reward!r}")
 
 
 @dataclass(frozen=True)
@@ -57,11 +67,16 @@ def evaluate_step(cfg: TaskConfig, previous_distance: float, distance: float,
                   in_contact: bool, steps: int, clearance: float = math.inf) -> StepOutcome:
     """Reward and end-of-episode flags for a step that has now been taken `steps` times;
     clearance: distance to the closest obstacle after the step, m (for proximity_penalty)."""
-    reward = cfg.progress_weight * (previous_distance - distance) - cfg.step_cost
-    if cfg.proximity_penalty > 0 and cfg.proximity_distance > 0:
-        reward -= cfg.proximity_penalty * max(0.0, 1.0 - clearance / cfg.proximity_distance)
-    if distance <= cfg.goal_tolerance:
-        return StepOutcome(reward + cfg.goal_reward, True, False, GOAL)
+    reached = distance <= cfg.goal_tolerance
+    if cfg.reward == 'sparse':
+        reward = 0.0 if reached else -1.0
+    else:
+        reward = cfg.progress_weight * (previous_distance - distance) - cfg.step_cost
+        if cfg.proximity_penalty > 0 and cfg.proximity_distance > 0:
+            reward -= cfg.proximity_penalty * max(0.0, 1.0 - clearance / cfg.proximity_distance)
+    if reached:
+        return StepOutcome(reward + (cfg.goal_reward if cfg.reward == 'dense' else 0.0),
+                           True, False, GOAL)
     if in_contact:
         return StepOutcome(reward - cfg.collision_penalty, True, False, COLLISION)
     if steps >= cfg.max_steps:

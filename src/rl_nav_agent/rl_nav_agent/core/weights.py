@@ -38,7 +38,8 @@ def export_actor(actor: torch.nn.Module, version: int, algorithm: str, network: 
     return PolicyBundle(version, algorithm, network, obs_dim, act_dim, tensors, **extra)
 
 
-ALGORITHMS = ('sac', 'td3', 'ddpg', 'ppo', 'a2c', 'reinforce')   # what trainers publish
+ALGORITHMS = ('sac', 'td3', 'ddpg', 'ppo', 'a2c', 'reinforce', 'trpo',
+              'qprop')                  # what trainers publish
 
 
 def import_actor(bundle: PolicyBundle, expected_obs_dim: int | None = None,

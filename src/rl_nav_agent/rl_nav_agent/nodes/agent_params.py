@@ -7,7 +7,7 @@ import math
 
 from rl_nav_common.param_table import Param
 from rl_nav_agent.core.observation import ObservationConfig
-from rl_nav_agent.core.task import TaskConfig
+from rl_nav_agent.core.task import REWARDS, TaskConfig
 
 PARAMS = [
     Param('robots', [''], "Robot namespaces served by this process ([''] = the node's own)"),
@@ -52,6 +52,9 @@ PARAMS = [
     Param('goal_reward', 10.0, 'Reward for reaching the goal'),
     Param('collision_penalty', 10.0, 'Penalty for a collision'),
     Param('step_cost', 0.01, 'Penalty per step'),
+    Param('reward', 'dense', "Reward: 'dense' (progress, goal reward, collision penalty, "
+          "step cost) or 'sparse' (0 at the goal, -1 otherwise, collision penalty kept: "
+          'for HER)', choices=REWARDS),
     Param('max_steps', 400, 'Steps before an episode is truncated', low=1),
     Param('collision_distance', 0.2, 'Scan fallback: a range below this is a collision, m',
           low=0.0),
@@ -84,4 +87,4 @@ def task_config(p: dict) -> TaskConfig:
                       p['collision_penalty'], p['step_cost'], p['max_steps'],
                       p['collision_distance'], p['max_linear_velocity'],
                       p['min_linear_velocity'], p['max_angular_velocity'],
-                      p['proximity_penalty'], p['proximity_distance'])
+                      p['proximity_penalty'], p['proximity_distance'], p['reward'])

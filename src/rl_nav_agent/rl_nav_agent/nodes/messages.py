@@ -65,6 +65,9 @@ def transition_msg(robot_id: str, sequence: int, tr, stamp) -> Transition:
     msg.policy_version = int(tr.policy_version)
     msg.log_prob = float(tr.log_prob)
     msg.value = float(tr.value)
+    msg.pose = [float(v) for v in tr.pose]
+    msg.next_pose = [float(v) for v in tr.next_pose]
+    msg.goal = [float(v) for v in tr.goal]
     return msg
 
 

@@ -20,6 +20,7 @@ import numpy as np
 import torch
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from rl_nav_common.complaints import Complaints, kind_of
 from rl_nav_common.node_main import ConfigError, run
@@ -30,7 +31,7 @@ from rl_nav_msgs.msg import (EpisodeResult, PolicyWeights, TrainingStats, Transi
 from rl_nav_agent.nodes.messages import bundle_to_msg
 from rl_nav_agent.nodes.trainer_params import PARAMS, learner_config
 from rl_nav_agent.training.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
-from rl_nav_agent.training.learner import make_learner
+from rl_nav_agent.training.learner import ON_POLICY, make_learner
 from rl_nav_agent.training.metrics import MetricsLog, plot_learning_curve
 from rl_nav_agent.training.tensorboard_log import TensorBoardLog
 from rl_nav_agent.training.validation import usable, why_unusable
@@ -43,9 +44,12 @@ class TrainerNode(Node):
         self.complaints = Complaints(self.get_logger(), p['warn_period'])
         torch.set_num_threads(int(p['torch_threads']))
         self.cfg = learner_config(p)
+        if p['her'] and p['algorithm'] in ON_POLICY:
+            self.get_logger().warning('her ignored: on-policy learners relabel nothing')
         self.run_dir = pathlib.Path(p['run_dir'])
         self.run_dir.mkdir(parents=True, exist_ok=True)
         self.checkpoint_path = self.run_dir / 'checkpoint.pt'
+        self._remove_torn_writes()
         self.learner = None
         resumed = (self._resumable() if p['resume'] and self.checkpoint_path.exists()
                    else None)             # checked before anything is written
@@ -67,8 +71,9 @@ class TrainerNode(Node):
         # the update timer does a few updates per tick so that the subscriptions are served
         # between ticks: a learner slower than the agents lags behind (fewer updates per
         # step) rather than letting DDS drop transitions.
-        self.create_subscription(Transition, 'transitions', self._on_transition, STREAM)
-        self.create_subscription(TransitionBatch, 'transition_batches', self._on_batch, STREAM)
+        inbound = QoSProfile(depth=p['queue_depth'], reliability=ReliabilityPolicy.RELIABLE)
+        self.create_subscription(Transition, 'transitions', self._on_transition, inbound)
+        self.create_subscription(TransitionBatch, 'transition_batches', self._on_batch, inbound)
         self.create_subscription(EpisodeResult, 'episode_results', self._on_result, STREAM)
         steady = Clock(clock_type=ClockType.STEADY_TIME)    # housekeeping: wall time
         self.create_timer(0.002, self._train, clock=steady)
@@ -78,6 +83,10 @@ class TrainerNode(Node):
         if resumed is not None:
             self._make_learner(resumed.obs_dim, resumed.act_dim, learner=resumed)
             self.last_published = self.last_checkpoint = self.learner.updates
+            # a trainer that was killed may have published versions after its checkpoint
+            # (each after at least one update): number on above all of them, so that
+            # versions never repeat and agents and on-policy learners can trust them
+            self.learner.version += p['checkpoint_every'] + p['max_updates_per_tick']
             self._publish_new_version()
         bags = [b for b in p['warm_start_bags'] + p['demonstration_bags'] if b]
         if bags and self.learner is None:   # the bags' transitions tell the dimensions
@@ -88,8 +97,9 @@ class TrainerNode(Node):
             else:
                 self._make_learner(len(first.observation), len(first.action))
         self.get_logger().info(f"{p['algorithm']} trainer, run folder {self.run_dir}"
-                               + (f', resumed at {self.learner.updates} updates'
-                                  if self.learner else ''))
+                               + (f', resumed at {self.learner.updates} updates and '
+                                  f'{self.learner.env_steps} transitions as policy '
+                                  f'v{self.learner.version}' if resumed is not None else ''))
 
     # ---- learner ----------------------------------------------------------------------
     def _make_learner(self, obs_dim: int, act_dim: int, learner=None):
@@ -110,6 +120,17 @@ class TrainerNode(Node):
                                        + (f' ({bad} unusable ones skipped)' if bad else ''))
         if self.learner.on_policy and self.learner.version == 0:
             self._publish_new_version()   # on-policy: agents must act with version 1
+
+    def _remove_torn_writes(self):
+        """A checkpoint is written to a temporary file that is renamed only once complete:
+        one still there is the torn remains of a write cut short (a killed trainer)."""
+        torn = sorted(self.run_dir.glob(self.checkpoint_path.name + '.*.tmp'))
+        for path in torn:
+            path.unlink(missing_ok=True)
+        if torn:
+            self.get_logger().warning(
+                f'removed {len(torn)} unfinished checkpoint write(s) ({torn[0].name}...) '
+                f'left by an interrupted trainer; {self.checkpoint_path.name} is intact')
 
     def _resumable(self):
         """The learner restored from the run folder's checkpoint, or None: one that cannot
@@ -165,7 +186,14 @@ class TrainerNode(Node):
                     'sizes)'))
                 return
             self._make_learner(len(first.observation), len(first.action))
+        her = getattr(self.learner, 'her', None)
+        mismatches = her.mismatches if her is not None else 0
         rejected = self.learner.take(transitions)
+        if her is not None and her.mismatches > mismatches:
+            self.complaints.warn('her mismatch', (
+                f'HER: {her.mismatches} transition(s) so far whose original goal this '
+                f'trainer recomputes differently from the agent: {her.first_mismatch}; give '
+                'the trainer the same task and observation parameters as the agent'))
         if rejected:
             learner = self.learner
             why = next((w for w in (why_unusable(

@@ -2,12 +2,23 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 from rl_nav_common.param_table import Param
+from rl_nav_agent.nodes.agent_params import PARAMS as AGENT, observation_config, task_config
 from rl_nav_agent.training.learner import ALGORITHMS, LearnerConfig
+
+# HER recomputes the goal part of observations and rewards: with the agent's own parameters
+# (same names, defaults and meaning; checked against what the agent sends)
+RELABEL_NAMES = ('goal_tolerance', 'progress_weight', 'goal_reward', 'collision_penalty',
+                 'step_cost', 'reward', 'sectors', 'max_goal_distance')
+RELABEL = [dataclasses.replace(p, description=f'HER: the agent\'s {p.name} ({p.description})')
+           for p in AGENT if p.name in RELABEL_NAMES]
 
 PARAMS = [
     Param('algorithm', 'sac', 'Learning algorithm: sac, td3, ddpg (off-policy, replay '
-          'buffer) or ppo, a2c, reinforce (on-policy, current policy version only)',
+          'buffer) or ppo, a2c, reinforce, trpo, qprop (on-policy, current policy version '
+          'only; qprop also trains an off-policy critic on every transition)',
           choices=ALGORITHMS),
     Param('run_dir', 'runs/default', 'Folder for checkpoint.pt, metrics.csv, '
           'learning_curve.png'),
@@ -27,6 +38,20 @@ PARAMS = [
     Param('n_steps', 2048, 'On-policy: transitions per update (all robots together)', low=1),
     Param('epochs', 10, 'PPO: passes over each rollout', low=1),
     Param('minibatch_size', 64, 'PPO: minibatch size', low=1),
+    Param('max_kl', 0.01, 'TRPO, Q-Prop: trust region, the largest mean KL divergence of '
+          'one policy step (nats)', low=0.0),
+    Param('cg_damping', 0.1, 'TRPO, Q-Prop: damping added to the Fisher-vector products of '
+          'the conjugate-gradient solve', low=0.0),
+    Param('qprop_eta', 'conservative', "Q-Prop: use the critic's control variate when it "
+          "correlates with the advantages ('conservative') or with its sign either way "
+          "('aggressive')", choices=('conservative', 'aggressive')),
+    Param('q_updates', 500, 'Q-Prop: critic minibatch updates (batch_size, from a '
+          'buffer_size replay buffer) before each policy step', low=0),
+    Param('q_learning_rate', 1e-3, "Q-Prop: the critic's Adam learning rate", low=0.0),
+    Param('her', False, 'Off-policy: hindsight experience replay (future strategy); needs '
+          'transitions that carry pose, next_pose and goal (agent_node sends them)'),
+    Param('her_k', 4, 'HER: relabelled goals per transition', low=1),
+    *RELABEL,
     Param('publish_every', 200, 'Publish policy weights every this many updates', low=1),
     Param('checkpoint_every', 2_000, 'Write a checkpoint every this many updates', low=1),
     Param('stats_period', 2.0, 'Seconds (wall) between training statistics', low=0.01),
@@ -48,6 +73,9 @@ PARAMS = [
     Param('torch_threads', 1, 'torch intra-op threads', low=1),
     Param('warn_period', 5.0, 'Seconds between warnings of one kind about bad input (the '
           'others are counted and the count logged with the next)', low=0.0),
+    Param('queue_depth', 1000, 'Inbound queue: transition messages that may wait for the '
+          "trainer (the subscriptions' history depth); a reliable publisher is held back "
+          'beyond it', low=1),
     Param('max_batch_transitions', 4096, 'A TransitionBatch with more transitions than this '
           'is dropped whole (and logged): bounds what one message can push', low=1),
     Param('tensorboard', True, 'Also log the statistics to <run_dir>/tensorboard as '
@@ -63,4 +91,13 @@ def learner_config(p: dict) -> LearnerConfig:
         tau=p['tau'], lr=p['learning_rate'], seed=p['seed'], n_steps=p['n_steps'],
         epochs=p['epochs'], minibatch_size=p['minibatch_size'], n_step=p['n_step'],
         demo_fraction=p['demo_fraction'], bc_weight=p['bc_weight'],
-        bc_updates=p['bc_updates'], policy_averaging=p['policy_averaging'])
+        bc_updates=p['bc_updates'], policy_averaging=p['policy_averaging'],
+        max_kl=p['max_kl'], cg_damping=p['cg_damping'], qprop_eta=p['qprop_eta'],
+        q_updates=p['q_updates'], q_lr=p['q_learning_rate'],
+        her_k=p['her_k'] if p['her'] else 0, task=task_config(relabel_params(p)),
+        observation=observation_config(relabel_params(p)))
+
+
+def relabel_params(p: dict) -> dict:
+    """The agent's parameter table filled with the trainer's HER parameters."""
+    return {**{q.name: q.default for q in AGENT}, **{n: p[n] for n in RELABEL_NAMES}}

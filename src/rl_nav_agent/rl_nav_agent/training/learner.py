@@ -30,12 +30,15 @@ from rl_nav_agent.algorithms.networks import describe
 from rl_nav_agent.algorithms.nstep import NStep
 from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer
 from rl_nav_agent.algorithms.rollout_buffer import RolloutBuffer
+from rl_nav_agent.core.her import HerStep, HindsightRelabeller
+from rl_nav_agent.core.observation import ObservationConfig
+from rl_nav_agent.core.task import TaskConfig
 from rl_nav_agent.core.weights import PolicyBundle, export_actor
 from rl_nav_agent.training.validation import usable
 
 CHECKPOINT_FORMAT = 1
 OFF_POLICY = ('sac', 'td3', 'ddpg')
-ON_POLICY = ('ppo', 'a2c', 'reinforce')
+ON_POLICY = ('ppo', 'a2c', 'reinforce', 'trpo', 'qprop')
 ALGORITHMS = OFF_POLICY + ON_POLICY
 
 
@@ -59,6 +62,14 @@ class LearnerConfig:
     bc_weight: float = 0.0             # behaviour cloning on demonstration rows, at update 0
     bc_updates: int = 20_000           # ... annealed linearly to 0 over this many updates
     policy_averaging: float = 0.0      # off-policy: publish an EMA of the actor (rate/update)
+    max_kl: float = 0.01               # TRPO / Q-Prop trust region
+    cg_damping: float = 0.1            # TRPO / Q-Prop Fisher-vector damping
+    qprop_eta: str = 'conservative'    # Q-Prop control-variate variant
+    q_updates: int = 500               # Q-Prop critic updates per rollout
+    q_lr: float = 1e-3                 # Q-Prop critic learning rate
+    her_k: int = 0                     # off-policy: HER relabelled goals per transition
+    task: TaskConfig = TaskConfig()    # HER: the agent's reward, to relabel with
+    observation: ObservationConfig = ObservationConfig()   # HER: the agent's layout
 
 
 class SequenceTracker:
@@ -86,12 +97,17 @@ def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
         from rl_nav_agent.algorithms.a2c import A2C
         from rl_nav_agent.algorithms.policy_gradient import PGConfig
         from rl_nav_agent.algorithms.ppo import PPO
+        from rl_nav_agent.algorithms.qprop import QProp
         from rl_nav_agent.algorithms.reinforce import Reinforce
-        cls = {'ppo': PPO, 'a2c': A2C, 'reinforce': Reinforce}[cfg.algorithm]
-        return cls(obs_dim, act_dim, PGConfig(hidden=hidden, lr=cfg.lr, gamma=cfg.gamma,
-                                              n_steps=cfg.n_steps, epochs=cfg.epochs,
-                                              minibatch_size=cfg.minibatch_size),
-                   seed=cfg.seed)
+        from rl_nav_agent.algorithms.trpo import TRPO
+        cls = {'ppo': PPO, 'a2c': A2C, 'reinforce': Reinforce, 'trpo': TRPO,
+               'qprop': QProp}[cfg.algorithm]
+        return cls(obs_dim, act_dim, PGConfig(
+            hidden=hidden, lr=cfg.lr, gamma=cfg.gamma, n_steps=cfg.n_steps, epochs=cfg.epochs,
+            minibatch_size=cfg.minibatch_size, max_kl=cfg.max_kl, cg_damping=cfg.cg_damping,
+            qprop_eta=cfg.qprop_eta, q_lr=cfg.q_lr, q_updates=cfg.q_updates,
+            q_batch_size=cfg.batch_size, q_buffer_size=cfg.buffer_size, tau=cfg.tau),
+            seed=cfg.seed)
     if cfg.algorithm == 'sac':
         from rl_nav_agent.algorithms.sac import SAC, SACConfig
         return SAC(obs_dim, act_dim, SACConfig(hidden=hidden, actor_lr=cfg.lr,
@@ -133,9 +149,9 @@ class LearnerBase:
     # ---- transitions in ---------------------------------------------------------------
     def add(self, publisher: str, sequence: int, obs, act, reward: float, next_obs,
             terminated: bool, truncated: bool = False, policy_version: int = 0,
-            log_prob: float = float('nan')) -> bool:
+            log_prob: float = float('nan'), hindsight=None) -> bool:
         """Store a transition; False (and counted in `rejected`) if its shape or values
-        are unusable."""
+        are unusable. hindsight: (episode id, pose, next pose, goal) for HER."""
         self.sequences.see(publisher, sequence)
         arrays = usable(self.obs_dim, self.act_dim, obs, act, reward, next_obs,
                         log_prob if self.on_policy else 0.0)
@@ -145,16 +161,25 @@ class LearnerBase:
         self.env_steps += 1
         self.store(*arrays, float(reward), bool(terminated), bool(truncated),
                    int(policy_version), float(log_prob), publisher, sequence)
+        if hindsight is not None:
+            self.hindsight(publisher, arrays, float(reward), bool(terminated),
+                           bool(truncated), *hindsight)
         return True
+
+    def hindsight(self, publisher, arrays, reward, terminated, truncated, episode_id, pose,
+                  next_pose, goal):
+        """HER's relabelled copies (off-policy learners with her_k > 0)."""
 
     def take(self, transitions) -> int:
         """add() each of a batch of rl_nav_msgs/Transition-like records (topics or bags);
         returns how many were rejected."""
         rejected = 0
         for t in transitions:
+            her = ((t.episode_id, t.pose, t.next_pose, t.goal)
+                   if self.cfg.her_k and hasattr(t, 'goal') else None)
             rejected += not self.add(t.robot_id, t.sequence, t.observation, t.action,
                                      t.reward, t.next_observation, t.terminated,
-                                     t.truncated, t.policy_version, t.log_prob)
+                                     t.truncated, t.policy_version, t.log_prob, her)
         return rejected
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
@@ -229,6 +254,9 @@ class OffPolicyLearner(LearnerBase):
         self.nstep = {}                 # (buffer, publisher) -> NStep (n_step > 1)
         self.demos = None               # ReplayBuffer of demonstrations, once given some
         self._rate = (time.monotonic(), 0)
+        self.refill = 0                 # transitions collected again after resumes
+        self.her = (HindsightRelabeller(cfg.her_k, cfg.task, cfg.observation, cfg.seed)
+                    if cfg.her_k > 0 else None)
         self.averaged = None            # EMA of the actor's weights (policy_averaging > 0)
         if cfg.policy_averaging > 0:
             self.averaged = copy.deepcopy(self.algo.actor).requires_grad_(False)
@@ -243,6 +271,31 @@ class OffPolicyLearner(LearnerBase):
         if self.averaged is not None:
             self.averaged.load_state_dict(state.get('published_actor')
                                           or state['algo']['actor'])
+        # the replay buffer is not in the checkpoint: gather learning_starts transitions
+        # again before updating (not hundreds of updates on the first few), and owe no
+        # updates for them afterwards (nor for those of earlier resumes)
+        again = min(self.cfg.learning_starts, self.cfg.buffer_size)
+        self.refill = int(state.get('refill', 0)) + again
+        self._refill_until = self.env_steps + again
+
+    def state(self) -> dict:
+        return {**super().state(), 'refill': self.refill}
+
+    def hindsight(self, publisher, arrays, reward, terminated, truncated, episode_id, pose,
+                  next_pose, goal):
+        if self.her is None:
+            return
+        pose, next_pose, goal = (np.asarray(v, np.float64) for v in (pose, next_pose, goal))
+        if not (pose.shape == next_pose.shape == (3,) and goal.shape == (2,)
+                and np.all(np.isfinite(pose)) and np.all(np.isfinite(next_pose))
+                and np.all(np.isfinite(goal))):
+            return                      # nothing to relabel with: the original only
+        obs, act, next_obs = arrays
+        step = HerStep(obs, act, reward, next_obs, terminated, tuple(pose),
+                       tuple(next_pose), tuple(goal))
+        for o, a, r, nxt, term in self.her.add(publisher, int(episode_id), step,
+                                               terminated or truncated):
+            self.buffer.add(o, a, r, nxt, term)
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
               publisher, sequence, buffer=None):
@@ -308,7 +361,10 @@ class OffPolicyLearner(LearnerBase):
     def updates_due(self) -> int:
         if self.env_steps < self.cfg.learning_starts or len(self.buffer) == 0:
             return 0
-        target = int((self.env_steps - self.cfg.learning_starts + 1) * self.cfg.updates_per_step)
+        if self.refill and self.env_steps < self._refill_until:
+            return 0
+        target = int((self.env_steps - self.cfg.learning_starts - self.refill + 1)
+                     * self.cfg.updates_per_step)
         return max(target - self.updates, 0)
 
     def update(self, n: int) -> int:
@@ -338,6 +394,8 @@ class OnPolicyLearner(LearnerBase):
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
               publisher, sequence):
+        if hasattr(self.algo, 'observe'):   # an off-policy critic (Q-Prop) takes them all
+            self.algo.observe(obs, act, reward, next_obs, terminated)
         if version != self.version:     # another policy's data: not usable here
             self.dropped += 1
             return

@@ -1,0 +1,130 @@
+"""Watching a training run from outside, as soak and chaos do: each process's memory and
+CPU from /proc, the run's topics from a node of its own, and the bag splits read back."""
+
+from __future__ import annotations
+
+import math
+import os
+import pathlib
+import time
+
+import rclpy
+from rclpy.signals import SignalHandlerOptions
+from rosgraph_msgs.msg import Clock
+
+from rl_nav_common.qos import LATCHED, STREAM
+from rl_nav_msgs.msg import EpisodeResult, PolicyWeights, TrainingStats, TransitionBatch
+
+TICKS = os.sysconf('SC_CLK_TCK')
+
+
+def proc_stat(pid: int) -> tuple[float, float]:
+    """(RSS MB, CPU seconds used) of a process; NaN when it is gone."""
+    try:
+        rss = next(int(line.split()[1]) / 1024.0 for line in
+                   pathlib.Path(f'/proc/{pid}/status').read_text().splitlines()
+                   if line.startswith('VmRSS:'))
+        fields = pathlib.Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
+        cpu = (int(fields[11]) + int(fields[12])) / TICKS       # utime + stime
+        return rss, cpu
+    except (OSError, StopIteration, IndexError, ValueError):
+        return math.nan, math.nan
+
+
+class Watch:
+    """A node that counts what the run's topics carry. Transitions: sent (per robot, by
+    sequence number), gaps (numbers skipped: lost in transit), restarts (a number not above
+    the last: the publisher started again), the policy version the newest ones were chosen
+    with. Policy weights (weights=True): the latest version and when it came. Training
+    statistics: the latest message, and (t, transitions sent here, transitions the trainer
+    received) at each one."""
+
+    def __init__(self, name: str, weights: bool = False):
+        self.context = rclpy.Context()
+        # Ctrl-C must reach the program (a KeyboardInterrupt: stop, report what was seen),
+        # not just shut the context down quietly
+        rclpy.init(context=self.context, signal_handler_options=SignalHandlerOptions.NO)
+        self.node = rclpy.create_node(name, context=self.context)
+        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.stats = None
+        self.stats_log = []             # (monotonic t, sent, trainer received, message)
+        self.clock_msgs = self.episodes = self.sent = self.gaps = self.restarts = 0
+        self.last_sequence = {}
+        self.acting_version = None      # policy_version of the newest transition
+        self.published = None           # (version, monotonic t) of the newest weights
+        self.last_transition_t = None
+        self.last_stamp_ns = None       # sim time of the newest transition
+        self.node.create_subscription(TrainingStats, 'training_stats', self._on_stats, STREAM)
+        self.node.create_subscription(EpisodeResult, 'episode_results', self._on_result,
+                                      STREAM)
+        self.node.create_subscription(TransitionBatch, 'transition_batches', self._on_batch,
+                                      STREAM)
+        self.node.create_subscription(Clock, '/clock', self._on_clock, 10)
+        if weights:
+            self.node.create_subscription(PolicyWeights, 'policy_weights', self._on_weights,
+                                          LATCHED)
+
+    def _on_clock(self, _):
+        self.clock_msgs += 1
+
+    def _on_result(self, _):
+        self.episodes += 1
+
+    def _on_stats(self, msg: TrainingStats):
+        self.stats = msg
+        self.stats_log.append((time.monotonic(), self.sent,
+                               msg.env_steps + msg.transitions_dropped, msg))
+
+    def _on_weights(self, msg: PolicyWeights):
+        self.published = (int(msg.version), time.monotonic())
+
+    def _on_batch(self, msg: TransitionBatch):
+        for t in msg.transitions:
+            self.sent += 1
+            last = self.last_sequence.get(t.robot_id)
+            if last is not None:
+                if t.sequence > last + 1:
+                    self.gaps += int(t.sequence) - last - 1
+                elif t.sequence <= last:
+                    self.restarts += 1
+            self.last_sequence[t.robot_id] = int(t.sequence)
+            self.acting_version = int(t.policy_version)
+        if msg.transitions:
+            self.last_transition_t = time.monotonic()
+            stamp = msg.transitions[-1].header.stamp
+            self.last_stamp_ns = stamp.sec * 1_000_000_000 + stamp.nanosec
+
+    def spin(self, seconds: float):
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=min(0.1, max(deadline - time.monotonic(), 0)))
+
+    def close(self):
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+def read_splits(bag: pathlib.Path) -> list[dict]:
+    """Every split of the recording, read back message by message. A split a crash left
+    unfinished and the recorder set aside (<split>.unfinished) is listed as such."""
+    from rosbags.rosbag2 import Reader
+
+    from rl_nav_agent.bags.writer import UNFINISHED, split_paths
+    splits = []
+    if not bag.exists():
+        return splits
+    listed = split_paths(bag)
+    for path in sorted(set(p for p in bag.iterdir() if p.is_dir()) - set(listed)):
+        set_aside = path.name.endswith(UNFINISHED)
+        splits.append({'split': path.name, 'readable': False, 'set_aside': set_aside,
+                       'error': 'cut short by a crash, set aside' if set_aside
+                       else 'no metadata.yaml (a split left unfinished)'})
+    for path in listed:
+        try:
+            with Reader(path) as reader:
+                count = sum(1 for _ in reader.messages())
+            splits.append({'split': path.name, 'messages': count, 'readable': True})
+        except Exception as exc:            # a torn or unreadable split: say which
+            splits.append({'split': path.name, 'readable': False, 'error': str(exc)[:200]})
+    return splits

@@ -1,0 +1,122 @@
+"""HER for navigation: relabelling toward achieved positions, observations and rewards
+recomputed, collisions kept terminal, the future strategy, the check against the agent's own
+computation, and the learner storing k relabelled copies per transition."""
+
+import math
+
+import numpy as np
+import pytest
+
+from rl_nav_agent.core.her import HerStep, HindsightRelabeller, agrees, relabel
+from rl_nav_agent.core.observation import ObservationConfig, build_observation, goal_features
+from rl_nav_agent.core.task import TaskConfig
+from rl_nav_agent.training.learner import LearnerConfig, make_learner
+from rl_nav_tools.nav_task import NavTask
+
+OBS = ObservationConfig()
+SPARSE = TaskConfig(reward='sparse')
+
+
+def step_toward(goal, pose, next_pose, task=TaskConfig(), terminated=False, reward=None):
+    sectors = np.full(OBS.sectors, 0.8, np.float32)
+    obs = build_observation(sectors, pose, goal, [0.1, -0.2], OBS)
+    nxt = build_observation(sectors, next_pose, goal, [0.3, 0.4], OBS)
+    if reward is None:
+        d0 = math.dist(pose[:2], goal)
+        d1 = math.dist(next_pose[:2], goal)
+        reward = (0.0 if d1 <= task.goal_tolerance else -1.0) if task.reward == 'sparse' \
+            else d0 - d1 - task.step_cost
+    return HerStep(obs, np.array([0.3, 0.4], np.float32), reward, nxt, terminated, pose,
+                   next_pose, goal)
+
+
+def test_relabelling_toward_the_reached_position_recomputes_observation_and_reward():
+    step = step_toward((5.0, 5.0), (0.0, 0.0, 0.0), (0.4, 0.0, 0.1))
+    for task, reached_reward in ((TaskConfig(), 0.4 - 0.01 + 10.0), (SPARSE, 0.0)):
+        obs, nxt, reward, terminated = relabel(step, (0.4, 0.0), task, OBS)
+        assert terminated and reward == pytest.approx(reached_reward)
+        # only the goal part changes: the sectors and the previous action stay
+        np.testing.assert_array_equal(obs[:OBS.sectors], step.obs[:OBS.sectors])
+        np.testing.assert_array_equal(obs[-2:], step.obs[-2:])
+        np.testing.assert_allclose(obs[OBS.sectors:OBS.sectors + 3],
+                                   goal_features((0.0, 0.0, 0.0), (0.4, 0.0), OBS), atol=1e-6)
+        np.testing.assert_allclose(nxt[OBS.sectors:OBS.sectors + 3],
+                                   goal_features((0.4, 0.0, 0.1), (0.4, 0.0), OBS), atol=1e-6)
+    # a goal not reached: sparse -1, dense the progress toward it, not terminal
+    _, _, reward, terminated = relabel(step, (0.0, 3.0), SPARSE, OBS)
+    assert reward == -1.0 and not terminated
+    _, _, reward, _ = relabel(step, (3.0, 0.0), TaskConfig(), OBS)
+    assert reward == pytest.approx(3.0 - 2.6 - 0.01)
+
+
+def test_a_collision_stays_terminal_whatever_the_goal():
+    crash = step_toward((5.0, 5.0), (0.0, 0.0, 0.0), (0.2, 0.0, 0.0), SPARSE, terminated=True,
+                        reward=-1.0 - 10.0)
+    for goal in ((3.0, 3.0), (-2.0, 1.0)):
+        _, _, reward, terminated = relabel(crash, goal, SPARSE, OBS)
+        assert terminated and reward == -1.0 - 10.0
+    # a goal reached by the very step that also touched something counts as reached, as in
+    # the agent's own evaluate_step
+    _, _, reward, terminated = relabel(crash, (0.2, 0.0), SPARSE, OBS)
+    assert terminated and reward == 0.0
+
+
+def test_future_strategy_relabels_k_times_toward_later_positions_at_the_episode_end():
+    her = HindsightRelabeller(3, SPARSE, OBS, seed=1)
+    goal = (4.0, 0.0)
+    poses = [(0.1 * t, 0.0, 0.0) for t in range(6)]
+    out = []
+    for t in range(5):
+        ends = t == 4
+        got = her.add('robot_0', 7, step_toward(goal, poses[t], poses[t + 1], SPARSE,
+                                                terminated=False), ends)
+        assert (len(got) > 0) == ends
+        out += got
+    assert len(out) == 5 * 3 and her.relabelled == 15 and her.mismatches == 0
+    for t in range(5):
+        for obs, _, reward, _, terminated in out[3 * t:3 * t + 3]:
+            # the goal was one of the positions reached at or after step t
+            later = [goal_features(poses[t], p[:2], OBS) for p in poses[t + 1:]]
+            assert any(np.allclose(obs[OBS.sectors:OBS.sectors + 3], f, atol=1e-5)
+                       for f in later)
+            assert terminated == (reward == 0.0)
+    # an episode whose end never came is relabelled when the publisher's next one starts
+    her.add('robot_0', 8, step_toward(goal, poses[0], poses[1], SPARSE), False)
+    assert len(her.add('robot_0', 9, step_toward(goal, poses[0], poses[1], SPARSE),
+                       False)) == 3
+
+
+def test_the_relabeller_checks_itself_against_the_agents_transitions():
+    """Transitions the agent's own Episode code produces (NavTask) are recomputed exactly
+    for their original goal; a trainer with another goal_reward or sector count is told."""
+    env = NavTask(seed=3, task_cfg=SPARSE)
+    env.reset(seed=5)
+    rng = np.random.default_rng(0)
+    steps = []
+    for _ in range(60):
+        _, _, term, trunc, _ = env.step(rng.uniform(-1, 1, 2))
+        tr = env.transitions[0]
+        steps.append(HerStep(tr.observation, tr.action, tr.reward, tr.next_observation,
+                             tr.terminated, tr.pose, tr.next_pose, tr.goal))
+        if term or trunc:
+            env.reset()
+    assert all(agrees(s, SPARSE, OBS) is None for s in steps)
+    why = agrees(steps[0], TaskConfig(), OBS)                 # dense against sparse
+    assert 'reward' in why
+    assert 'goal features' in agrees(steps[0], SPARSE, ObservationConfig(sectors=12))
+
+
+def test_an_off_policy_learner_stores_k_relabelled_copies_per_transition():
+    cfg = LearnerConfig(algorithm='sac', hidden=(8,), her_k=2, task=SPARSE, n_step=1)
+    learner = make_learner(cfg, OBS.dim, 2)
+    goal, poses = (4.0, 0.0), [(0.1 * t, 0.0, 0.0) for t in range(11)]
+    for t in range(10):
+        s = step_toward(goal, poses[t], poses[t + 1], SPARSE)
+        assert learner.add('robot_0', t, s.obs, s.act, s.reward, s.next_obs, False, t == 9,
+                           0, math.nan, (3, s.pose, s.next_pose, s.goal))
+    assert learner.env_steps == 10 and len(learner.buffer) == 10 + 2 * 10
+    # a transition without usable poses is learned from as it is, not relabelled
+    s = step_toward(goal, poses[0], poses[1], SPARSE)
+    learner.add('robot_1', 0, s.obs, s.act, s.reward, s.next_obs, False, True, 0, math.nan,
+                (0, (math.nan, 0.0, 0.0), s.next_pose, s.goal))
+    assert len(learner.buffer) == 31

@@ -1,0 +1,46 @@
+"""make study, tiny: the search (stored, resumed), the runs of every variant, the table, the
+plots, and tuned parameters that trainer_node loads with --params-file."""
+
+import json
+
+import pytest
+import yaml
+from rosharness import RosProcess, wait_for
+
+from rl_nav_agent.nodes.trainer_params import PARAMS
+from rl_nav_common.param_table import check_values
+
+pytestmark = pytest.mark.ros
+
+
+def test_tiny_study_tunes_runs_every_variant_and_writes_loadable_parameters(tmp_path):
+    out = tmp_path / 'study'
+    study = RosProcess('rl_nav_tools', 'study', args=['--preset', 'tiny', '--out', str(out)])
+    assert study.wait(timeout=400) == 0, study.output()[-3000:]
+    result = json.loads((out / 'study.json').read_text())
+    names = [r['variant'] for r in result['rows']]
+    assert names == ['sac (dense)', 'sac+her (dense)', 'ppo (dense)']
+    for row in result['rows']:
+        assert row['seeds'] == 1 and 0.0 <= row['success_mean'] <= 1.0
+        curve = result['curves'][row['variant']][0]
+        assert [p['steps'] for p in curve] == [600, 1200]        # two evaluations
+    assert all(s['trials'] == 2 for s in result['searches'])
+    table = (out / 'study.md').read_text()
+    assert table.count('\n| ') == 1 + 3 and 'tuned/sac.yaml' in table
+    for algorithm in ('sac', 'ppo'):
+        assert (out / f'curves_{algorithm}.png').stat().st_size > 5_000
+        values = yaml.safe_load((out / 'tuned' / f'{algorithm}.yaml').read_text())
+        tuned = values['/**']['ros__parameters']
+        assert tuned['algorithm'] == algorithm and 'learning_rate' in tuned
+        check_values({**{p.name: p.default for p in PARAMS}, **tuned}, PARAMS)
+    # the node itself loads the file
+    trainer = RosProcess('rl_nav_agent', 'trainer_node', ros_args=[
+        '--params-file', str(out / 'tuned' / 'ppo.yaml'), '-p', f"run_dir:={tmp_path / 'run'}"])
+    wait_for(lambda: 'ppo trainer' in trainer.output(), 30.0, message='the tuned trainer')
+    assert trainer.stop() == 0
+    # running again resumes the stored searches: no trial is redone
+    again = RosProcess('rl_nav_tools', 'study', args=[
+        '--preset', 'tiny', '--out', str(out), '--algorithms', 'sac'])
+    assert again.wait(timeout=400) == 0, again.output()[-3000:]
+    searches = json.loads((out / 'study.json').read_text())['searches']
+    assert searches[0]['algorithm'] == 'sac' and searches[0]['trials'] == 2
