@@ -82,7 +82,7 @@ def sb3_sac_rate(seconds):
     return n / (time.perf_counter() - t0)
 
 
-def end_to_end(seconds):
+def end_to_end(seconds, trainer_params=()):
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
@@ -102,7 +102,7 @@ def end_to_end(seconds):
         launcher.start('sim', 'rl_nav_sim', 'sim_node', ros_args=['--log-level', 'warn'])
         launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=[
             '-p', f'run_dir:={run}', '-p', 'hidden:=[256, 256]', '-p', 'stats_period:=1.0',
-            '-p', 'learning_starts:=1000'])
+            '-p', 'learning_starts:=1000', *[a for kv in trainer_params for a in ('-p', kv)]])
         launcher.start('agent', 'rl_nav_agent', 'agent_node')
         deadline = time.monotonic() + seconds + 30
         while time.monotonic() < deadline:
@@ -210,6 +210,8 @@ def main():
     ap.add_argument('--algorithms', default='sac,td3,ddpg,ppo')
     ap.add_argument('--skip-pendulum', action='store_true')
     ap.add_argument('--skip-e2e', action='store_true')
+    ap.add_argument('--trainer-param', action='append', default=[],
+                    help="name:=value for the end-to-end trainer (repeatable)")
     args = ap.parse_args()
     torch.set_num_threads(1)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
@@ -224,7 +226,8 @@ def main():
     except ImportError:
         out['sb3'] = 'not installed (pip install stable-baselines3)'
     if not args.skip_e2e:
-        out.update(end_to_end(args.seconds))
+        out.update(end_to_end(args.seconds, args.trainer_param))
+        out['e2e_trainer_params'] = args.trainer_param
     if not args.skip_pendulum:
         for algorithm in args.algorithms.split(','):
             mine = [ours_pendulum(algorithm, s) for s in range(args.seeds)]

@@ -56,6 +56,22 @@ def test_a_checkpoint_of_another_configuration_is_refused_with_both_named():
         wide.restore(sac.state())
 
 
+def test_a_resumed_learner_counts_what_it_missed_since_its_checkpoint():
+    """Each publisher's last sequence number is checkpointed: transitions the killed
+    trainer took after its checkpoint, and those sent while none ran, are one gap."""
+    for algorithm in ('sac', 'ppo'):
+        cfg = LearnerConfig(algorithm=algorithm, hidden=(8,))
+        learner = make_learner(cfg, 3, 2)
+        learner.take([record(seq) for seq in range(10)])
+        state = learner.state()
+        resumed = make_learner(cfg, 3, 2)
+        resumed.restore(state)
+        resumed.take([record(15), record(16)])
+        assert resumed.sequences.lost == 5, algorithm            # 10 .. 14
+        resumed.take([record(0)])                 # a restarted agent: not a loss
+        assert resumed.sequences.lost == 5 and resumed.sequences.restarts == 1
+
+
 def test_a_resumed_learner_refills_its_buffer_before_updating_and_owes_nothing():
     """The replay buffer is not checkpointed: after a resume, learning_starts transitions
     are gathered again before any update, and no burst of updates follows for them, however

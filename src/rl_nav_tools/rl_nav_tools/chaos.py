@@ -17,12 +17,13 @@ complete when, within --recovery-timeout:
   - recorder: transitions flow and the restarted recorder opens a new split; the split a
     SIGKILL cut short is renamed <split>.unfinished.
 
-Transitions lost in a cycle (sent, as counted here, minus received, as the trainer
-reports, from the kill to the next kill) must stay within what was in flight: for a trainer
-kill, what agents sent before the new trainer's first report; otherwise none beyond one
-batch in transit. At the end every process is stopped, every split read back, and
-<out>/chaos_report.json and <out>/chaos_report.md (a table of the kills and their
-recoveries) written; the exit code says whether every criterion held.
+Transitions lost in a cycle (the trainer's own count of sequence gaps, from the kill to the
+next kill; a resumed trainer counts from its checkpoint) must stay within what was in
+flight: for a trainer kill, what it took after its checkpoint plus what agents sent before
+the new trainer's first report; for any other kill, none. At the end every process is
+stopped, every split read back, and <out>/chaos_report.json and <out>/chaos_report.md (a
+table of the kills and their recoveries) written; the exit code says whether every
+criterion held.
 """
 
 from __future__ import annotations
@@ -140,7 +141,7 @@ class Chaos:
         try:
             state = load_checkpoint(self.checkpoint)
             return {'loads': True, 'version': int(state['version']),
-                    'env_steps': int(state['env_steps']),
+                    'env_steps': int(state['env_steps']), 'lost': int(state.get('lost', 0)),
                     'updates': int(state['algo']['updates']), 'torn_temporaries': torn}
         except (CheckpointError, FileNotFoundError, KeyError) as exc:
             return {'loads': False, 'error': str(exc)[:200], 'torn_temporaries': torn}
@@ -213,8 +214,11 @@ class Chaos:
 
     # ---- losses -----------------------------------------------------------------------
     def losses(self, cycles: list[dict]):
-        """Per cycle: sent minus received between the last report before its kill and the
-        last report before the next kill, and the bound it must stay within."""
+        """Per cycle, from the last report before its kill to the last report before the
+        next kill: transitions lost as the trainer counts them (its sequence-gap counter,
+        checkpointed with each publisher's last number, so a resumed trainer counts what it
+        missed since its checkpoint), the bound they must stay within, and, as a cross-check,
+        sent (counted here) minus received (reported)."""
         log = self.watch.stats_log
         slack = self.args.in_transit
         for k, record in enumerate(cycles):
@@ -223,22 +227,23 @@ class Chaos:
             if start_index == 0 or end_index <= start_index:
                 record.update(lost=None, lost_bound=None, lost_within_bound=False)
                 continue
-            _, sent0, got0, _ = log[start_index - 1]
-            _, sent1, got1, _ = log[end_index - 1]
+            _, sent0, got0, first = log[start_index - 1]
+            _, sent1, got1, last = log[end_index - 1]
+            lost0 = first.transitions_lost
             if record['process'] == 'trainer':
                 ckpt = record.get('checkpoint', {})
-                # the new trainer counts on from its checkpoint; what the old one received
-                # after it went with the old one's buffer (reported, not a transit loss)
-                got0 = ckpt.get('env_steps', got0)
-                sent0 = sent_at_kill
-                record['received_after_checkpoint'] = (
-                    log[start_index - 1][2] - ckpt['env_steps'] if ckpt.get('loads') else None)
-                bound = (record['sent_before_first_report'] or 0) + slack
+                # in flight: what the old trainer took after its checkpoint (gone with its
+                # buffer), what agents sent before the new one reported, reports' lag
+                after = got0 - ckpt['env_steps'] if ckpt.get('loads') else 0
+                record['received_after_checkpoint'] = after
+                bound = after + (record['sent_before_first_report'] or 0) + slack
+                lost0 = ckpt.get('lost', lost0)
+                got0, sent0 = ckpt.get('env_steps', got0), sent_at_kill - max(after, 0)
             else:
-                bound = slack
-            lost = (sent1 - sent0) - (got1 - got0)
-            record.update(lost=int(lost), lost_bound=int(bound),
-                          lost_within_bound=bool(lost <= bound))
+                bound = 0          # in flight at a simulator, agent or recorder kill: none
+            record.update(lost=int(last.transitions_lost - lost0), lost_bound=int(bound),
+                          lost_within_bound=bool(last.transitions_lost - lost0 <= bound),
+                          sent_minus_received=int((sent1 - sent0) - (got1 - got0)))
 
     # ---- the run ----------------------------------------------------------------------
     def run(self) -> dict:
@@ -299,8 +304,10 @@ class Chaos:
             'finished_splits_readable_at_each_kill': all(
                 c['finished_splits_readable'] for c in cycles if c['process'] == 'recorder'),
             'losses_within_in_flight': all(c['lost_within_bound'] for c in cycles),
-            'no_sequence_gap': w.gaps == 0 and (w.stats is None
-                                                or w.stats.transitions_lost == 0),
+            # DDS lost nothing in transit, and the trainer lost nothing but at its own kills
+            'no_sequence_gap': w.gaps == 0,
+            'losses_only_at_trainer_kills': w.stats is not None and (
+                w.stats.transitions_lost == sum(c['lost'] or 0 for c in trainer_kills)),
             'finished_splits_readable': bool(splits) and all(
                 s['readable'] or s.get('set_aside') for s in splits),
             'no_unplanned_exit': not self.unplanned,
@@ -327,12 +334,12 @@ class Chaos:
 
 
 def markdown(report: dict) -> str:
-    lines = ['| cycle | at (s) | process | signal | exit | recovery (s) | lost | bound |',
-             '|---:|---:|---|---|---:|---:|---:|---:|']
+    lines = ['| cycle | at (s) | process | signal | exit | recovery (s) | lost | bound | '
+             'sent - received |', '|---:|---:|---|---|---:|---:|---:|---:|---:|']
     for c in report['cycles']:
         lines.append(f"| {c['cycle']} | {c['t']:.0f} | {c['process']} | {c['signal']} | "
                      f"{c['exit_code']} | {c['recovery_s'] if c['recovered'] else 'no'} | "
-                     f"{c['lost']} | {c['lost_bound']} |")
+                     f"{c['lost']} | {c['lost_bound']} | {c.get('sent_minus_received')} |")
     lines += ['', '| criterion | held |', '|---|---|']
     lines += [f"| {k.replace('_', ' ')} | {'yes' if v else 'NO'} |"
               for k, v in report['criteria'].items()]

@@ -218,6 +218,7 @@ class LearnerBase:
                 'obs_dim': self.obs_dim, 'act_dim': self.act_dim, 'network': self.network(),
                 'algo': self.algo.state_dict(), 'env_steps': self.env_steps,
                 'version': self.version, 'lost': self.sequences.lost,
+                'sequences': dict(self.sequences.last),
                 'published_actor': self.published_actor().state_dict()}
 
     def restore(self, state: dict):
@@ -231,6 +232,9 @@ class LearnerBase:
         self.env_steps = int(state['env_steps'])
         self.version = int(state['version'])
         self.sequences.lost = int(state.get('lost', 0))
+        # each publisher's last sequence number at the checkpoint: what the killed trainer
+        # took after it, and what was sent while no trainer ran, count as one gap
+        self.sequences.last = {str(k): int(v) for k, v in state.get('sequences', {}).items()}
 
     @staticmethod
     def policy_from_state(state: dict) -> PolicyBundle:
