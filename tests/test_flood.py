@@ -66,3 +66,49 @@ def test_a_flood_is_held_to_queue_depth_and_counted(ros_probe, tmp_path):
         assert trainer.running()
     finally:
         assert trainer.stop() == 0, trainer.output()[-2000:]
+
+
+def test_a_trainer_short_of_cpu_pauses_updates_instead_of_losing_transitions(ros_probe,
+                                                                             tmp_path):
+    """The 60-minute soak's failure: a trainer whose updates take all its time takes one
+    message per tick and falls behind an agent-rate stream until queue_depth overflows.
+    With max_intake_lag it stops updating while it is behind; with 0 (never) it loses. (The
+    queue must hold what arrives during one tick plus max_intake_lag: here 100 batches a
+    second, ticks of four large updates, 200 batches.)"""
+    trainers, feeds = {}, {}
+    for name, lag in (('paused', '0.3'), ('never', '0.0')):
+        trainers[name] = RosProcess('rl_nav_agent', 'trainer_node', ros_args=[
+            '-r', f'__ns:=/{name}', '-p', f'run_dir:={tmp_path / name}',
+            '-p', f'max_intake_lag:={lag}', '-p', 'queue_depth:=200',
+            '-p', 'learning_starts:=16', '-p', 'hidden:=[512, 512]',
+            '-p', 'max_updates_per_tick:=4', '-p', 'updates_per_step:=8.0',
+            '-p', 'stats_period:=0.5', '-p', 'tensorboard:=false'])
+        stats = []
+        ros_probe.node.create_subscription(TrainingStats, f'/{name}/training_stats',
+                                           stats.append, STREAM)
+        feeds[name] = (ros_probe.node.create_publisher(
+            TransitionBatch, f'/{name}/transition_batches', STREAM), stats)
+    try:
+        for pub, _ in feeds.values():
+            wait_for(lambda: pub.get_subscription_count() > 0, 30.0, message='a trainer')
+        seq = 0
+        for _ in range(600):                 # 100 batches a second, stamped as sent
+            stamp = ros_probe.node.get_clock().now().to_msg()
+            for pub, _ in feeds.values():
+                msg = batch(seq)
+                for t in msg.transitions:
+                    t.header.stamp = stamp
+                pub.publish(msg)
+            seq += 16
+            time.sleep(0.01)                 # pace the synthetic agent
+        paused, never = feeds['paused'][1], feeds['never'][1]
+        wait_for(lambda: paused and paused[-1].env_steps + paused[-1].transitions_lost
+                 >= seq, 120.0, message='every transition taken or lost')
+        assert paused[-1].transitions_lost == 0 and paused[-1].env_steps == seq, paused[-1]
+        # the other is still far behind: it has already lost some
+        wait_for(lambda: never and never[-1].transitions_lost > 0, 60.0,
+                 message='losses without the pause')
+        assert 'updates paused until it has caught up' in trainers['paused'].output()
+    finally:
+        codes = [t.stop() for t in trainers.values()]
+    assert codes == [0, 0]

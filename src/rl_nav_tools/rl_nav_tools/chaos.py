@@ -229,20 +229,23 @@ class Chaos:
                 continue
             _, sent0, got0, first = log[start_index - 1]
             _, sent1, got1, last = log[end_index - 1]
-            lost0 = first.transitions_lost
+            # what this kill cost: the count's growth over the window (a resumed trainer
+            # counts on from its checkpoint, so this is what it missed since then, less
+            # what the killed one had already counted)
+            lost = int(last.transitions_lost - first.transitions_lost)
             if record['process'] == 'trainer':
                 ckpt = record.get('checkpoint', {})
                 # in flight: what the old trainer took after its checkpoint (gone with its
-                # buffer), what agents sent before the new one reported, reports' lag
-                after = got0 - ckpt['env_steps'] if ckpt.get('loads') else 0
+                # buffer; estimated from its last report and what was sent since), what
+                # agents sent before the new one reported, and the reports' lag
+                after = max(got0 + (sent_at_kill - sent0) - ckpt['env_steps'], 0) \
+                    if ckpt.get('loads') else 0
                 record['received_after_checkpoint'] = after
                 bound = after + (record['sent_before_first_report'] or 0) + slack
-                lost0 = ckpt.get('lost', lost0)
-                got0, sent0 = ckpt.get('env_steps', got0), sent_at_kill - max(after, 0)
+                got0, sent0 = ckpt.get('env_steps', got0), sent_at_kill - after
             else:
                 bound = 0          # in flight at a simulator, agent or recorder kill: none
-            record.update(lost=int(last.transitions_lost - lost0), lost_bound=int(bound),
-                          lost_within_bound=bool(last.transitions_lost - lost0 <= bound),
+            record.update(lost=lost, lost_bound=int(bound), lost_within_bound=lost <= bound,
                           sent_minus_received=int((sent1 - sent0) - (got1 - got0)))
 
     # ---- the run ----------------------------------------------------------------------

@@ -58,6 +58,7 @@ class TrainerNode(Node):
         self.dropped = 0
         self.last_published = 0
         self.last_checkpoint = 0
+        self._intake_lag, self._taken, self.catch_up_ticks = 0.0, False, 0
         self.metrics = MetricsLog(self.run_dir / 'metrics.csv')
         self.tensorboard = None
         if p['tensorboard']:
@@ -173,6 +174,11 @@ class TrainerNode(Node):
     def _take(self, transitions):
         if not transitions:
             return
+        stamp = transitions[-1].header.stamp
+        stamp_ns = stamp.sec * 1_000_000_000 + stamp.nanosec
+        if stamp_ns:            # how far behind the newest step this message is
+            self._intake_lag = (self.get_clock().now().nanoseconds - stamp_ns) / 1e9
+        self._taken = True
         if self.learner is None:   # the first usable transition tells the dimensions
             first = next((t for t in transitions if t.observation and t.action and usable(
                 len(t.observation), len(t.action), t.observation, t.action, t.reward,
@@ -211,6 +217,20 @@ class TrainerNode(Node):
 
     def _train(self):
         if self.learner is None:
+            return
+        if not self._taken:
+            self._intake_lag = 0.0          # nothing was waiting
+        self._taken = False
+        # Messages are taken one per subscription between ticks: a trainer starved of CPU
+        # that went on updating would fall behind its inbound queue until DDS dropped
+        # transitions past queue_depth. Behind by more than max_intake_lag, it takes
+        # without updating until it has caught up (fewer updates per step, nothing lost).
+        if 0 < self.p['max_intake_lag'] < self._intake_lag:
+            self.catch_up_ticks += 1
+            self.complaints.warn('intake lag', (
+                f'{self._intake_lag:.1f} s behind the transitions it takes (more than '
+                f"max_intake_lag {self.p['max_intake_lag']} s): updates paused until it has "
+                f'caught up ({self.catch_up_ticks} ticks so far)'))
             return
         n = min(self.learner.updates_due(), self.p['max_updates_per_tick'])
         if n:
