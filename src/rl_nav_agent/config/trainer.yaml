@@ -36,7 +36,7 @@
     publish_every: 200
     checkpoint_every: 2000
     stats_period: 2.0
-    max_intake_lag: 5.0
+    max_intake_lag: 30.0
     max_updates_per_tick: 4
     warm_start_bags: [""]
     demonstration_bags: [""]

@@ -55,7 +55,7 @@ PARAMS = [
     Param('publish_every', 200, 'Publish policy weights every this many updates', low=1),
     Param('checkpoint_every', 2_000, 'Write a checkpoint every this many updates', low=1),
     Param('stats_period', 2.0, 'Seconds (wall) between training statistics', low=0.01),
-    Param('max_intake_lag', 5.0, 'When the transitions taken are older than this (s, the '
+    Param('max_intake_lag', 30.0, 'When the transitions taken are older than this (s, the '
           "trainer's clock) the trainer stops updating until it has caught up with its "
           'inbound queue: short of CPU it learns less per step instead of losing transitions '
           'past queue_depth; 0 = never pause', low=0.0),
