@@ -86,8 +86,9 @@ def test_viz_node_serves_the_scene_scans_room_and_outcomes(ros_processes, ros_pr
     bad.ranges = [1.0] * 10
     pub = ros_probe.node.create_publisher(LaserScan, 'scan', 10)
     wait_for(lambda: pub.get_subscription_count() >= 1, 10.0)
-    for _ in range(3):
-        pub.publish(bad)
-    wait_for(lambda: 'robot scan skipped' in viz.output(), 10.0, message='skip logged')
+    # viz_node reads scans best-effort with a shallow queue beside the simulator's: send
+    # the bad one until it is seen (one of three could be overwritten on a loaded machine)
+    wait_for(lambda: pub.publish(bad) or 'robot scan skipped' in viz.output(), 20.0,
+             interval=0.05, message='skip logged')
     assert viz.running()
     assert json.dumps(stats)   # plain JSON values
