@@ -148,11 +148,12 @@ def ours_pendulum(algorithm, seed):
     env = gym.make('Pendulum-v1')
     scale = float(env.action_space.high[0])
     on_policy = algorithm in ON_POLICY
-    cfg = LearnerConfig(algorithm=algorithm, hidden=(64, 64) if on_policy else (256, 256),
-                        learning_starts=1000 if not on_policy else 0, seed=seed,
-                        lr=1e-3 if not on_policy else 3e-4, n_steps=1024, epochs=10,
-                        minibatch_size=64, gamma=0.98 if not on_policy else 0.9,
-                        **(TRPO if algorithm in ('trpo', 'qprop') else {}))
+    settings = dict(hidden=(64, 64) if on_policy else (256, 256),
+                    learning_starts=1000 if not on_policy else 0, seed=seed,
+                    lr=1e-3 if not on_policy else 3e-4, n_steps=1024, epochs=10,
+                    minibatch_size=64, gamma=0.98 if not on_policy else 0.9)
+    settings.update(TRPO if algorithm in ('trpo', 'qprop') else {})
+    cfg = LearnerConfig(algorithm=algorithm, **settings)
     learner = make_learner(cfg, 3, 1)
     policy = Policy(3, 1, seed=seed)
     if on_policy:
