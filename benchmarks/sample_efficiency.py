@@ -58,6 +58,15 @@ def main():
                     default=TaskConfig().proximity_distance)
     ap.add_argument('--policy-averaging', type=float, default=0.0,
                     help='EMA rate of the published actor (also evaluates the latest one)')
+    ap.add_argument('--min-linear-velocity', type=float,
+                    default=TaskConfig().min_linear_velocity,
+                    help='v at action -1, m/s (< 0: the robot can reverse)')
+    ap.add_argument('--stochastic-eval', action='store_true',
+                    help='also evaluate the sampled (not only the mean) policy')
+    ap.add_argument('--crossq', action='store_true',
+                    help='SAC with CrossQ critics (batch normalisation, no target network)')
+    ap.add_argument('--policy-delay', type=int, default=1,
+                    help='SAC: critic updates per actor update')
     ap.add_argument('--label', default='')
     args = ap.parse_args()
     torch.set_num_threads(1)
@@ -67,17 +76,20 @@ def main():
                         lr=args.lr, learning_starts=args.learning_starts, seed=args.seed,
                         n_step=args.n_step, demo_fraction=args.demo_fraction,
                         bc_weight=args.bc, bc_updates=args.bc_updates,
-                        policy_averaging=args.policy_averaging)
+                        policy_averaging=args.policy_averaging, crossq=args.crossq,
+                        policy_delay=args.policy_delay)
     obs_cfg = ObservationConfig(sectors=args.sectors)
     task_cfg = TaskConfig(step_cost=args.step_cost, proximity_penalty=args.proximity_penalty,
-                          proximity_distance=args.proximity_distance)
+                          proximity_distance=args.proximity_distance,
+                          min_linear_velocity=args.min_linear_velocity)
     demos = list(expert_transitions(args.demos, 1000 + args.seed, args.demo_noise,
                                     obs_cfg=obs_cfg, task_cfg=task_cfg)) if args.demos else []
     _, curve = train(cfg, args.steps, obs_cfg, args.seed, demonstrations=demos,
                      task_cfg=task_cfg,
                      on_point=lambda p: print(json.dumps({'label': args.label, **p}),
                                               flush=True),
-                     eval_every=args.eval_every, eval_episodes=args.eval_episodes)
+                     eval_every=args.eval_every, eval_episodes=args.eval_episodes,
+                     stochastic_eval=args.stochastic_eval)
     print(json.dumps({'label': args.label, 'final': curve[-1], 'config': vars(args)}),
           flush=True)
 

@@ -32,6 +32,7 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
     assert summary['cross_eval']['simulator'] == 'kinematic_sim'
     assert summary['cross_eval']['episodes'] == 2
     cross = json.loads((run / 'cross_eval.json').read_text())
+    assert cross['collision_signal'] == 'contact topic'
     assert cross['seeds'] == json.loads((run / 'eval.json').read_text())['seeds'] == \
         [1_000_000, 1_000_001]                                 # the same held-out episodes
     for name in ('checkpoint.pt', 'metrics.csv', 'learning_curve.png', 'trajectory.png'):

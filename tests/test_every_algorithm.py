@@ -2,7 +2,8 @@
 takes transition batches on its topic, sends policy weights back, and the policy version
 advances; the weights build into the agent's actor and act. One more SAC trainer runs with
 her:=true: it stores relabelled copies, and says that these synthetic transitions do not
-match its task parameters."""
+match its task parameters. PPO's trainer (an update per 64 transitions, far fewer than
+checkpoint_every) checkpoints by time (checkpoint_period) while it runs."""
 
 import time
 
@@ -65,7 +66,8 @@ def test_every_algorithm_learns_over_topics_and_sends_weights_back(ros_probe, tm
     assert {'trpo', 'qprop'} <= set(ALGORITHMS) and len(ALGORITHMS) == 8
     trainers = [RosProcess('rl_nav_agent', 'trainer_node', ros_args=[
         '-r', f'__ns:=/{a}', '-p', f'algorithm:={a}', '-p', f'run_dir:={tmp_path / a}',
-        *SMALL]) for a in ALGORITHMS]
+        '-p', f"checkpoint_period:={1.0 if a == 'ppo' else 0.0}", *SMALL])
+        for a in ALGORITHMS]
     her = RosProcess('rl_nav_agent', 'trainer_node', ros_args=[
         '-r', '__ns:=/sac_her', '-p', f"run_dir:={tmp_path / 'sac_her'}", '-p', 'her:=true',
         '-p', 'her_k:=2', '-p', 'n_step:=1', '-p', 'warn_period:=0.0', *SMALL])
@@ -98,6 +100,10 @@ def test_every_algorithm_learns_over_topics_and_sends_weights_back(ros_probe, tm
             raise AssertionError({a: (f.versions(), t.output()[-600:])
                                   for (a, f), t in zip(feeds.items(), trainers)
                                   if len(set(f.versions())) < 3}) from None
+        # by time, not updates, and before the checkpoint that stopping writes
+        wait_for((tmp_path / 'ppo' / 'checkpoint.pt').exists, 15.0,
+                 message="the PPO trainer's checkpoint by checkpoint_period")
+        assert not (tmp_path / 'a2c' / 'checkpoint.pt').exists()   # 0: by updates only
         for a, feed in feeds.items():
             versions = feed.versions()
             assert versions == sorted(versions), (a, versions)

@@ -104,6 +104,11 @@ def test_the_relabeller_checks_itself_against_the_agents_transitions():
     why = agrees(steps[0], TaskConfig(), OBS)                 # dense against sparse
     assert 'reward' in why
     assert 'goal features' in agrees(steps[0], SPARSE, ObservationConfig(sectors=12))
+    # the relabeller checks the first and the last step of each episode, not every step
+    dense = HindsightRelabeller(2, TaskConfig(), OBS)
+    for t, s in enumerate(steps[:10]):
+        dense.add('robot_0', 1, s, t == 9)
+    assert dense.mismatches == 2 and 'reward' in dense.first_mismatch
 
 
 def test_an_off_policy_learner_stores_k_relabelled_copies_per_transition():

@@ -10,7 +10,8 @@ import torch
 
 from rl_nav_agent.training.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from rl_nav_agent.training.learner import LearnerConfig, OffPolicyLearner, SequenceTracker
-from rl_nav_agent.algorithms.networks import (SquashedGaussianActor, build_actor, describe,
+from rl_nav_agent.algorithms.networks import (BatchNormTwinQ, SquashedGaussianActor,
+                                              StackedBatchNorm, build_actor, describe,
                                               tanh_log_det)
 from rl_nav_agent.core.policy import Policy
 from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer
@@ -106,14 +107,16 @@ def run_episode(env, act):
     return total
 
 
-def train_point_goal(algorithm: str, noise: float = 0.0, steps: int = 4000) -> Policy:
+def train_point_goal(algorithm: str, noise: float = 0.0, steps: int = 4000,
+                     **config) -> Policy:
     """Off-policy learning on PointGoal with fixed seeds; returns the final policy.
-    noise: the agent's Gaussian exploration noise for deterministic actors."""
+    noise: the agent's Gaussian exploration noise for deterministic actors; config: more
+    LearnerConfig fields."""
     torch.manual_seed(0)
     env = PointGoal(seed=0)
     learner = OffPolicyLearner(LearnerConfig(algorithm=algorithm, hidden=(64, 64),
                                              batch_size=64, learning_starts=500,
-                                             buffer_size=10_000, seed=0),
+                                             buffer_size=10_000, seed=0, **config),
                                obs_dim=2, act_dim=2)
     policy = Policy(2, 2, seed=0)
     rng = np.random.default_rng(0)
@@ -149,6 +152,49 @@ def test_sac_learns_to_reach_a_goal():
     # moving straight to the origin from |p| ~ 0.77 costs about -4.5; random is about -25
     assert learned > -6.0, (learned, random)
     assert random < -15.0
+
+
+def test_crossq_sac_learns_to_reach_a_goal_without_a_target_network():
+    learned = learned_return(train_point_goal('sac', crossq=True, policy_delay=3))
+    assert learned > -6.0, learned
+
+
+def test_stacked_batch_norm_normalises_each_network_over_its_batch():
+    torch.manual_seed(0)
+    norm = StackedBatchNorm(2, 3)
+    x = torch.randn(2, 500, 3) * torch.tensor([1.0, 5.0, 0.5]) + torch.tensor([3.0, -2, 0])
+    x[1] += 10.0                                   # the second network sees other values
+    y = norm(x)
+    np.testing.assert_allclose(y.mean(1).detach(), 0.0, atol=1e-5)
+    np.testing.assert_allclose(y.std(1, unbiased=False).detach(), 1.0, atol=3e-3)  # eps
+    # running statistics moved by the momentum toward the batch's, per network
+    np.testing.assert_allclose(norm.running_mean, 0.01 * x.mean(1, keepdim=True), rtol=1e-5)
+    norm.eval()
+    np.testing.assert_allclose(norm(x).detach(), ((x - norm.running_mean)
+                               / torch.sqrt(norm.running_var + 1e-3)).detach(), rtol=1e-5)
+
+
+def test_crossq_normalises_both_halves_of_its_batch_together_and_checkpoints(tmp_path):
+    sac = SAC(4, 2, SACConfig(hidden=(16, 16), crossq=True, policy_delay=2), seed=0)
+    assert sac.q_target is None and isinstance(sac.q, BatchNormTwinQ)
+    assert sac.critic_opt.param_groups[0]['betas'] == (0.5, 0.999)
+    g = torch.Generator().manual_seed(1)
+    batch = {'obs': torch.rand(32, 4, generator=g), 'act': torch.rand(32, 2, generator=g),
+             'rew': torch.rand(32, generator=g), 'terminated': torch.zeros(32),
+             'next_obs': torch.rand(32, 4, generator=g) + 5.0}    # far from obs
+    before = sac.q.norms[0].running_mean.clone()
+    first = sac.update(batch)
+    # the input norm saw 64 rows: obs and next_obs, so its mean sits between the two
+    moved = (sac.q.norms[0].running_mean - before)[0, 0, :4] / 0.01
+    assert torch.all((moved > 2.0) & (moved < 3.5)), moved
+    actor_before = copy.deepcopy(sac.actor.state_dict())
+    sac.update(batch)                               # policy_delay 2: the actor waits
+    assert all(torch.equal(v, sac.actor.state_dict()[k]) for k, v in actor_before.items())
+    assert math.isfinite(first['critic_loss']) and sac.q.training
+    save_checkpoint(tmp_path / 'c.pt', {'format': 1, 'algo': sac.state_dict()})
+    again = SAC(4, 2, SACConfig(hidden=(16, 16), crossq=True, policy_delay=2), seed=5)
+    again.load_state_dict(load_checkpoint(tmp_path / 'c.pt')['algo'])
+    assert torch.equal(again.q.norms[1].running_var, sac.q.norms[1].running_var)
 
 
 def test_weights_round_trip_and_validation():

@@ -15,6 +15,8 @@
     n_step: 5
     tau: 0.005
     learning_rate: 0.0003
+    policy_delay: 1
+    crossq: false
     n_steps: 2048
     epochs: 10
     minibatch_size: 64
@@ -35,6 +37,7 @@
     max_goal_distance: 10.0
     publish_every: 200
     checkpoint_every: 2000
+    checkpoint_period: 60.0
     stats_period: 2.0
     max_intake_lag: 30.0
     max_updates_per_tick: 4

@@ -9,6 +9,7 @@ import copy
 import time
 
 import numpy as np
+import torch
 
 from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.observation import ObservationConfig
@@ -22,33 +23,50 @@ PUBLISH_EVERY = 200     # env steps between policy versions, as the trainer publ
 
 
 def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = ObservationConfig(),
-             world: str = 'random_obstacles', task_cfg: TaskConfig = TaskConfig()) -> dict:
-    """Success and collision rates of the deterministic policy on the first `episodes`
-    held-out seeds."""
+             world: str = 'random_obstacles', task_cfg: TaskConfig = TaskConfig(),
+             deterministic: bool = True) -> dict:
+    """Success and collision rates of the policy (its mean action, or with deterministic
+    False its sampled actions, seeded) on the first `episodes` held-out seeds."""
     env = NavTask(world, seed=12345, obs_cfg=obs_cfg, task_cfg=task_cfg)
+    if not deterministic:     # its own sampler: evaluating leaves training's draws alone
+        policy = copy.copy(policy)
+        policy.generator = torch.Generator().manual_seed(12345)
     counts = {outcomes.GOAL: 0, outcomes.COLLISION: 0, outcomes.TIMEOUT: 0}
     for seed in eval_seeds(episodes):
         obs, done = env.reset(seed), False
         while not done:
-            obs, _, term, trunc, outcome = env.step(policy.act(obs, deterministic=True)[0])
+            action = policy.act(obs, deterministic=deterministic)[0]
+            obs, _, term, trunc, outcome = env.step(action)
             done = term or trunc
         counts[outcome] += 1
     return {'success': counts[outcomes.GOAL] / episodes,
             'collision': counts[outcomes.COLLISION] / episodes}
 
 
+def _evaluation_point(policy: Policy, step: int, learner, t0: float, eval_episodes: int,
+                      obs_cfg, world, task_cfg, stochastic_eval: bool) -> dict:
+    point = {'steps': step, 'updates': learner.updates,
+             'wall_s': round(time.monotonic() - t0, 1),
+             **evaluate(policy, eval_episodes, obs_cfg, world, task_cfg)}
+    if stochastic_eval:
+        sampled = evaluate(policy, eval_episodes, obs_cfg, world, task_cfg, deterministic=False)
+        point.update({'stochastic_' + k: v for k, v in sampled.items()})
+    return point
+
+
 def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = ObservationConfig(),
           seed: int = 0, on_point=None, eval_every: int = 0, eval_episodes: int = 50,
           world: str = 'random_obstacles', noise: float = 0.1, demonstrations=(),
-          task_cfg: TaskConfig = TaskConfig()):
+          task_cfg: TaskConfig = TaskConfig(), stochastic_eval: bool = False):
     """Train a learner for `steps` environment steps; returns (policy, curve), curve the
     evaluations every eval_every steps and at the end (on_point(point) each).
     demonstrations: Transition-like records given to an off-policy learner first
     (demo_fraction > 0: as demonstrations, else into the replay buffer). On-policy learners
-    go through train_on_policy."""
+    go through train_on_policy. stochastic_eval: each point also has the sampled policy's
+    rates (stochastic_success, stochastic_collision)."""
     if cfg.algorithm in ON_POLICY:
         return train_on_policy(cfg, steps, obs_cfg, seed, on_point, eval_every, eval_episodes,
-                               world, task_cfg)
+                               world, task_cfg, stochastic_eval)
     env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
     learner = make_learner(cfg, env.obs_dim, 2)
     if demonstrations:
@@ -70,9 +88,8 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
             policy.load(learner.new_policy_version())
         if (eval_every and step % eval_every == 0) or step == steps:
             policy.load(learner.new_policy_version())
-            point = {'steps': step, 'updates': learner.updates,
-                     'wall_s': round(time.monotonic() - t0, 1),
-                     **evaluate(policy, eval_episodes, obs_cfg, world, task_cfg)}
+            point = _evaluation_point(policy, step, learner, t0, eval_episodes, obs_cfg, world,
+                                      task_cfg, stochastic_eval)
             if learner.published_actor() is not learner.algo.actor:   # averaged weights
                 raw = Policy(env.obs_dim, 2)
                 raw.actor = copy.deepcopy(learner.algo.actor).requires_grad_(False)
@@ -87,7 +104,8 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
 def train_on_policy(cfg: LearnerConfig, steps: int,
                     obs_cfg: ObservationConfig = ObservationConfig(), seed: int = 0,
                     on_point=None, eval_every: int = 0, eval_episodes: int = 50,
-                    world: str = 'random_obstacles', task_cfg: TaskConfig = TaskConfig()):
+                    world: str = 'random_obstacles', task_cfg: TaskConfig = TaskConfig(),
+                    stochastic_eval: bool = False):
     """train() for PPO, A2C, REINFORCE, TRPO and Q-Prop, with the trainer's version
     protocol: the policy acts with the latest version, the learner takes only that
     version's transitions, and each update publishes the next version."""
@@ -105,9 +123,8 @@ def train_on_policy(cfg: LearnerConfig, steps: int,
             learner.update(1)
             policy.load(learner.new_policy_version())
         if (eval_every and step % eval_every == 0) or step == steps:
-            point = {'steps': step, 'updates': learner.updates,
-                     'wall_s': round(time.monotonic() - t0, 1),
-                     **evaluate(policy, eval_episodes, obs_cfg, world, task_cfg)}
+            point = _evaluation_point(policy, step, learner, t0, eval_episodes, obs_cfg, world,
+                                      task_cfg, stochastic_eval)
             curve.append(point)
             if on_point:
                 on_point(point)

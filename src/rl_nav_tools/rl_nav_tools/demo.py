@@ -118,15 +118,23 @@ class Monitor:
         rclpy.shutdown(context=self.context)
 
 
+# Both simulators report physical contact, so that a collision is the same event in both
+# evaluations (without a contact topic the agent would count a scan range under
+# collision_distance, 2 cm from the robot's edge, as one).
+CONTACT_ARGS = {'sim_node': [], 'kinematic_sim': ['-p', 'publish_contact:=true']}
+
+
 def cross_evaluate(launcher, simulator: str, args, run: pathlib.Path) -> dict:
     """Swap the simulator for `simulator` and evaluate the checkpoint there, on the same
     held-out seeds (both simulators build the same room, start and goal from a seed)."""
     launcher.stop('sim')
     launcher.start('sim', 'rl_nav_sim', simulator, ros_args=[
-        '-p', f'world:={args.world}', '-p', f'seed:={args.seed}'], nice=args.nice)
+        '-p', f'world:={args.world}', '-p', f'seed:={args.seed}', *CONTACT_ARGS[simulator]],
+        nice=args.nice)
     result, _ = run_evaluation(run / 'checkpoint.pt', args.eval_episodes,
                                timeout=max(300.0, args.eval_episodes * 10.0))
     result['simulator'] = simulator
+    result['collision_signal'] = 'contact topic'
     (run / 'cross_eval.json').write_text(json.dumps(result, indent=2))
     return result
 
@@ -244,7 +252,8 @@ def main(argv=None):
     code = 1
     try:
         launcher.start('sim', 'rl_nav_sim', args.sim, ros_args=[
-            '-p', f'world:={args.world}', '-p', f'seed:={args.seed}'], nice=args.nice)
+            '-p', f'world:={args.world}', '-p', f'seed:={args.seed}', *CONTACT_ARGS[args.sim]],
+            nice=args.nice)
         if args.eval_only:
             if not (run / 'checkpoint.pt').exists():
                 raise SystemExit(f'demo --eval-only: no {run}/checkpoint.pt to evaluate')

@@ -12,6 +12,7 @@ import rclpy
 from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 
+from rl_nav_agent.training.learner import SequenceTracker
 from rl_nav_common.qos import LATCHED, STREAM
 from rl_nav_msgs.msg import EpisodeResult, PolicyWeights, TrainingStats, TransitionBatch
 
@@ -49,8 +50,8 @@ class Watch:
         self.executor.add_node(self.node)
         self.stats = None
         self.stats_log = []             # (monotonic t, sent, trainer received, message)
-        self.clock_msgs = self.episodes = self.sent = self.gaps = self.restarts = 0
-        self.last_sequence = {}
+        self.clock_msgs = self.episodes = self.sent = 0
+        self.sequences = SequenceTracker()    # per robot, as the trainer counts them
         self.acting_version = None      # policy_version of the newest transition
         self.published = None           # (version, monotonic t) of the newest weights
         self.last_transition_t = None
@@ -82,18 +83,20 @@ class Watch:
     def _on_batch(self, msg: TransitionBatch):
         for t in msg.transitions:
             self.sent += 1
-            last = self.last_sequence.get(t.robot_id)
-            if last is not None:
-                if t.sequence > last + 1:
-                    self.gaps += int(t.sequence) - last - 1
-                elif t.sequence <= last:
-                    self.restarts += 1
-            self.last_sequence[t.robot_id] = int(t.sequence)
+            self.sequences.see(t.robot_id, int(t.sequence))
             self.acting_version = int(t.policy_version)
         if msg.transitions:
             self.last_transition_t = time.monotonic()
             stamp = msg.transitions[-1].header.stamp
             self.last_stamp_ns = stamp.sec * 1_000_000_000 + stamp.nanosec
+
+    @property
+    def gaps(self) -> int:
+        return self.sequences.lost
+
+    @property
+    def restarts(self) -> int:
+        return self.sequences.restarts
 
     def spin(self, seconds: float):
         deadline = time.monotonic() + seconds

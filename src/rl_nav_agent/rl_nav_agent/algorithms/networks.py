@@ -14,10 +14,10 @@ LOG_STD_MIN, LOG_STD_MAX = -5.0, 2.0
 ACTIVATIONS = {'relu': nn.ReLU, 'tanh': nn.Tanh}
 
 
-def adam(params, lr: float, eps: float = 1e-8) -> torch.optim.Adam:
+def adam(params, lr: float, eps: float = 1e-8, betas=(0.9, 0.999)) -> torch.optim.Adam:
     """Adam with the fused kernel (one pass over all tensors): on this CPU a step costs
     about a third of the foreach implementation's (benchmarks/bench_update.py --adam)."""
-    return torch.optim.Adam(params, lr=lr, eps=eps, fused=True)
+    return torch.optim.Adam(params, lr=lr, eps=eps, betas=betas, fused=True)
 
 
 def mlp(in_dim: int, out_dim: int, hidden, activation: str = 'relu') -> nn.Sequential:
@@ -169,6 +169,52 @@ class TwinQ(nn.Module):
             x = torch.baddbmm(b, x, w)
             if i < last:
                 x = self.act(x)
+        return x.squeeze(-1)
+
+
+class StackedBatchNorm(nn.Module):
+    """Batch normalisation of (n, batch, features) activations, each of the n stacked
+    networks over its own batch: per-(network, feature) batch statistics in training, the
+    running ones (momentum 0.01, as CrossQ's reference implementation) in evaluation."""
+
+    def __init__(self, n: int, features: int, momentum: float = 0.01, eps: float = 1e-3):
+        super().__init__()
+        self.weight = nn.Parameter(torch.ones(n, 1, features))
+        self.bias = nn.Parameter(torch.zeros(n, 1, features))
+        self.register_buffer('running_mean', torch.zeros(n, 1, features))
+        self.register_buffer('running_var', torch.ones(n, 1, features))
+        self.momentum, self.eps = momentum, eps
+
+    def forward(self, x):
+        if self.training:
+            mean = x.mean(1, keepdim=True)
+            var = x.var(1, keepdim=True, unbiased=False)
+            with torch.no_grad():
+                rows = x.shape[1]
+                self.running_mean.lerp_(mean, self.momentum)
+                self.running_var.lerp_(var * rows / max(rows - 1, 1), self.momentum)
+        else:
+            mean, var = self.running_mean, self.running_var
+        return (x - mean) * torch.rsqrt(var + self.eps) * self.weight + self.bias
+
+
+class BatchNormTwinQ(TwinQ):
+    """TwinQ with batch normalisation of its input and of every hidden layer before the
+    activation: CrossQ's critic (Bhatt et al. 2024), which needs no target network when
+    (s, a) and (s', a') go through it as one batch (SAC with crossq)."""
+
+    def __init__(self, obs_dim, act_dim, hidden=(256, 256), activation='relu', n=2):
+        super().__init__(obs_dim, act_dim, hidden, activation, n)
+        sizes = [obs_dim + act_dim, *hidden]
+        self.norms = nn.ModuleList(StackedBatchNorm(n, f) for f in sizes)
+
+    def forward(self, obs, act):
+        x = self.norms[0](torch.cat([obs, act], dim=-1).unsqueeze(0).expand(self.n, -1, -1))
+        last = len(self.weights) - 1
+        for i, (w, b) in enumerate(zip(self.weights, self.biases)):
+            x = torch.baddbmm(b, x, w)
+            if i < last:
+                x = self.act(self.norms[i + 1](x))
         return x.squeeze(-1)
 
 

@@ -6,7 +6,15 @@
 - target: y = r + gamma^m * (1 - terminated) * (min Q'(s', a') - alpha * log pi(a'|s')),
   a' ~ pi(s'), m = 1 or the steps an n-step transition sums (its `discount`, nstep.py);
   truncated transitions bootstrap (only `terminated` masks);
-- temperature: minimise -log_alpha * (log pi + target_entropy), target_entropy = -dim(A).
+- temperature: minimise -log_alpha * (log pi + target_entropy), target_entropy = -dim(A);
+- policy_delay: the actor and temperature are updated once per that many critic updates;
+- crossq (Bhatt et al. 2024, "CrossQ"): critics with batch normalisation
+  (BatchNormTwinQ) and no target network; (s, a) and (s', a' ~ pi) go through the critic
+  as one batch, so that both are normalised with the same statistics, and the target uses
+  its Q(s', a') without gradient; the actor's loss evaluates the critic in evaluation mode
+  (running statistics); Adam's beta1 is 0.5 as in the paper. BatchRenorm's warm-up in the
+  reference implementation (100k steps of plain batch normalisation) outlasts our runs, so
+  this is plain batch normalisation.
 """
 
 from __future__ import annotations
@@ -18,7 +26,8 @@ import torch
 from torch.nn import functional as F
 
 from rl_nav_agent.algorithms.bc import bc_loss
-from rl_nav_agent.algorithms.networks import SquashedGaussianActor, TwinQ, adam, seeded
+from rl_nav_agent.algorithms.networks import (BatchNormTwinQ, SquashedGaussianActor, TwinQ,
+                                              adam, seeded)
 from rl_nav_agent.algorithms.replay_buffer import discount_of
 
 
@@ -34,6 +43,12 @@ class SACConfig:
     initial_alpha: float = 1.0
     autotune: bool = True
     target_entropy: float | None = None    # None: -dim(A)
+    policy_delay: int = 1                  # critic updates per actor/temperature update
+    crossq: bool = False                   # batch-normalised critics, no target network
+
+    def __post_init__(self):
+        if self.policy_delay < 1:
+            raise ValueError(f'policy_delay must be >= 1, got {self.policy_delay}')
 
 
 class SAC:
@@ -44,20 +59,25 @@ class SAC:
         self.generator = torch.Generator().manual_seed(seed)   # ours, not torch's global
         with torch.random.fork_rng(devices=[]):      # building draws from the global RNG
             self.actor = SquashedGaussianActor(obs_dim, act_dim, cfg.hidden)
-            self.q = TwinQ(obs_dim, act_dim, cfg.hidden)          # Q1 and Q2, batched
+            critic = BatchNormTwinQ if cfg.crossq else TwinQ
+            self.q = critic(obs_dim, act_dim, cfg.hidden)         # Q1 and Q2, batched
         seeded(self.generator, self.actor, self.q)
-        self.q_target = copy.deepcopy(self.q)
-        self.q_target.requires_grad_(False)
         self._q_params = list(self.q.parameters())
-        self._q_target_params = list(self.q_target.parameters())
-        self.actor_opt = adam(self.actor.parameters(), cfg.actor_lr)
-        self.critic_opt = adam(self._q_params, cfg.critic_lr)
+        self.q_target = None
+        if not cfg.crossq:
+            self.q_target = copy.deepcopy(self.q)
+            self.q_target.requires_grad_(False)
+            self._q_target_params = list(self.q_target.parameters())
+        betas = (0.5, 0.999) if cfg.crossq else (0.9, 0.999)
+        self.actor_opt = adam(self.actor.parameters(), cfg.actor_lr, betas=betas)
+        self.critic_opt = adam(self._q_params, cfg.critic_lr, betas=betas)
         self.target_entropy = (-float(act_dim) if cfg.target_entropy is None
                                else cfg.target_entropy)
         self.log_alpha = torch.tensor(float(torch.log(torch.tensor(cfg.initial_alpha))),
                                       requires_grad=True)
-        self.alpha_opt = adam([self.log_alpha], cfg.alpha_lr)
+        self.alpha_opt = adam([self.log_alpha], cfg.alpha_lr, betas=betas)
         self.updates = 0
+        self._actor_stats = {'actor_loss': 0.0, 'alpha_loss': 0.0, 'entropy': 0.0}
 
     @property
     def alpha(self) -> float:
@@ -71,16 +91,42 @@ class SAC:
             bootstrap = discount_of(batch, self.cfg.gamma) * (1.0 - batch['terminated'])
             return batch['rew'] + bootstrap * (q_next - alpha * next_logp)
 
+    def critic_loss(self, batch) -> tuple[torch.Tensor, torch.Tensor]:
+        """(loss, Q(s, a) of both critics (2, batch))."""
+        if not self.cfg.crossq:
+            target = self.critic_target(batch)
+            q = self.q(batch['obs'], batch['act'])
+        else:   # one batch through the batch-normalised critic: (s, a) and (s', a')
+            with torch.no_grad():
+                next_act, next_logp = self.actor.sample(batch['next_obs'], self.generator)
+            n = len(batch['obs'])
+            both = self.q(torch.cat([batch['obs'], batch['next_obs']]),
+                          torch.cat([batch['act'], next_act]))
+            q, q_next = both[:, :n], both[:, n:].detach().min(dim=0).values
+            bootstrap = discount_of(batch, self.cfg.gamma) * (1.0 - batch['terminated'])
+            target = batch['rew'] + bootstrap * (q_next - self.log_alpha.detach().exp()
+                                                 * next_logp)
+        return F.mse_loss(q, target.expand_as(q), reduction='none').mean(1).sum(), q
+
     def update(self, batch) -> dict:
-        target = self.critic_target(batch)
-        q = self.q(batch['obs'], batch['act'])                 # (2, batch)
-        critic_loss = F.mse_loss(q, target.expand_as(q), reduction='none').mean(1).sum()
+        critic_loss, q = self.critic_loss(batch)
         self.critic_opt.zero_grad(set_to_none=True)
         critic_loss.backward()
         self.critic_opt.step()
+        if self.updates % self.cfg.policy_delay == 0:
+            self._actor_stats = self.update_actor(batch)
+        if self.q_target is not None:
+            with torch.no_grad():   # Polyak averaging, fused over all tensors
+                torch._foreach_lerp_(self._q_target_params, self._q_params, self.cfg.tau)
+        self.updates += 1
+        return {'critic_loss': critic_loss.item(), **self._actor_stats, 'alpha': self.alpha,
+                'q': q[0].mean().item(), 'q_std': q[0].std().item()}
 
-        # policy: gradients flow through Q to the action, not into Q's weights
+    def update_actor(self, batch) -> dict:
+        # policy: gradients flow through Q to the action, not into Q's weights; a
+        # batch-normalised critic is read with its running statistics
         self.q.requires_grad_(False)
+        self.q.eval()
         act, logp = self.actor.sample(batch['obs'], self.generator)
         q_pi = self.q(batch['obs'], act).min(dim=0).values
         alpha = self.log_alpha.exp().detach()
@@ -88,6 +134,7 @@ class SAC:
         self.actor_opt.zero_grad(set_to_none=True)
         actor_loss.backward()
         self.actor_opt.step()
+        self.q.train()
         self.q.requires_grad_(True)
 
         alpha_loss = torch.zeros(())
@@ -96,25 +143,21 @@ class SAC:
             self.alpha_opt.zero_grad(set_to_none=True)
             alpha_loss.backward()
             self.alpha_opt.step()
-
-        with torch.no_grad():   # Polyak averaging, fused over all tensors
-            torch._foreach_lerp_(self._q_target_params, self._q_params, self.cfg.tau)
-        self.updates += 1
-        return {'critic_loss': critic_loss.item(), 'actor_loss': actor_loss.item(),
-                'alpha_loss': alpha_loss.item(), 'alpha': self.alpha,
-                'entropy': -logp.mean().item(), 'q': q[0].mean().item(),
-                'q_std': q[0].std().item()}
+        return {'actor_loss': actor_loss.item(), 'alpha_loss': alpha_loss.item(),
+                'entropy': -logp.mean().item()}
 
     # ---- checkpoints ----------------------------------------------------------------
     def state_dict(self) -> dict:
         return {'actor': self.actor.state_dict(), 'q': self.q.state_dict(),
-                'q_target': self.q_target.state_dict(), 'log_alpha': self.log_alpha.detach(),
+                **({'q_target': self.q_target.state_dict()} if self.q_target is not None
+                   else {}),
+                'log_alpha': self.log_alpha.detach(),
                 'actor_opt': self.actor_opt.state_dict(),
                 'critic_opt': self.critic_opt.state_dict(),
                 'alpha_opt': self.alpha_opt.state_dict(), 'updates': self.updates}
 
     def load_state_dict(self, state: dict):
-        for name in ('actor', 'q', 'q_target'):
+        for name in ('actor', 'q') + (('q_target',) if self.q_target is not None else ()):
             getattr(self, name).load_state_dict(state[name])
         with torch.no_grad():
             self.log_alpha.copy_(state['log_alpha'])

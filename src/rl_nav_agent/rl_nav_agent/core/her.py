@@ -10,9 +10,11 @@ relabelled transition terminates when it reaches its goal, and a collision stays
 collision, terminal, whatever the goal. A truncated step is not truncated for a relabelled
 goal (the agent's time limit is not part of the relabelled task).
 
-The recomputation is checked on the original goal: the goal features and the reward it
-gives must equal what the agent sent, else the relabeller's task or observation
-parameters differ from the agent's (counted in `mismatches`, the first one described).
+The recomputation is checked on the original goal, at the first and the last step of each
+episode (the last is where goal reward and collision penalty show): the goal features and
+the reward it gives must equal what the agent sent, else the relabeller's task or
+observation parameters differ from the agent's (`mismatches` counts the checked steps that
+differ, `first_mismatch` describes the first).
 Proximity penalties are not recomputed (they need the clearance): with one the check fails.
 """
 
@@ -91,10 +93,6 @@ class HindsightRelabeller:
             ends: bool) -> list[tuple]:
         """Relabelled (obs, act, reward, next_obs, terminated) tuples, [] until an episode
         of this publisher ends."""
-        why = agrees(step, self.task, self.obs_cfg)
-        if why is not None:
-            self.mismatches += 1
-            self.first_mismatch = self.first_mismatch or why
         out = []
         current = self.open.get(publisher)
         if current is not None and current[0] != episode_id:   # its end never came
@@ -102,10 +100,18 @@ class HindsightRelabeller:
             current = None
         if current is None:
             current = self.open[publisher] = (episode_id, [])
+        if ends or not current[1]:
+            self.check(step)
         current[1].append(step)
         if ends or len(current[1]) >= self.max_episode_steps:
             out += self.relabel_episode(self.open.pop(publisher)[1])
         return out
+
+    def check(self, step: HerStep):
+        why = agrees(step, self.task, self.obs_cfg)
+        if why is not None:
+            self.mismatches += 1
+            self.first_mismatch = self.first_mismatch or why
 
     def relabel_episode(self, steps: list[HerStep]) -> list[tuple]:
         n, out = len(steps), []

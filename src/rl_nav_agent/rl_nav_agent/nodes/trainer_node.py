@@ -79,7 +79,7 @@ class TrainerNode(Node):
         steady = Clock(clock_type=ClockType.STEADY_TIME)    # housekeeping: wall time
         self.create_timer(0.002, self._train, clock=steady)
         self.create_timer(p['stats_period'], self._stats, clock=steady)
-        self._started = time.monotonic()
+        self._started = self._checkpoint_time = time.monotonic()
         self._last_rate = None       # (monotonic s, env steps) of the last statistics row
         if resumed is not None:
             self._make_learner(resumed.obs_dim, resumed.act_dim, learner=resumed)
@@ -197,8 +197,9 @@ class TrainerNode(Node):
         rejected = self.learner.take(transitions)
         if her is not None and her.mismatches > mismatches:
             self.complaints.warn('her mismatch', (
-                f'HER: {her.mismatches} transition(s) so far whose original goal this '
-                f'trainer recomputes differently from the agent: {her.first_mismatch}; give '
+                f'HER: {her.mismatches} checked transition(s) so far (the first and last '
+                'of each episode) whose original goal this trainer recomputes differently '
+                f'from the agent: {her.first_mismatch}; give '
                 'the trainer the same task and observation parameters as the agent'))
         if rejected:
             learner = self.learner
@@ -241,7 +242,9 @@ class TrainerNode(Node):
         if u and u - self.last_published >= self.p['publish_every'] and \
                 not self.learner.on_policy:
             self._publish_new_version()
-        if u and u - self.last_checkpoint >= self.p['checkpoint_every']:
+        if u and (u - self.last_checkpoint >= self.p['checkpoint_every'] or (
+                u > self.last_checkpoint and 0 < self.p['checkpoint_period']
+                <= time.monotonic() - self._checkpoint_time)):
             self.save()
 
     def _publish_new_version(self):
@@ -254,6 +257,7 @@ class TrainerNode(Node):
             return
         save_checkpoint(self.checkpoint_path, self.learner.state())
         self.last_checkpoint = self.learner.updates
+        self._checkpoint_time = time.monotonic()
 
     # ---- statistics -------------------------------------------------------------------
     def _stats(self):

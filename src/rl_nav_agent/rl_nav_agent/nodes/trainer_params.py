@@ -35,6 +35,9 @@ PARAMS = [
           'returns; 1 = one-step TD)', low=1, high=100),
     Param('tau', 0.005, 'Polyak averaging factor of target networks', low=0.0, high=1.0),
     Param('learning_rate', 3e-4, 'Adam learning rate', low=0.0),
+    Param('policy_delay', 1, 'SAC: critic updates per actor and temperature update', low=1),
+    Param('crossq', False, 'SAC: CrossQ critics (batch normalisation, no target network; '
+          'Adam beta1 0.5)'),
     Param('n_steps', 2048, 'On-policy: transitions per update (all robots together)', low=1),
     Param('epochs', 10, 'PPO: passes over each rollout', low=1),
     Param('minibatch_size', 64, 'PPO: minibatch size', low=1),
@@ -54,6 +57,9 @@ PARAMS = [
     *RELABEL,
     Param('publish_every', 200, 'Publish policy weights every this many updates', low=1),
     Param('checkpoint_every', 2_000, 'Write a checkpoint every this many updates', low=1),
+    Param('checkpoint_period', 60.0, 'Also write one when this many seconds (wall) have '
+          'passed since the last and there was an update since (on-policy learners update '
+          'rarely); 0 = by updates only', low=0.0),
     Param('stats_period', 2.0, 'Seconds (wall) between training statistics', low=0.01),
     Param('max_intake_lag', 30.0, 'When the transitions taken are older than this (s, the '
           "trainer's clock) the trainer stops updating until it has caught up with its "
@@ -98,6 +104,7 @@ def learner_config(p: dict) -> LearnerConfig:
         bc_updates=p['bc_updates'], policy_averaging=p['policy_averaging'],
         max_kl=p['max_kl'], cg_damping=p['cg_damping'], qprop_eta=p['qprop_eta'],
         q_updates=p['q_updates'], q_lr=p['q_learning_rate'],
+        policy_delay=p['policy_delay'], crossq=p['crossq'],
         her_k=p['her_k'] if p['her'] else 0, task=task_config(relabel_params(p)),
         observation=observation_config(relabel_params(p)))
 

@@ -67,6 +67,8 @@ class LearnerConfig:
     qprop_eta: str = 'conservative'    # Q-Prop control-variate variant
     q_updates: int = 500               # Q-Prop critic updates per rollout
     q_lr: float = 1e-3                 # Q-Prop critic learning rate
+    policy_delay: int = 1              # SAC: critic updates per actor update
+    crossq: bool = False               # SAC: batch-normalised critics, no target network
     her_k: int = 0                     # off-policy: HER relabelled goals per transition
     task: TaskConfig = TaskConfig()    # HER: the agent's reward, to relabel with
     observation: ObservationConfig = ObservationConfig()   # HER: the agent's layout
@@ -113,7 +115,9 @@ def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
         return SAC(obs_dim, act_dim, SACConfig(hidden=hidden, actor_lr=cfg.lr,
                                                critic_lr=cfg.lr, alpha_lr=cfg.lr,
                                                gamma=cfg.gamma, tau=cfg.tau,
-                                               batch_size=cfg.batch_size), seed=cfg.seed)
+                                               batch_size=cfg.batch_size,
+                                               policy_delay=cfg.policy_delay,
+                                               crossq=cfg.crossq), seed=cfg.seed)
     if cfg.algorithm == 'td3':
         from rl_nav_agent.algorithms.td3 import TD3, TD3Config
         return TD3(obs_dim, act_dim, TD3Config(hidden=hidden, actor_lr=cfg.lr,
