@@ -67,6 +67,8 @@ def main():
                     help='SAC with CrossQ critics (batch normalisation, no target network)')
     ap.add_argument('--policy-delay', type=int, default=1,
                     help='SAC: critic updates per actor update')
+    ap.add_argument('--time-feature', action='store_true',
+                    help="observation: append the episode's elapsed steps / max_steps")
     ap.add_argument('--label', default='')
     args = ap.parse_args()
     torch.set_num_threads(1)
@@ -78,7 +80,7 @@ def main():
                         bc_weight=args.bc, bc_updates=args.bc_updates,
                         policy_averaging=args.policy_averaging, crossq=args.crossq,
                         policy_delay=args.policy_delay)
-    obs_cfg = ObservationConfig(sectors=args.sectors)
+    obs_cfg = ObservationConfig(sectors=args.sectors, time_feature=args.time_feature)
     task_cfg = TaskConfig(step_cost=args.step_cost, proximity_penalty=args.proximity_penalty,
                           proximity_distance=args.proximity_distance,
                           min_linear_velocity=args.min_linear_velocity)

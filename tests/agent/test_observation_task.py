@@ -111,6 +111,27 @@ def test_episode_takes_the_clearance_from_the_closest_sector():
     assert out.reward == pytest.approx(-0.01 - 0.5)              # 0.25 m of 0.5 m: half
 
 
+def test_time_feature_counts_the_steps_taken_and_is_off_by_default():
+    from rl_nav_agent.core.episode import Episode
+    assert ObservationConfig().dim == 25
+    obs_cfg = ObservationConfig(sectors=4, time_feature=True)
+    assert obs_cfg.dim == 10
+    episode = Episode(obs_cfg, TaskConfig(max_steps=4))
+    episode.start(1, (5.0, 0.0), 0)
+    scan = {'ranges': [2.0] * 4, 'angle_min': -np.pi, 'angle_increment': np.pi / 2,
+            'range_min': 0.1, 'range_max': 3.0}
+    seen = []
+    obs, distance = episode.observe(scan, (0.0, 0.0, 0.0), 0)
+    for t in range(5):
+        seen.append(float(obs[-1]))
+        episode.act(obs, distance, [-1.0, 0.0], 0.0, np.nan, 0)     # standing still
+        obs, distance = episode.observe(scan, (0.0, 0.0, 0.0), 100 * (t + 1))
+        episode.close_step(obs, distance, False)
+    # the same scan and pose, yet each observation differs: 0, 1/4, ... capped at 1
+    assert seen == [0.0, 0.25, 0.5, 0.75, 1.0]
+    assert len(obs) == obs_cfg.dim
+
+
 def test_collision_from_scan_fallback():
     assert collided_from_scan([1.0, 0.15, np.inf], 0.1, 0.2)
     assert collided_from_scan([1.0, -np.inf], 0.1, 0.2)

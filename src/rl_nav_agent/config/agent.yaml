@@ -20,6 +20,7 @@
     sector_fov: 6.283185307179586
     max_range: 3.5
     max_goal_distance: 10.0
+    time_feature: false
     goal_tolerance: 0.3
     progress_weight: 1.0
     goal_reward: 10.0

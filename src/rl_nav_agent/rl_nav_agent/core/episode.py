@@ -71,7 +71,9 @@ class Episode:
         """Observation vector and goal distance for a synchronised step."""
         sectors = scan_sectors(scan['ranges'], scan['angle_min'], scan['angle_increment'],
                                scan['range_min'], scan['range_max'], self.obs_cfg)
-        obs = build_observation(sectors, pose, self.goal, self.last_action, self.obs_cfg)
+        taken = self.steps + (self.prev is not None)     # steps before this observation
+        obs = build_observation(sectors, pose, self.goal, self.last_action, self.obs_cfg,
+                                taken / max(self.task_cfg.max_steps, 1))
         distance = math.hypot(self.goal[0] - pose[0], self.goal[1] - pose[1])
         if self.last_pose is not None:
             self.path += math.hypot(pose[0] - self.last_pose[0], pose[1] - self.last_pose[1])

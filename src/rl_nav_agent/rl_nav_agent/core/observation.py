@@ -5,7 +5,10 @@ Layout (ObservationConfig.dim = sectors + 3 + 2):
                     min-pooled, divided by max_range (1 = nothing within max_range);
   sectors + 0       goal distance / max_goal_distance, clipped to [0, 1];
   sectors + 1, + 2  cos and sin of the goal bearing in the robot frame;
-  sectors + 3, + 4  the previous action (policy space, [-1, 1]).
+  sectors + 3, + 4  the previous action (policy space, [-1, 1]);
+  sectors + 5       with time_feature only: the steps taken this episode / max_steps, in
+                    [0, 1] (a standing robot's observation then changes from step to step:
+                    no fixed point for a deterministic policy).
 
 REP-117 readings: +inf (no return) counts as max_range, -inf (too close) as 0, NaN
 (invalid) is ignored; a sector with no valid reading counts as free (1). Ranges beyond
@@ -27,6 +30,7 @@ class ObservationConfig:
     max_range: float = 3.5            # m, sector distances are divided by this
     max_goal_distance: float = 10.0   # m
     fov: float = 2 * math.pi          # rad, arc covered by the sectors, centred ahead
+    time_feature: bool = False        # append the episode's elapsed fraction of max_steps
 
     def __post_init__(self):
         if self.sectors < 1:
@@ -38,7 +42,7 @@ class ObservationConfig:
 
     @property
     def dim(self) -> int:
-        return self.sectors + 5
+        return self.sectors + 5 + int(self.time_feature)
 
 
 def scan_sectors(ranges, angle_min: float, angle_increment: float, range_min: float,
@@ -92,10 +96,12 @@ def with_goal(obs: np.ndarray, pose, goal, cfg: ObservationConfig) -> np.ndarray
 
 
 def build_observation(sectors: np.ndarray, pose, goal, last_action,
-                      cfg: ObservationConfig) -> np.ndarray:
+                      cfg: ObservationConfig, elapsed: float = 0.0) -> np.ndarray:
+    """elapsed: the episode's steps so far / max_steps (used with cfg.time_feature)."""
     return np.concatenate([
         sectors, goal_features(pose, goal, cfg),
         np.asarray(last_action, dtype=np.float64).reshape(2),
+        [min(max(elapsed, 0.0), 1.0)] if cfg.time_feature else [],
     ]).astype(np.float32)
 
 

@@ -47,6 +47,8 @@ PARAMS = [
     Param('sector_fov', 2 * math.pi, 'Arc covered by the sectors, rad', low=1e-3),
     Param('max_range', 3.5, 'Sector distances are divided by this, m', low=1e-3),
     Param('max_goal_distance', 10.0, 'Goal distances are divided by this, m', low=1e-3),
+    Param('time_feature', False, 'Append the episode\'s elapsed steps / max_steps to the '
+          'observation (one more input: policies of the other layout are refused)'),
     Param('goal_tolerance', 0.3, 'Goal reached within this distance, m', low=0.0),
     Param('progress_weight', 1.0, 'Reward per m of progress toward the goal'),
     Param('goal_reward', 10.0, 'Reward for reaching the goal'),
@@ -79,7 +81,7 @@ PARAMS = [
 
 def observation_config(p: dict) -> ObservationConfig:
     return ObservationConfig(p['sectors'], p['max_range'], p['max_goal_distance'],
-                             p['sector_fov'])
+                             p['sector_fov'], p['time_feature'])
 
 
 def task_config(p: dict) -> TaskConfig:
