@@ -195,6 +195,8 @@ def test_crossq_normalises_both_halves_of_its_batch_together_and_checkpoints(tmp
     again = SAC(4, 2, SACConfig(hidden=(16, 16), crossq=True, policy_delay=2), seed=5)
     again.load_state_dict(load_checkpoint(tmp_path / 'c.pt')['algo'])
     assert torch.equal(again.q.norms[1].running_var, sac.q.norms[1].running_var)
+    with pytest.raises(ValueError, match='crossq'):     # not a crash: the trainer says so
+        SAC(4, 2, SACConfig(hidden=(16, 16))).load_state_dict(sac.state_dict())
 
 
 def test_weights_round_trip_and_validation():

@@ -157,6 +157,11 @@ class SAC:
                 'alpha_opt': self.alpha_opt.state_dict(), 'updates': self.updates}
 
     def load_state_dict(self, state: dict):
+        saved = any(k.startswith('norms.') for k in state['q'])
+        if saved != self.cfg.crossq:
+            raise ValueError(f"checkpoint critics are {'CrossQ' if saved else 'plain'} ones "
+                             f"(crossq {str(saved).lower()}), this SAC has crossq "
+                             f'{str(self.cfg.crossq).lower()}')
         for name in ('actor', 'q') + (('q_target',) if self.q_target is not None else ()):
             getattr(self, name).load_state_dict(state[name])
         with torch.no_grad():
