@@ -68,11 +68,54 @@ def parse(argv):
                     'given to the trainer as demonstration_bags; 0 = none')
     ap.add_argument('--demo-noise', type=float, default=0.1,
                     help='action noise std of the demonstrations')
+    ap.add_argument('--agent-param', action='append', default=[], metavar='NAME:=VALUE',
+                    help="an agent_node parameter for training and every evaluation, e.g. "
+                    "time_feature:=true (repeatable); the demonstrations and the core's "
+                    'unseen-world evaluation use the same observation and task')
     ap.add_argument('--progress-every', type=float, default=5.0, help='seconds')
     ap.add_argument('--fresh', action='store_true', help='ignore an existing checkpoint')
     ap.add_argument('--eval-only', action='store_true', help='no training: evaluate the '
                     "run folder's checkpoint (in --sim, then the other simulator)")
-    return ap.parse_args(argv)
+    args = ap.parse_args(argv)
+    try:
+        args.agent_overrides = agent_overrides(args.agent_param)
+    except ValueError as exc:
+        ap.error(str(exc))
+    return args
+
+
+def agent_overrides(items) -> dict:
+    """{name: value} of 'name:=value' agent parameters (values read as YAML, as ros2 run's
+    -p does); ValueError naming an unknown parameter or a malformed item."""
+    import yaml
+    from rl_nav_agent.nodes.agent_params import PARAMS
+    known = {q.name: q.default for q in PARAMS}
+    out = {}
+    for item in items:
+        name, sep, text = item.partition(':=')
+        if not sep or name not in known:
+            raise ValueError(f'--agent-param {item!r}: expected NAME:=VALUE with an '
+                             f"agent_node parameter (known: {', '.join(sorted(known))})")
+        value = yaml.safe_load(text)
+        if isinstance(known[name], float) and isinstance(value, int):
+            value = float(value)
+        if type(value) is not type(known[name]):
+            raise ValueError(f'--agent-param {item!r}: {name} takes a '
+                             f'{type(known[name]).__name__}, got {text!r}')
+        out[name] = value
+    return out
+
+
+def agent_configs(overrides: dict):
+    """(ObservationConfig, TaskConfig) of the agent run with these parameter overrides."""
+    from rl_nav_agent.nodes.agent_params import PARAMS, observation_config, task_config
+    table = {**{q.name: q.default for q in PARAMS}, **overrides}
+    return observation_config(table), task_config(table)
+
+
+def ros_params(overrides: dict) -> list[str]:
+    """The overrides as -p arguments (JSON is YAML, which -p reads)."""
+    return [a for name, value in overrides.items() for a in ('-p', f'{name}:={json.dumps(value)}')]
 
 
 class Monitor:
@@ -132,7 +175,8 @@ def cross_evaluate(launcher, simulator: str, args, run: pathlib.Path) -> dict:
         '-p', f'world:={args.world}', '-p', f'seed:={args.seed}', *CONTACT_ARGS[simulator]],
         nice=args.nice)
     result, _ = run_evaluation(run / 'checkpoint.pt', args.eval_episodes,
-                               timeout=max(300.0, args.eval_episodes * 10.0))
+                               timeout=max(300.0, args.eval_episodes * 10.0),
+                               overrides=args.agent_overrides)
     result['simulator'] = simulator
     result['collision_signal'] = 'contact topic'
     (run / 'cross_eval.json').write_text(json.dumps(result, indent=2))
@@ -149,8 +193,9 @@ def make_demonstrations(args, run: pathlib.Path, summary: dict) -> list[str]:
         return [str(bag)]
     from rl_nav_tools.demonstrations import Summary, expert_transitions, write_bag
     t0, made = time.monotonic(), Summary()
+    obs_cfg, task_cfg = agent_configs(args.agent_overrides)
     write_bag(bag, expert_transitions(args.demonstrations, 1000 + args.seed, args.demo_noise,
-                                      args.world, summary=made))
+                                      args.world, obs_cfg, made, task_cfg))
     summary['demonstrations'] = {'episodes': made.episodes, 'transitions': made.transitions,
                                  'expert_success': round(made.success, 3),
                                  'seconds': round(time.monotonic() - t0, 1)}
@@ -172,7 +217,8 @@ def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
         '-p', f'learning_starts:={args.learning_starts}', '-p', 'use_sim_time:=true',
         '-p', 'demonstration_bags:=' + (f"[{','.join(demos)}]" if demos else "['']")])
     launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=[
-        '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true'], nice=args.nice)
+        '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true',
+        *ros_params(args.agent_overrides)], nice=args.nice)
     last = (start, 0)
     reached = False
     thresholds = {}         # rolling training success mark -> wall s since the start
@@ -269,7 +315,8 @@ def main(argv=None):
             '-p', f'output:={bag}', '-p', 'use_sim_time:=true'])
         monitor.wait_for_subscriber('/odom', 1, timeout=20.0)   # the recorder (agent stopped)
         result, agent = run_evaluation(run / 'checkpoint.pt', args.eval_episodes,
-                                       timeout=max(300.0, args.eval_episodes * 10.0))
+                                       timeout=max(300.0, args.eval_episodes * 10.0),
+                                       overrides=args.agent_overrides)
         launcher.stop('recorder')
         (run / 'eval.json').write_text(json.dumps(result, indent=2))
         render_first(agent, args.world, run / 'trajectory.png')
@@ -306,13 +353,13 @@ def evaluate_unseen(run: pathlib.Path, args, summary: dict):
     first --unseen-episodes held-out seeds of each): unseen_worlds.json and the summary."""
     if args.unseen_episodes <= 0:
         return
-    from rl_nav_agent.core.observation import ObservationConfig
     from rl_nav_tools.core_training import evaluate
     from rl_nav_tools.evaluate import policy_from_checkpoint
-    policy = policy_from_checkpoint(run / 'checkpoint.pt', ObservationConfig().dim)
+    obs_cfg, task_cfg = agent_configs(args.agent_overrides)
+    policy = policy_from_checkpoint(run / 'checkpoint.pt', obs_cfg.dim)
     results = {}
     for world in (w for w in WORLDS if w != args.world):
-        r = evaluate(policy, args.unseen_episodes, world=world)
+        r = evaluate(policy, args.unseen_episodes, obs_cfg, world, task_cfg)
         results[world] = {'episodes': args.unseen_episodes, 'success_rate': r['success'],
                           'collision_rate': r['collision'],
                           'timeout_rate': max(round(1.0 - r['success'] - r['collision'], 6),

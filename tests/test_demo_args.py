@@ -1,0 +1,33 @@
+"""make demo's --agent-param: agent_node parameters for training, every evaluation, the
+demonstrations and the core's unseen-world evaluation (no ROS here: the parsing and the
+configurations derived from it)."""
+
+import pytest
+
+from rl_nav_tools.demo import agent_configs, agent_overrides, parse, ros_params
+
+
+def test_agent_params_are_parsed_typed_and_passed_on():
+    args = parse(['--agent-param', 'time_feature:=true',
+                  '--agent-param', 'min_linear_velocity:=-0.25',
+                  '--agent-param', 'max_steps:=300'])
+    assert args.agent_overrides == {'time_feature': True, 'min_linear_velocity': -0.25,
+                                    'max_steps': 300}
+    obs_cfg, task_cfg = agent_configs(args.agent_overrides)
+    assert obs_cfg.time_feature and obs_cfg.dim == 26
+    assert task_cfg.min_linear_velocity == -0.25 and task_cfg.max_steps == 300
+    assert ros_params(args.agent_overrides) == [
+        '-p', 'time_feature:=true', '-p', 'min_linear_velocity:=-0.25', '-p', 'max_steps:=300']
+    assert agent_configs({})[0].dim == 25 and parse([]).agent_overrides == {}
+
+
+def test_an_unknown_or_mistyped_agent_param_is_refused_with_the_reason():
+    with pytest.raises(ValueError, match='known: '):
+        agent_overrides(['time_featur:=true'])
+    with pytest.raises(ValueError, match='takes a bool'):
+        agent_overrides(['time_feature:=3'])
+    with pytest.raises(ValueError, match='NAME:=VALUE'):
+        agent_overrides(['time_feature=true'])
+    assert agent_overrides(['goal_tolerance:=1']) == {'goal_tolerance': 1.0}   # int as float
+    with pytest.raises(SystemExit):
+        parse(['--agent-param', 'nope:=1'])
