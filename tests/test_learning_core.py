@@ -24,20 +24,8 @@ def two_processes():
         max_workers=2, mp_context=multiprocessing.get_context('spawn'))
 
 
-def test_default_sac_reaches_held_out_goals_within_30k_steps():
-    torch.set_num_threads(1)
-    cfg = LearnerConfig(algorithm='sac', hidden=(128, 128), batch_size=256,
-                        updates_per_step=0.42, learning_starts=2000, seed=0,
-                        n_step=DEFAULTS['n_step'], gamma=DEFAULTS['gamma'],
-                        lr=DEFAULTS['learning_rate'], tau=DEFAULTS['tau'])
-    _, curve = train(cfg, 30_000, seed=0, eval_episodes=20)
-    final = curve[-1]
-    assert final['updates'] > 11_000
-    assert final['success'] >= 0.25, final      # 0.75 when written (n_step 5, seed 0)
-
-
-def demo_final_success(demos: int) -> float:
-    """Final held-out success at 20k steps with `demos` expert episodes (0 = none)."""
+def demo_final_point(demos: int) -> dict:
+    """The final evaluation at 20k steps with `demos` expert episodes (0 = none)."""
     from rl_nav_tools.demonstrations import expert_transitions
     torch.set_num_threads(1)
     cfg = LearnerConfig(algorithm='sac', hidden=(128, 128), batch_size=256,
@@ -47,17 +35,22 @@ def demo_final_success(demos: int) -> float:
                         demo_fraction=DEFAULTS['demo_fraction'])
     records = list(expert_transitions(demos, seed=1000)) if demos else ()
     _, curve = train(cfg, 20_000, seed=0, eval_episodes=50, demonstrations=records)
-    return curve[-1]['success']
+    return curve[-1]
 
 
-def test_expert_demonstrations_lift_early_learning():
-    """make demo's demonstrations (200 expert episodes, the trainer's demo_fraction) at a
-    budget where learning alone is far from done: a floor that the same run without
-    demonstrations does not reach (docs/LEARNING.md: 60 % against 42 % at 20k steps). The
-    two runs go to two processes."""
+def test_the_default_configuration_learns_and_demonstrations_lift_it():
+    """The trainer's defaults (SAC, 5-step returns) at make demo's update-to-data ratio,
+    20k seeded steps, with and without make demo's demonstrations (200 expert episodes,
+    the trainer's demo_fraction), in two processes. Without them it must still reach held-out
+    goals (42 % when written; one-step TD, the previous default, about 0 % at this budget:
+    docs/LEARNING.md); with them it must reach a floor 10 points above (60 % when
+    written)."""
     with two_processes() as pool:
-        with_demos, without = pool.map(demo_final_success, [200, 0])
-    assert with_demos >= 0.5 and with_demos >= without + 0.1, (with_demos, without)
+        with_demos, without = pool.map(demo_final_point, [200, 0])
+    assert without['updates'] > 7_000
+    assert without['success'] >= 0.25, without
+    assert with_demos['success'] >= 0.5 and \
+        with_demos['success'] >= without['success'] + 0.1, (with_demos, without)
 
 
 def her_final_success(her_k: int) -> float:
