@@ -123,7 +123,7 @@ class Monitor:
 
     def __init__(self, window: int):
         self.context = rclpy.Context()
-        rclpy.init(context=self.context)
+        rclpy.init(args=[], context=self.context)   # demo's own arguments are not ROS's
         self.node = rclpy.create_node('demo_monitor', context=self.context)
         self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
@@ -176,7 +176,7 @@ def cross_evaluate(launcher, simulator: str, args, run: pathlib.Path) -> dict:
         nice=args.nice)
     result, _ = run_evaluation(run / 'checkpoint.pt', args.eval_episodes,
                                timeout=max(300.0, args.eval_episodes * 10.0),
-                               overrides=args.agent_overrides)
+                               overrides=args.agent_overrides, args=[])
     result['simulator'] = simulator
     result['collision_signal'] = 'contact topic'
     (run / 'cross_eval.json').write_text(json.dumps(result, indent=2))
@@ -316,7 +316,7 @@ def main(argv=None):
         monitor.wait_for_subscriber('/odom', 1, timeout=20.0)   # the recorder (agent stopped)
         result, agent = run_evaluation(run / 'checkpoint.pt', args.eval_episodes,
                                        timeout=max(300.0, args.eval_episodes * 10.0),
-                                       overrides=args.agent_overrides)
+                                       overrides=args.agent_overrides, args=[])
         launcher.stop('recorder')
         (run / 'eval.json').write_text(json.dumps(result, indent=2))
         render_first(agent, args.world, run / 'trajectory.png')
