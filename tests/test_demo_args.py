@@ -29,5 +29,7 @@ def test_an_unknown_or_mistyped_agent_param_is_refused_with_the_reason():
     with pytest.raises(ValueError, match='NAME:=VALUE'):
         agent_overrides(['time_feature=true'])
     assert agent_overrides(['goal_tolerance:=1']) == {'goal_tolerance': 1.0}   # int as float
+    with pytest.raises(ValueError, match='minimum'):       # the table's range, as the node's
+        agent_overrides(['goal_tolerance:=-1'])
     with pytest.raises(SystemExit):
         parse(['--agent-param', 'nope:=1'])

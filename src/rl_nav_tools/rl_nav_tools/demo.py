@@ -89,7 +89,8 @@ def agent_overrides(items) -> dict:
     -p does); ValueError naming an unknown parameter or a malformed item."""
     import yaml
     from rl_nav_agent.nodes.agent_params import PARAMS
-    known = {q.name: q.default for q in PARAMS}
+    from rl_nav_common.param_table import check_value, defaults
+    known, entries = defaults(PARAMS), {q.name: q for q in PARAMS}
     out = {}
     for item in items:
         name, sep, text = item.partition(':=')
@@ -102,6 +103,7 @@ def agent_overrides(items) -> dict:
         if type(value) is not type(known[name]):
             raise ValueError(f'--agent-param {item!r}: {name} takes a '
                              f'{type(known[name]).__name__}, got {text!r}')
+        check_value(entries[name], value)          # its range and choices, as the node does
         out[name] = value
     return out
 
@@ -109,7 +111,8 @@ def agent_overrides(items) -> dict:
 def agent_configs(overrides: dict):
     """(ObservationConfig, TaskConfig) of the agent run with these parameter overrides."""
     from rl_nav_agent.nodes.agent_params import PARAMS, observation_config, task_config
-    table = {**{q.name: q.default for q in PARAMS}, **overrides}
+    from rl_nav_common.param_table import defaults
+    table = {**defaults(PARAMS), **overrides}
     return observation_config(table), task_config(table)
 
 
