@@ -69,6 +69,8 @@ def main():
                     help='SAC: critic updates per actor update')
     ap.add_argument('--time-feature', action='store_true',
                     help="observation: append the episode's elapsed steps / max_steps")
+    ap.add_argument('--shield-radius', type=float, default=TaskConfig().shield_radius,
+                    help="the safety shield's protected disc, m (0 = off)")
     ap.add_argument('--label', default='')
     args = ap.parse_args()
     torch.set_num_threads(1)
@@ -83,7 +85,8 @@ def main():
     obs_cfg = ObservationConfig(sectors=args.sectors, time_feature=args.time_feature)
     task_cfg = TaskConfig(step_cost=args.step_cost, proximity_penalty=args.proximity_penalty,
                           proximity_distance=args.proximity_distance,
-                          min_linear_velocity=args.min_linear_velocity)
+                          min_linear_velocity=args.min_linear_velocity,
+                          shield_radius=args.shield_radius)
     demos = list(expert_transitions(args.demos, 1000 + args.seed, args.demo_noise,
                                     obs_cfg=obs_cfg, task_cfg=task_cfg)) if args.demos else []
     _, curve = train(cfg, args.steps, obs_cfg, args.seed, demonstrations=demos,

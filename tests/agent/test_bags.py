@@ -21,8 +21,9 @@ def transition(i):
     Header = STORE.types['std_msgs/msg/Header']
     Time = STORE.types['builtin_interfaces/msg/Time']
     return Transition(
-        header=Header(stamp=Time(sec=i, nanosec=0), frame_id=''), robot_id='r', episode_id=0,
-        step=i, sequence=i, observation=np.full(25, i, np.float32),
+        header=Header(stamp=Time(sec=i, nanosec=0), frame_id=''), robot_id='r',
+        publisher_id='', observation_layout='', episode_id=0, step=i, sequence=i,
+        observation=np.full(25, i, np.float32),
         action=np.array([0.5, -0.5], np.float32), reward=float(i), terminated=i % 7 == 6,
         next_observation=np.full(25, i + 1, np.float32), truncated=False, policy_version=1,
         log_prob=-1.0, value=float('nan'), pose=np.array([0.1 * i, 0.0, 0.0], np.float32),
@@ -109,6 +110,7 @@ def test_a_recording_from_before_the_her_fields_still_replays(tmp_path):
     for i in range(5):
         msg = Transition(
             header=Header(stamp=Time(sec=i, nanosec=0), frame_id=''), robot_id='r',
+            publisher_id='', observation_layout='',
             episode_id=0, step=i, sequence=i, observation=np.full(25, i, np.float32),
             action=np.zeros(2, np.float32), reward=1.0, terminated=False,
             next_observation=np.full(25, i + 1, np.float32), truncated=False,

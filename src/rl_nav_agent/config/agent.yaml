@@ -5,6 +5,7 @@
     robots: [""]
     mode: "train"
     seed: 0
+    publisher_id: ""
     episodes: 0
     episode_seeds: [0]
     use_reset: true
@@ -34,6 +35,9 @@
     max_angular_velocity: 2.0
     proximity_penalty: 0.0
     proximity_distance: 0.35
+    shield_radius: 0.0
+    shield_deceleration: 2.5
+    shield_reaction_time: 0.1
     transition_batch: 16
     exploration_noise: 0.1
     policy_file: ""

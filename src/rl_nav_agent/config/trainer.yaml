@@ -39,7 +39,7 @@
     checkpoint_every: 2000
     checkpoint_period: 60.0
     stats_period: 2.0
-    max_intake_lag: 30.0
+    max_intake_lag: 1.0
     max_updates_per_tick: 4
     warm_start_bags: [""]
     demonstration_bags: [""]

@@ -7,6 +7,9 @@ string algorithm             # "sac", "td3", "ddpg", "ppo", "a2c", "reinforce"
 string network               # JSON: architecture (layer sizes, activation, action squashing,
                              # observation layout); the agent refuses weights it cannot build
 uint32 observation_dim       # length of the observation vector the policy expects
+string observation_layout    # Transition.observation_layout of the data it learned from
+                             # (empty: unknown); agents refuse weights of another layout
+string trainer_id            # which trainer: "<hostname><node name>"; an agent follows one
 uint32 action_dim            # length of the action vector it produces
 uint64 gradient_steps        # trainer updates done when these weights were taken
 uint64 env_steps             # transitions consumed by the trainer at that time

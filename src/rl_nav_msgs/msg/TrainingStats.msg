@@ -14,5 +14,11 @@ float32 collision_rate           # collision fraction over that window
 float32 mean_return              # mean episode return over that window
 float64 updates_per_second       # gradient updates per wall-clock second, last interval
 
+# Per publisher (Transition.publisher_id, or robot_id where that is empty), same order:
+string[] publishers              # every publisher heard from since the trainer started
+uint64[] publisher_transitions   # transitions received from each
+uint64[] publisher_lost          # gaps in each one's sequences
+float64[] publisher_last_seen    # wall seconds since each one's last transition
+
 string[] loss_names              # algorithm-specific scalars, e.g. "critic_loss", "alpha"
 float32[] loss_values            # values, same length and order as loss_names

@@ -5,11 +5,17 @@
 std_msgs/Header header     # stamp: sim time (/clock) at which next_observation was taken;
                            # frame_id: unused (empty)
 string robot_id            # which robot produced it (its namespace, e.g. "robot_0")
+string publisher_id        # which agent process sent it: unique on the ROS domain, stable
+                           # across restarts (default "<hostname><node name>", e.g.
+                           # "actor-1/agent"); sequence counts per (publisher_id, robot_id).
+                           # Empty in bags from before this field: robot_id alone then
 uint64 episode_id          # episode counter of this robot, from 0, incremented at each reset
 uint32 step                # index of this step within the episode, from 0
-uint64 sequence            # per-publisher message counter, +1 per message, from 0;
+uint64 sequence            # per (publisher, robot) message counter, +1 per message, from 0;
                            # a jump tells the subscriber that messages were lost
 
+string observation_layout  # ObservationConfig.layout of the agent, e.g. "s20r3.5g10f6.2832t0"
+                           # (empty: unknown); the trainer keeps one layout per run
 float32[] observation      # s_t, unitless (normalised features)
 float32[] action           # a_t in the policy's action space, each component in [-1, 1]
 float32 reward             # r_{t+1}, unitless

@@ -198,7 +198,8 @@ def make_demonstrations(args, run: pathlib.Path, summary: dict) -> list[str]:
     t0, made = time.monotonic(), Summary()
     obs_cfg, task_cfg = agent_configs(args.agent_overrides)
     write_bag(bag, expert_transitions(args.demonstrations, 1000 + args.seed, args.demo_noise,
-                                      args.world, obs_cfg, made, task_cfg))
+                                      args.world, obs_cfg, made, task_cfg),
+              layout=obs_cfg.layout)
     summary['demonstrations'] = {'episodes': made.episodes, 'transitions': made.transitions,
                                  'expert_success': round(made.success, 3),
                                  'seconds': round(time.monotonic() - t0, 1)}

@@ -93,8 +93,9 @@ def expert_transitions(episodes: int, seed: int = 0, noise: float = 0.1,
                 break
 
 
-def write_bag(path, records, per_message: int = 64) -> int:
-    """Write records as TransitionBatch messages to a new bag at path; returns how many."""
+def write_bag(path, records, per_message: int = 64, layout: str = '') -> int:
+    """Write records as TransitionBatch messages to a new bag at path; returns how many.
+    layout: the records' ObservationConfig.layout (as an agent stamps its transitions)."""
     from rl_nav_agent.bags.typestore import make_typestore
     from rl_nav_agent.bags.writer import SplitBagWriter
     store = make_typestore()
@@ -118,6 +119,7 @@ def write_bag(path, records, per_message: int = 64) -> int:
         stamp = Time(sec=last_ns // 10 ** 9, nanosec=last_ns % 10 ** 9)
         pending.append(Transition(
             header=Header(stamp=stamp, frame_id=''), robot_id=r.robot_id,
+            publisher_id='expert', observation_layout=layout,
             episode_id=r.episode_id, step=r.step, sequence=r.sequence,
             observation=np.asarray(r.observation, np.float32),
             action=np.asarray(r.action, np.float32), reward=float(r.reward),
@@ -149,9 +151,10 @@ def main(argv=None) -> int:
               file=sys.stderr)
         return 2
     t0, summary = time.monotonic(), Summary()
-    records = expert_transitions(args.episodes, args.seed, args.noise, args.world,
-                                 ObservationConfig(sectors=args.sectors), summary)
-    write_bag(out, records)
+    obs_cfg = ObservationConfig(sectors=args.sectors)
+    records = expert_transitions(args.episodes, args.seed, args.noise, args.world, obs_cfg,
+                                 summary)
+    write_bag(out, records, layout=obs_cfg.layout)
     print(json.dumps({'bag': str(out), 'episodes': summary.episodes,
                       'transitions': summary.transitions,
                       'expert_success': round(summary.success, 3),

@@ -20,7 +20,8 @@ import numpy as np
 
 from rl_nav_agent.core.episode import Episode
 from rl_nav_agent.core.observation import ObservationConfig
-from rl_nav_agent.core.task import TaskConfig, action_to_command
+from rl_nav_agent.core.shield import scan_points
+from rl_nav_agent.core.task import TaskConfig, shielded_command
 from rl_nav_common.episodes import EVAL_SEED_BASE
 from rl_nav_sim.physics.simulator import Simulator
 
@@ -38,6 +39,7 @@ class NavTask:
         self._last = [None] * n_robots
         self.trajectories = [[] for _ in range(n_robots)]
         self.transitions = [None] * n_robots    # each robot's last Transition (HER's poses)
+        self._points = [np.zeros((0, 2))] * n_robots   # the last scan's points (the shield)
 
     @property
     def obs_dim(self) -> int:
@@ -53,6 +55,10 @@ class NavTask:
                 'angle_increment': self.lidar.angle_increment,
                 'range_min': self.lidar.range_min, 'range_max': self.lidar.range_max}
         pose = tuple(float(v) for v in o.poses[i])
+        if self.task_cfg.shield_radius > 0:
+            self._points[i] = scan_points(o.scans[i], self.lidar.angle_min,
+                                          self.lidar.angle_increment, self.lidar.range_min,
+                                          self.lidar.range_max)
         self.trajectories[i].append(pose)
         obs, distance = self.episodes[i].observe(scan, pose, int(round(o.time * 1e9)))
         return obs, distance, bool(o.contact[i])
@@ -75,7 +81,8 @@ class NavTask:
         commands = np.zeros((self.n_robots, 2))
         for i, (obs, distance) in enumerate(self._last):
             self.episodes[i].act(obs, distance, actions[i], 0.0, math.nan, 0)
-            commands[i] = action_to_command(self.task_cfg, np.clip(actions[i], -1.0, 1.0))
+            commands[i] = shielded_command(self.task_cfg, np.clip(actions[i], -1.0, 1.0),
+                                           self._points[i])
         o = self.sim.step(commands)
         out = ([], np.zeros(self.n_robots), np.zeros(self.n_robots, bool),
                np.zeros(self.n_robots, bool), [])

@@ -44,6 +44,14 @@ class ObservationConfig:
     def dim(self) -> int:
         return self.sectors + 5 + int(self.time_feature)
 
+    @property
+    def layout(self) -> str:
+        """What the observation's entries mean, in a few characters: transitions carry it,
+        weights are stamped with it, and an agent refuses weights of another layout (the
+        same length can mean other things, e.g. 21 sectors against 20 plus the time)."""
+        return (f's{self.sectors}r{self.max_range:g}g{self.max_goal_distance:g}'
+                f'f{self.fov:.4f}t{int(self.time_feature)}')
+
 
 def scan_sectors(ranges, angle_min: float, angle_increment: float, range_min: float,
                  range_max: float, cfg: ObservationConfig) -> np.ndarray:

@@ -11,13 +11,14 @@ import math
 import numpy as np
 import torch
 
-from rl_nav_agent.core.weights import PolicyBundle, import_actor
+from rl_nav_agent.core.weights import PolicyBundle, WeightsError, import_actor
 
 
 class Policy:
     def __init__(self, obs_dim: int, act_dim: int, seed: int = 0):
         self.obs_dim, self.act_dim = obs_dim, act_dim
         self.version = 0
+        self.layout = ''          # ObservationConfig.layout this policy's user builds
         self.algorithm = 'random'
         self.actor = None
         self.mean = self.std = None
@@ -27,6 +28,10 @@ class Policy:
 
     def load(self, bundle: PolicyBundle):
         """Swap in new weights (WeightsError leaves the current policy in place)."""
+        if self.layout and bundle.observation_layout and bundle.observation_layout != self.layout:
+            raise WeightsError(f'policy was trained on observation layout '
+                               f'{bundle.observation_layout!r}, this agent builds {self.layout!r} '
+                               '(sectors, ranges, field of view, time feature differ)')
         actor = import_actor(bundle, self.obs_dim, self.act_dim)
         self.actor = actor
         if bundle.obs_mean is not None and len(bundle.obs_mean):

@@ -35,7 +35,8 @@ def save_policy(bundle: PolicyBundle, path, provenance: dict | None = None) -> p
     meta = {'format': FORMAT, 'algorithm': bundle.algorithm, 'network': bundle.network,
             'obs_dim': bundle.obs_dim, 'act_dim': bundle.act_dim, 'version': bundle.version,
             'gradient_steps': bundle.gradient_steps, 'env_steps': bundle.env_steps,
-            'obs_clip': bundle.obs_clip, 'provenance': provenance or {}}
+            'obs_clip': bundle.obs_clip, 'observation_layout': bundle.observation_layout,
+            'provenance': provenance or {}}
     arrays = {f'tensor/{name}': np.asarray(data, np.float32)
               for name, data in bundle.tensors.items()}
     if bundle.obs_mean is not None:
@@ -76,7 +77,8 @@ def load_policy(path) -> tuple[PolicyBundle, dict]:
                               str(meta['network']), int(meta['obs_dim']),
                               int(meta['act_dim']), tensors, arrays.get('obs_mean'),
                               arrays.get('obs_var'), float(meta['obs_clip']),
-                              int(meta['gradient_steps']), int(meta['env_steps']))
+                              int(meta['gradient_steps']), int(meta['env_steps']),
+                              str(meta.get('observation_layout', '')))
     except (KeyError, TypeError, ValueError) as exc:
         raise WeightsError(f'policy file {path} is not an rl_nav policy: {exc}') from None
     return bundle, meta.get('provenance', {})

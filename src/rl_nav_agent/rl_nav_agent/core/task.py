@@ -8,6 +8,8 @@ reward = progress_weight * (previous goal distance - goal distance)
                               (clearance: the closest lidar sector, m; off when 0)
 or, with reward 'sparse' (as in the HER study): 0 when the goal is reached, -1 otherwise,
 and - collision_penalty on contact as well.
+The action mapping can end in a safety shield (shield_radius > 0, core/shield.py) that
+slows the robot where the scan shows it could not stop in time.
 Truncation (time limit) is kept apart from termination: learners bootstrap through it.
 A collision comes from the simulator's contact signal when it has one, else from the scan
 (any valid range closer than collision_distance).
@@ -20,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rl_nav_agent.core import shield
 from rl_nav_agent.core.outcomes import ABORTED, COLLISION, GOAL, TIMEOUT  # noqa: F401
 
 
@@ -41,10 +44,14 @@ class TaskConfig:
     proximity_penalty: float = 0.0     # per step at clearance 0, falling to 0 at ...
     proximity_distance: float = 0.35   # m of clearance (from the lidar, the base centre)
     reward: str = 'dense'              # 'dense' (above) or 'sparse'
+    shield_radius: float = 0.0         # m, the safety shield's protected disc; 0 = off
+    shield_deceleration: float = 2.5   # m/s^2 the shield assumes the robot brakes at
+    shield_reaction_time: float = 0.1  # s before braking starts (one control step)
 
     def __post_init__(self):
         if self.reward not in REWARDS:
             raise ValueError(f"reward must be one of {', '.join(REWARDS)}, got {self.reward!r}")
+        shield.validate(self.shield_radius, self.shield_deceleration, self.shield_reaction_time)
 
 
 @dataclass(frozen=True)
@@ -93,3 +100,13 @@ def action_to_command(cfg: TaskConfig, action) -> tuple[float, float]:
     v = cfg.min_linear_velocity + (a0 + 1.0) / 2.0 * (cfg.max_linear_velocity
                                                       - cfg.min_linear_velocity)
     return v, a1 * cfg.max_angular_velocity
+
+
+def shielded_command(cfg: TaskConfig, action, points) -> tuple[float, float]:
+    """action_to_command, then the safety shield (core/shield.py) when shield_radius > 0;
+    points: the step's scan_points."""
+    v, w = action_to_command(cfg, action)
+    if cfg.shield_radius <= 0:
+        return v, w
+    return shield.shield_command(v, w, points, cfg.shield_radius, cfg.shield_deceleration,
+                                 cfg.shield_reaction_time)

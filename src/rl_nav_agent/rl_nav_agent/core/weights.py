@@ -29,6 +29,7 @@ class PolicyBundle:
     obs_clip: float = 10.0
     gradient_steps: int = 0
     env_steps: int = 0
+    observation_layout: str = ''      # ObservationConfig.layout it was trained on ('' unknown)
 
 
 def export_actor(actor: torch.nn.Module, version: int, algorithm: str, network: str,

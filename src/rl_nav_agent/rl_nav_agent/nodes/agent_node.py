@@ -16,6 +16,7 @@ what happens without a reset service, a goal topic or a contact topic).
 from __future__ import annotations
 
 import collections
+import socket
 import time
 
 import numpy as np
@@ -35,7 +36,8 @@ from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.policy import Policy
 from rl_nav_agent.core.policy_file import load_policy
 from rl_nav_agent.core.session import EpisodeSchedule, Phase, RobotSession
-from rl_nav_agent.core.task import action_to_command
+from rl_nav_agent.core.shield import scan_points
+from rl_nav_agent.core.task import shielded_command
 from rl_nav_agent.core.weights import WeightsError
 from rl_nav_agent.nodes import agent_params
 from rl_nav_agent.nodes.agent_params import PARAMS  # noqa: F401 (the node's table)
@@ -61,6 +63,7 @@ class AgentNode(Node):
         self.obs_cfg = agent_params.observation_config(p)
         self.task_cfg = agent_params.task_config(p)
         self.policy = policy or Policy(self.obs_cfg.dim, 2, seed=p['seed'])
+        self.policy.layout = self.obs_cfg.layout
         if p['policy_file']:
             self._load_policy_file(p['policy_file'])
         self.rng = np.random.default_rng([p['seed'], 7])
@@ -72,9 +75,13 @@ class AgentNode(Node):
         self.trajectories = []       # session.Record of the last keep_records episodes
         self.keep_records = KEEP_RECORDS
         self.rejected_weights = 0
+        self.trainer_id = ''             # the trainer whose weights this agent takes
+        self.refused_trainer = 0
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)   # housekeeping: wall time
         group = ReentrantCallbackGroup()
         self.sender = TransitionSender(self, p['transition_batch'])
+        self.publisher_id = p['publisher_id'] or (socket.gethostname()
+                                                  + self.get_fully_qualified_name())
         if not p['policy_file']:
             self.create_subscription(PolicyWeights, 'policy_weights', self._on_weights,
                                      LATCHED)
@@ -174,19 +181,26 @@ class AgentNode(Node):
             entry, r.ready = r.ready, None
             seen = self._observe(r, entry)
             if seen is not None:
-                acting.append((r, seen))
+                acting.append((r, seen, entry['scan']))
         if not acting:
             return
         actions, log_probs, raws = self.policy.act_batch(
-            np.stack([s.obs for _, s in acting]), deterministic=not self.training)
-        for (r, seen), action, log_prob, raw in zip(acting, actions, log_probs, raws):
+            np.stack([s.obs for _, s, _ in acting]), deterministic=not self.training)
+        for (r, seen, scan), action, log_prob, raw in zip(acting, actions, log_probs, raws):
             if self.training and self.policy.actor is not None and \
                     self.policy.actor.kind == 'deterministic':
                 raw = np.clip(raw + self.rng.normal(0, self.p['exploration_noise'], raw.shape),
                               -1.0, 1.0).astype(np.float32)
                 action = raw
             r.act(seen.obs, seen.distance, raw, float(log_prob), self.policy.version)
-            self.io[r.name].command(*action_to_command(self.task_cfg, action))
+            self.io[r.name].command(*shielded_command(self.task_cfg, action,
+                                                      self._shield_points(scan)))
+
+    def _shield_points(self, scan):
+        if self.task_cfg.shield_radius <= 0:
+            return None
+        return scan_points(scan.ranges, scan.angle_min, scan.angle_increment,
+                           scan.range_min, scan.range_max)
 
     def _flush_ready(self):
         self._act_ready(force=True)
@@ -205,7 +219,8 @@ class AgentNode(Node):
         if seen.transition is not None and self.training:
             self.sender.send(transition_msg(r.name or self.get_namespace(),
                                             r.next_sequence(), seen.transition,
-                                            scan.header.stamp))
+                                            scan.header.stamp, self.publisher_id,
+                                            self.obs_cfg.layout))
         if seen.outcome is not None:
             self._finish(r, seen.outcome, scan.header.stamp)
             return None
@@ -233,6 +248,25 @@ class AgentNode(Node):
         self._request_reset(r)
 
     # ---- weights ----------------------------------------------------------------------
+    def _from_followed_trainer(self, msg: PolicyWeights) -> bool:
+        """One trainer per agent: the first one heard. Weights of another are refused while
+        the followed one still publishes (two trainers on one domain would interleave two
+        learners' policies); once it is gone, the agent follows the new one."""
+        if not msg.trainer_id or msg.trainer_id == self.trainer_id:
+            return True
+        if self.trainer_id and self.count_publishers('policy_weights') > 1:
+            self.refused_trainer += 1
+            self.complaints.warn('second trainer', (
+                f'refused policy weights v{msg.version} from trainer {msg.trainer_id!r}: this '
+                f'agent follows {self.trainer_id!r}, which still publishes; two trainers on '
+                f'one ROS domain ({self.refused_trainer} refused so far)'))
+            return False
+        if self.trainer_id:
+            self.get_logger().warning(f'trainer {self.trainer_id!r} is gone: following '
+                                      f'{msg.trainer_id!r}')
+        self.trainer_id = msg.trainer_id
+        return True
+
     def _load_policy_file(self, path: str):
         try:
             bundle, provenance = load_policy(path)
@@ -244,6 +278,8 @@ class AgentNode(Node):
             + (f", trained by: {provenance['command']}" if 'command' in provenance else ''))
 
     def _on_weights(self, msg: PolicyWeights):
+        if not self._from_followed_trainer(msg):
+            return
         if msg.version == self.policy.version:      # the latched copy of what we have
             return
         if msg.version < self.policy.version:       # a trainer restarted from an older

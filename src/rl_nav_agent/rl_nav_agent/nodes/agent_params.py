@@ -14,6 +14,9 @@ PARAMS = [
     Param('mode', 'train', "'train' (stochastic policy, transitions published) or "
           "'evaluate' (deterministic policy)", choices=('train', 'evaluate')),
     Param('seed', 0, 'Seed of action sampling and of training episode seeds'),
+    Param('publisher_id', '', "This agent's name in its transitions (Transition.publisher_id): "
+          "unique on the ROS domain and stable across restarts; '' = "
+          "'<hostname><node name>', e.g. 'actor-1/agent'"),
     Param('episodes', 0, 'Stop after this many finished episodes (0 = run until stopped)',
           low=0),
     Param('episode_seeds', [0], 'Reset seeds used in order (evaluation); [0] = draw '
@@ -68,6 +71,12 @@ PARAMS = [
           low=0.0),
     Param('proximity_distance', 0.35, 'Clearance from which proximity_penalty applies, m',
           low=1e-3),
+    Param('shield_radius', 0.0, 'Safety shield: forward speed is cut so that a disc of '
+          'this radius (the footprint plus a margin, m) around the scan origin stops short '
+          'of every scan point; 0 = off (the policy acts unfiltered)', low=0.0),
+    Param('shield_deceleration', 2.5, 'Braking the shield assumes, m/s^2', low=1e-3),
+    Param('shield_reaction_time', 0.1, 'Seconds the shield assumes pass before braking '
+          '(one control step)', low=0.0),
     Param('transition_batch', 16, 'Transitions per TransitionBatch on transition_batches '
           '(sent when full, at episode ends and every 0.5 s); 1 = single Transition '
           'messages on transitions', low=1),
@@ -89,4 +98,6 @@ def task_config(p: dict) -> TaskConfig:
                       p['collision_penalty'], p['step_cost'], p['max_steps'],
                       p['collision_distance'], p['max_linear_velocity'],
                       p['min_linear_velocity'], p['max_angular_velocity'],
-                      p['proximity_penalty'], p['proximity_distance'], p['reward'])
+                      p['proximity_penalty'], p['proximity_distance'], p['reward'],
+                      p['shield_radius'], p['shield_deceleration'],
+                      p['shield_reaction_time'])

@@ -20,7 +20,7 @@ def float_array(values) -> array.array:
     return out
 
 
-def bundle_to_msg(bundle: PolicyBundle, stamp) -> PolicyWeights:
+def bundle_to_msg(bundle: PolicyBundle, stamp, trainer_id: str = '') -> PolicyWeights:
     msg = PolicyWeights()
     msg.header.stamp = stamp
     msg.version = int(bundle.version)
@@ -36,6 +36,8 @@ def bundle_to_msg(bundle: PolicyBundle, stamp) -> PolicyWeights:
         msg.observation_mean = float_array(bundle.obs_mean)
         msg.observation_var = float_array(bundle.obs_var)
     msg.observation_clip = float(bundle.obs_clip)
+    msg.observation_layout = bundle.observation_layout
+    msg.trainer_id = trainer_id
     return msg
 
 
@@ -46,13 +48,16 @@ def msg_to_bundle(msg: PolicyWeights) -> PolicyBundle:
     var = np.asarray(msg.observation_var, np.float32) if len(msg.observation_var) else None
     return PolicyBundle(msg.version, msg.algorithm, msg.network, msg.observation_dim,
                         msg.action_dim, tensors, mean, var, msg.observation_clip,
-                        msg.gradient_steps, msg.env_steps)
+                        msg.gradient_steps, msg.env_steps, msg.observation_layout)
 
 
-def transition_msg(robot_id: str, sequence: int, tr, stamp) -> Transition:
+def transition_msg(robot_id: str, sequence: int, tr, stamp, publisher_id: str = '',
+                   layout: str = '') -> Transition:
     msg = Transition()
     msg.header.stamp = stamp
     msg.robot_id = robot_id
+    msg.publisher_id = publisher_id
+    msg.observation_layout = layout
     msg.episode_id = int(tr.episode_id)
     msg.step = int(tr.step)
     msg.sequence = int(sequence)

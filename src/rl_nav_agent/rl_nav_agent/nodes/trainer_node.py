@@ -14,6 +14,7 @@ from __future__ import annotations
 import collections
 import os
 import pathlib
+import socket
 import time
 
 import numpy as np
@@ -66,6 +67,8 @@ class TrainerNode(Node):
                 self.tensorboard = TensorBoardLog(self.run_dir / 'tensorboard', '.trainer')
             except ImportError as exc:
                 self.get_logger().warning(f'tensorboard not usable ({exc}): CSV and PNG only')
+        self.trainer_id = socket.gethostname() + self.get_fully_qualified_name()
+        self.layout_dropped = 0         # transitions of another observation layout
         self.weights_pub = self.create_publisher(PolicyWeights, 'policy_weights', LATCHED)
         self.stats_pub = self.create_publisher(TrainingStats, 'training_stats', STREAM)
         # Agents send batches (TransitionBatch on transition_batches) or single transitions;
@@ -97,6 +100,8 @@ class TrainerNode(Node):
                 self.get_logger().warning(f'bags {bags}: no transition recorded')
             else:
                 self._make_learner(len(first.observation), len(first.action))
+                # the bags' layout is the run's: agents of another one are told so
+                self.learner.observation_layout = getattr(first, 'observation_layout', '')
         self.get_logger().info(f"{p['algorithm']} trainer, run folder {self.run_dir}"
                                + (f', resumed at {self.learner.updates} updates and '
                                   f'{self.learner.env_steps} transitions as policy '
@@ -158,7 +163,8 @@ class TrainerNode(Node):
                 '(the file is left as it is)') from None
         return learner
 
-    def _on_batch(self, msg: TransitionBatch):
+    def _on_batch(self, msg: TransitionBatch, info):
+        self._note_lag(info)
         cap = self.p['max_batch_transitions']
         if len(msg.transitions) > cap:
             self.dropped += len(msg.transitions)
@@ -168,17 +174,21 @@ class TrainerNode(Node):
             return
         self._take(msg.transitions)
 
-    def _on_transition(self, msg: Transition):
+    def _on_transition(self, msg: Transition, info):
+        self._note_lag(info)
         self._take([msg])
+
+    def _note_lag(self, info):
+        """How long ago (wall s) the message now taken was published: the DDS source
+        timestamp against this host's clock (hosts in one deployment keep NTP time)."""
+        published = info.get('source_timestamp') or 0
+        if published:
+            self._intake_lag = (time.time_ns() - published) / 1e9
+        self._taken = True
 
     def _take(self, transitions):
         if not transitions:
             return
-        stamp = transitions[-1].header.stamp
-        stamp_ns = stamp.sec * 1_000_000_000 + stamp.nanosec
-        if stamp_ns:            # how far behind the newest step this message is
-            self._intake_lag = (self.get_clock().now().nanoseconds - stamp_ns) / 1e9
-        self._taken = True
         if self.learner is None:   # the first usable transition tells the dimensions
             first = next((t for t in transitions if t.observation and t.action and usable(
                 len(t.observation), len(t.action), t.observation, t.action, t.reward,
@@ -192,6 +202,9 @@ class TrainerNode(Node):
                     'sizes)'))
                 return
             self._make_learner(len(first.observation), len(first.action))
+        transitions = self._same_layout(transitions)
+        if not transitions:
+            return
         her = getattr(self.learner, 'her', None)
         mismatches = her.mismatches if her is not None else 0
         rejected = self.learner.take(transitions)
@@ -211,6 +224,32 @@ class TrainerNode(Node):
             self.complaints.warn(kind_of('transition', why), (
                 f'dropped {rejected} of {len(transitions)} transition(s) from '
                 f'{t.robot_id!r} (up to seq {t.sequence}): {why}'))
+
+    def _same_layout(self, transitions):
+        """The transitions of this run's observation layout (the first one stated): data
+        of another layout would train one network on two meanings of its inputs."""
+        learner = self.learner
+        if not learner.observation_layout:
+            stated = next((t.observation_layout for t in transitions
+                           if getattr(t, 'observation_layout', '')), '')
+            if stated:
+                learner.observation_layout = stated
+                first = transitions[0]
+                self.get_logger().info(f'observation layout {stated!r} (from '
+                                       f'{first.publisher_id or first.robot_id!r})')
+        keep = [t for t in transitions if getattr(t, 'observation_layout', '') in (
+            '', learner.observation_layout)]
+        if len(keep) < len(transitions):
+            bad = next(t for t in transitions if getattr(t, 'observation_layout', '') not in (
+                '', learner.observation_layout))
+            self.layout_dropped += len(transitions) - len(keep)
+            self.complaints.warn('layout', (
+                f'dropped {len(transitions) - len(keep)} transition(s) from '
+                f'{bad.publisher_id or bad.robot_id!r} of observation layout '
+                f'{bad.observation_layout!r}; this run learns {learner.observation_layout!r} '
+                f'({self.layout_dropped} so far): that agent runs other observation '
+                'parameters'))
+        return keep
 
     def _on_result(self, msg: EpisodeResult):
         self.episodes += 1
@@ -249,7 +288,8 @@ class TrainerNode(Node):
 
     def _publish_new_version(self):
         bundle = self.learner.new_policy_version()
-        self.weights_pub.publish(bundle_to_msg(bundle, self.get_clock().now().to_msg()))
+        self.weights_pub.publish(bundle_to_msg(bundle, self.get_clock().now().to_msg(),
+                                               self.trainer_id))
         self.last_published = self.learner.updates
 
     def save(self):
@@ -261,6 +301,7 @@ class TrainerNode(Node):
 
     # ---- statistics -------------------------------------------------------------------
     def _stats(self):
+        self._check_single_trainer()
         if self.learner is None:
             return
         outcomes = [o for o, _ in self.results]
@@ -291,16 +332,32 @@ class TrainerNode(Node):
         msg.gradient_steps = self.learner.updates
         msg.env_steps = self.learner.env_steps
         msg.transitions_lost = self.learner.sequences.lost
-        msg.transitions_dropped = self.learner.rejected + self.learner.dropped + self.dropped
+        msg.transitions_dropped = (self.learner.rejected + self.learner.dropped + self.dropped
+                                   + self.layout_dropped)
         msg.buffer_size = len(self.learner.buffer)
         msg.episodes = self.episodes
         msg.success_rate = float(row['success_rate'])
         msg.collision_rate = float(row['collision_rate'])
         msg.mean_return = float(row['mean_return'])
         msg.updates_per_second = float(self.learner.updates_per_second)
+        rows = self.learner.sequences.by_publisher()
+        msg.publishers = [r[0] for r in rows]
+        msg.publisher_transitions = [int(r[1]) for r in rows]
+        msg.publisher_lost = [int(r[2]) for r in rows]
+        msg.publisher_last_seen = [float(r[3]) for r in rows]
         msg.loss_names = list(self.learner.last_stats)
         msg.loss_values = [float(v) for v in self.learner.last_stats.values()]
         self.stats_pub.publish(msg)
+
+    def _check_single_trainer(self):
+        others = self.count_publishers('policy_weights') - 1
+        if others > 0:
+            self.complaints.warn('second trainer', (
+                f'{others} other publisher(s) of policy_weights on ROS domain '
+                f"{os.environ.get('ROS_DOMAIN_ID', '0')}: another trainer is running. Agents "
+                f'follow the first trainer they hear (this is {self.trainer_id!r}) and refuse '
+                "the others' weights; stop one, or give each its own ROS_DOMAIN_ID or "
+                'namespace'))
 
     def close(self) -> str:
         """Checkpoint, metrics and the learning curve, then a summary line."""

@@ -61,10 +61,11 @@ PARAMS = [
           'passed since the last and there was an update since (on-policy learners update '
           'rarely); 0 = by updates only', low=0.0),
     Param('stats_period', 2.0, 'Seconds (wall) between training statistics', low=0.01),
-    Param('max_intake_lag', 30.0, 'When the transitions taken are older than this (s, the '
-          "trainer's clock) the trainer stops updating until it has caught up with its "
-          'inbound queue: short of CPU it learns less per step instead of losing transitions '
-          'past queue_depth; 0 = never pause', low=0.0),
+    Param('max_intake_lag', 1.0, 'When the messages taken were published more than this '
+          'long ago (wall s, from the DDS source timestamp: no simulator clock needed, so '
+          'it holds for actors on other hosts) the trainer stops updating until it has '
+          'caught up with its inbound queue: short of CPU it learns less per step instead '
+          'of losing transitions past queue_depth; 0 = never pause', low=0.0),
     Param('max_updates_per_tick', 4, 'Updates per timer tick; transitions are taken between '
           'ticks', low=1),
     Param('warm_start_bags', [''], 'Recordings (bags or folders of splits) whose transitions '

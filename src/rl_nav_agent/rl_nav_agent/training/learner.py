@@ -1,8 +1,9 @@
 """The trainer's core: transitions in, gradient updates, policy weights and checkpoints out.
 
 One spine (LearnerBase) owns what every learner does alike: validating transitions
-(training.validation: shapes and finiteness), per-publisher sequence numbers (lost
-transitions), policy versions, weights export and checkpoints. The trainer asks it
+(training.validation: shapes and finiteness), per-stream sequence numbers (lost
+transitions; training.publishers: one stream per robot of each agent process), policy
+versions, weights export and checkpoints. The trainer asks it
 (`on_policy`, `take`, `updates_due`, `update`, `new_policy_version`) and never probes it.
 
 - OffPolicyLearner (SAC, TD3, DDPG): a replay buffer; once `learning_starts` transitions
@@ -34,6 +35,7 @@ from rl_nav_agent.core.her import HerStep, HindsightRelabeller
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.core.task import TaskConfig
 from rl_nav_agent.core.weights import PolicyBundle, export_actor
+from rl_nav_agent.training.publishers import SequenceTracker, stream_key
 from rl_nav_agent.training.validation import usable
 
 CHECKPOINT_FORMAT = 1
@@ -72,24 +74,6 @@ class LearnerConfig:
     her_k: int = 0                     # off-policy: HER relabelled goals per transition
     task: TaskConfig = TaskConfig()    # HER: the agent's reward, to relabel with
     observation: ObservationConfig = ObservationConfig()   # HER: the agent's layout
-
-
-class SequenceTracker:
-    """Counts messages missing from each publisher's sequence (gaps), and restarts."""
-
-    def __init__(self):
-        self.last = {}
-        self.lost = 0
-        self.restarts = 0
-
-    def see(self, publisher: str, sequence: int):
-        last = self.last.get(publisher)
-        if last is not None:
-            if sequence > last + 1:
-                self.lost += sequence - last - 1
-            elif sequence <= last:        # the publisher restarted its count
-                self.restarts += 1
-        self.last[publisher] = sequence
 
 
 def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
@@ -143,6 +127,7 @@ class LearnerBase:
         self.rejected = 0               # malformed or non-finite: never stored
         self.dropped = 0                # well-formed but unusable here (stale policy)
         self.version = 0
+        self.observation_layout = ''    # of the transitions learned from ('' = unknown)
         self.last_stats = {}
         self.updates_per_second = 0.0
 
@@ -181,7 +166,8 @@ class LearnerBase:
         for t in transitions:
             her = ((t.episode_id, t.pose, t.next_pose, t.goal)
                    if self.cfg.her_k and hasattr(t, 'goal') else None)
-            rejected += not self.add(t.robot_id, t.sequence, t.observation, t.action,
+            rejected += not self.add(stream_key(getattr(t, 'publisher_id', ''), t.robot_id),
+                                     t.sequence, t.observation, t.action,
                                      t.reward, t.next_observation, t.terminated,
                                      t.truncated, t.policy_version, t.log_prob, her)
         return rejected
@@ -214,6 +200,7 @@ class LearnerBase:
         return export_actor(self.published_actor(), self.version, self.cfg.algorithm,
                             self.network(), self.obs_dim, self.act_dim,
                             gradient_steps=self.updates, env_steps=self.env_steps,
+                            observation_layout=self.observation_layout,
                             **self.obs_statistics())
 
     # ---- checkpoints ------------------------------------------------------------------
@@ -223,6 +210,7 @@ class LearnerBase:
                 'algo': self.algo.state_dict(), 'env_steps': self.env_steps,
                 'version': self.version, 'lost': self.sequences.lost,
                 'sequences': dict(self.sequences.last),
+                'observation_layout': self.observation_layout,
                 'published_actor': self.published_actor().state_dict()}
 
     def restore(self, state: dict):
@@ -236,6 +224,7 @@ class LearnerBase:
         self.env_steps = int(state['env_steps'])
         self.version = int(state['version'])
         self.sequences.lost = int(state.get('lost', 0))
+        self.observation_layout = str(state.get('observation_layout', ''))
         # each publisher's last sequence number at the checkpoint: what the killed trainer
         # took after it, and what was sent while no trainer ran, count as one gap
         self.sequences.last = {str(k): int(v) for k, v in state.get('sequences', {}).items()}
@@ -251,7 +240,8 @@ class LearnerBase:
                             obs_mean=None if not rms else np.asarray(rms['mean'], np.float32),
                             obs_var=None if not rms else np.asarray(rms['var'], np.float32),
                             gradient_steps=int(state['algo']['updates']),
-                            env_steps=int(state['env_steps']))
+                            env_steps=int(state['env_steps']),
+                            observation_layout=str(state.get('observation_layout', '')))
 
 
 class OffPolicyLearner(LearnerBase):
