@@ -71,6 +71,8 @@ def main():
                     help="observation: append the episode's elapsed steps / max_steps")
     ap.add_argument('--shield-radius', type=float, default=TaskConfig().shield_radius,
                     help="the safety shield's protected disc, m (0 = off)")
+    ap.add_argument('--shield-penalty', type=float, default=0.0,
+                    help='reward penalty per step times the share of speed the shield cut')
     ap.add_argument('--label', default='')
     args = ap.parse_args()
     torch.set_num_threads(1)
@@ -86,7 +88,8 @@ def main():
     task_cfg = TaskConfig(step_cost=args.step_cost, proximity_penalty=args.proximity_penalty,
                           proximity_distance=args.proximity_distance,
                           min_linear_velocity=args.min_linear_velocity,
-                          shield_radius=args.shield_radius)
+                          shield_radius=args.shield_radius,
+                          shield_penalty=args.shield_penalty)
     demos = list(expert_transitions(args.demos, 1000 + args.seed, args.demo_noise,
                                     obs_cfg=obs_cfg, task_cfg=task_cfg)) if args.demos else []
     _, curve = train(cfg, args.steps, obs_cfg, args.seed, demonstrations=demos,

@@ -24,5 +24,7 @@ setup(
         'soak = rl_nav_tools.soak:main',
         'chaos = rl_nav_tools.chaos:main',
         'study = rl_nav_tools.study.cli:main',
+        'topic_probe = rl_nav_tools.topic_probe:main',
+        'multihost = rl_nav_tools.multihost:main',
     ]},
 )

@@ -38,6 +38,8 @@
     shield_radius: 0.0
     shield_deceleration: 2.5
     shield_reaction_time: 0.1
+    shield_penalty: 0.0
     transition_batch: 16
+    transition_queue_depth: 1000
     exploration_noise: 0.1
     policy_file: ""

@@ -30,8 +30,10 @@ class Launcher:
         self.procs = {}
 
     def start(self, name: str, package: str, executable: str, ros_args=(), args=(),
-              env=None, nice: int = 0) -> subprocess.Popen:
-        cmd = [str(find_executable(package, executable)), *args]
+              env=None, nice: int = 0, prefix=()) -> subprocess.Popen:
+        """prefix: a command the executable runs under (e.g. netns.Topology.prefix(host),
+        which execs it inside another network namespace: the pid is still the node's)."""
+        cmd = [*prefix, str(find_executable(package, executable)), *args]
         if ros_args:
             cmd += ['--ros-args', '-r', f'__node:={name}', *ros_args]
         log = open(self.log_dir / f'{name}.log', 'ab')

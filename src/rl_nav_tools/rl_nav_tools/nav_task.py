@@ -81,8 +81,10 @@ class NavTask:
         commands = np.zeros((self.n_robots, 2))
         for i, (obs, distance) in enumerate(self._last):
             self.episodes[i].act(obs, distance, actions[i], 0.0, math.nan, 0)
-            commands[i] = shielded_command(self.task_cfg, np.clip(actions[i], -1.0, 1.0),
-                                           self._points[i])
+            v, w, cut = shielded_command(self.task_cfg, np.clip(actions[i], -1.0, 1.0),
+                                         self._points[i])
+            commands[i] = v, w
+            self.episodes[i].shielded(cut)
         o = self.sim.step(commands)
         out = ([], np.zeros(self.n_robots), np.zeros(self.n_robots, bool),
                np.zeros(self.n_robots, bool), [])

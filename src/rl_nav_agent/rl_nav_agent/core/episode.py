@@ -65,6 +65,7 @@ class Episode:
         self.last_pose = None
         self.start_distance = None
         self.prev = None            # (obs, action, log_prob, value, version, distance)
+        self.shield_cut = 0.0
         self.last_action = np.zeros(self.act_dim, np.float32)
 
     def observe(self, scan, pose, stamp_ns: int) -> tuple[np.ndarray, float]:
@@ -93,7 +94,7 @@ class Episode:
         clearance = (float(np.min(obs[:self.obs_cfg.sectors])) * self.obs_cfg.max_range
                      if self.task_cfg.proximity_penalty > 0 else math.inf)
         out = evaluate_step(self.task_cfg, p_distance, distance, in_contact, self.steps,
-                            clearance)
+                            clearance, self.shield_cut)
         self.ret += out.reward
         tr = Transition(self.episode_id, self.steps - 1, p_obs, p_act, out.reward, obs,
                         out.terminated, out.truncated, p_version, p_logp, p_value,
@@ -104,6 +105,11 @@ class Episode:
         self.prev = (obs, np.asarray(action, np.float32), log_prob, value, version, distance,
                      self.last_pose)
         self.last_action = np.clip(np.asarray(action, np.float32), -1.0, 1.0)
+        self.shield_cut = 0.0        # set by shielded() when the shield slows this action
+
+    def shielded(self, cut: float):
+        """The safety shield took this share of the last action's forward speed."""
+        self.shield_cut = float(cut)
 
     def finish(self, outcome: int, stamp_ns: int, version: int) -> EpisodeSummary:
         self.active = False

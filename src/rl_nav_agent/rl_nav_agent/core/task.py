@@ -47,6 +47,7 @@ class TaskConfig:
     shield_radius: float = 0.0         # m, the safety shield's protected disc; 0 = off
     shield_deceleration: float = 2.5   # m/s^2 the shield assumes the robot brakes at
     shield_reaction_time: float = 0.1  # s before braking starts (one control step)
+    shield_penalty: float = 0.0        # per step, times the share of forward speed it cut
 
     def __post_init__(self):
         if self.reward not in REWARDS:
@@ -71,9 +72,11 @@ def collided_from_scan(ranges, range_min: float, collision_distance: float) -> b
 
 
 def evaluate_step(cfg: TaskConfig, previous_distance: float, distance: float,
-                  in_contact: bool, steps: int, clearance: float = math.inf) -> StepOutcome:
+                  in_contact: bool, steps: int, clearance: float = math.inf,
+                  shield_cut: float = 0.0) -> StepOutcome:
     """Reward and end-of-episode flags for a step that has now been taken `steps` times;
-    clearance: distance to the closest obstacle after the step, m (for proximity_penalty)."""
+    clearance: distance to the closest obstacle after the step, m (for proximity_penalty);
+    shield_cut: the share of the step's forward speed the safety shield took away."""
     reached = distance <= cfg.goal_tolerance
     if cfg.reward == 'sparse':
         reward = 0.0 if reached else -1.0
@@ -81,6 +84,7 @@ def evaluate_step(cfg: TaskConfig, previous_distance: float, distance: float,
         reward = cfg.progress_weight * (previous_distance - distance) - cfg.step_cost
         if cfg.proximity_penalty > 0 and cfg.proximity_distance > 0:
             reward -= cfg.proximity_penalty * max(0.0, 1.0 - clearance / cfg.proximity_distance)
+        reward -= cfg.shield_penalty * shield_cut
     if reached:
         return StepOutcome(reward + (cfg.goal_reward if cfg.reward == 'dense' else 0.0),
                            True, False, GOAL)
@@ -102,11 +106,12 @@ def action_to_command(cfg: TaskConfig, action) -> tuple[float, float]:
     return v, a1 * cfg.max_angular_velocity
 
 
-def shielded_command(cfg: TaskConfig, action, points) -> tuple[float, float]:
+def shielded_command(cfg: TaskConfig, action, points) -> tuple[float, float, float]:
     """action_to_command, then the safety shield (core/shield.py) when shield_radius > 0;
-    points: the step's scan_points."""
+    points: the step's scan_points. (v, w, the share of v the shield cut, in [0, 1])."""
     v, w = action_to_command(cfg, action)
-    if cfg.shield_radius <= 0:
-        return v, w
-    return shield.shield_command(v, w, points, cfg.shield_radius, cfg.shield_deceleration,
-                                 cfg.shield_reaction_time)
+    if cfg.shield_radius <= 0 or v <= 0:
+        return v, w, 0.0
+    safe, w = shield.shield_command(v, w, points, cfg.shield_radius, cfg.shield_deceleration,
+                                    cfg.shield_reaction_time)
+    return safe, w, 1.0 - safe / v

@@ -79,12 +79,12 @@ class AgentNode(Node):
         self.refused_trainer = 0
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)   # housekeeping: wall time
         group = ReentrantCallbackGroup()
-        self.sender = TransitionSender(self, p['transition_batch'])
+        self.sender = TransitionSender(self, p['transition_batch'], p['transition_queue_depth'])
         self.publisher_id = p['publisher_id'] or (socket.gethostname()
                                                   + self.get_fully_qualified_name())
         if not p['policy_file']:
-            self.create_subscription(PolicyWeights, 'policy_weights', self._on_weights,
-                                     LATCHED)
+            self.weights_sub = self.create_subscription(PolicyWeights, 'policy_weights',
+                                                        self._on_weights, LATCHED)
         self.robots, self.io = [], {}
         for name in p['robots']:
             r = RobotSession(name, self.obs_cfg, self.task_cfg)
@@ -193,8 +193,9 @@ class AgentNode(Node):
                               -1.0, 1.0).astype(np.float32)
                 action = raw
             r.act(seen.obs, seen.distance, raw, float(log_prob), self.policy.version)
-            self.io[r.name].command(*shielded_command(self.task_cfg, action,
-                                                      self._shield_points(scan)))
+            v, w, cut = shielded_command(self.task_cfg, action, self._shield_points(scan))
+            r.episode.shielded(cut)
+            self.io[r.name].command(v, w)
 
     def _shield_points(self, scan):
         if self.task_cfg.shield_radius <= 0:
@@ -254,7 +255,7 @@ class AgentNode(Node):
         learners' policies); once it is gone, the agent follows the new one."""
         if not msg.trainer_id or msg.trainer_id == self.trainer_id:
             return True
-        if self.trainer_id and self.count_publishers('policy_weights') > 1:
+        if self.trainer_id and self.count_publishers(self.weights_sub.topic_name) > 1:
             self.refused_trainer += 1
             self.complaints.warn('second trainer', (
                 f'refused policy weights v{msg.version} from trainer {msg.trainer_id!r}: this '

@@ -77,9 +77,14 @@ PARAMS = [
     Param('shield_deceleration', 2.5, 'Braking the shield assumes, m/s^2', low=1e-3),
     Param('shield_reaction_time', 0.1, 'Seconds the shield assumes pass before braking '
           '(one control step)', low=0.0),
+    Param('shield_penalty', 0.0, 'Reward penalty per step times the share of forward '
+          'speed the shield cut (so that learning sees what the shield prevents)', low=0.0),
     Param('transition_batch', 16, 'Transitions per TransitionBatch on transition_batches '
           '(sent when full, at episode ends and every 0.5 s); 1 = single Transition '
           'messages on transitions', low=1),
+    Param('transition_queue_depth', 1000, 'Messages each transition and result publisher '
+          'keeps for a trainer that has not acknowledged them (a slow or broken link); older '
+          'ones are dropped and the trainer counts them as lost', low=1),
     Param('exploration_noise', 0.1, 'Gaussian action noise std for deterministic actors '
           '(TD3, DDPG) when training', low=0.0),
     Param('policy_file', '', "A trained policy (.npz, e.g. the shipped policies/*.npz) to "
@@ -100,4 +105,4 @@ def task_config(p: dict) -> TaskConfig:
                       p['min_linear_velocity'], p['max_angular_velocity'],
                       p['proximity_penalty'], p['proximity_distance'], p['reward'],
                       p['shield_radius'], p['shield_deceleration'],
-                      p['shield_reaction_time'])
+                      p['shield_reaction_time'], p['shield_penalty'])

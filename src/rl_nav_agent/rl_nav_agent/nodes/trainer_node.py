@@ -350,7 +350,7 @@ class TrainerNode(Node):
         self.stats_pub.publish(msg)
 
     def _check_single_trainer(self):
-        others = self.count_publishers('policy_weights') - 1
+        others = self.count_publishers(self.weights_pub.topic_name) - 1
         if others > 0:
             self.complaints.warn('second trainer', (
                 f'{others} other publisher(s) of policy_weights on ROS domain '

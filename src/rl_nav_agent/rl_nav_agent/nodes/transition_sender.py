@@ -4,17 +4,22 @@ TransitionBatch messages (or single Transitions with batch size 1)."""
 from __future__ import annotations
 
 from rclpy.duration import Duration
+from rclpy.qos import QoSProfile
 
 from rl_nav_common.qos import STREAM
 from rl_nav_msgs.msg import EpisodeResult, Transition, TransitionBatch
 
 
 class TransitionSender:
-    def __init__(self, node, batch_size: int):
+    def __init__(self, node, batch_size: int, depth: int = STREAM.depth):
+        """depth: messages kept per publisher for a subscriber that has not acknowledged
+        them yet (a trainer behind a slow or broken link); older ones are dropped, and the
+        trainer counts them from the gap in the sequence."""
         self.node, self.batch_size = node, batch_size
-        self.transition_pub = node.create_publisher(Transition, 'transitions', STREAM)
-        self.batch_pub = node.create_publisher(TransitionBatch, 'transition_batches', STREAM)
-        self.result_pub = node.create_publisher(EpisodeResult, 'episode_results', STREAM)
+        qos = QoSProfile(depth=depth, reliability=STREAM.reliability)
+        self.transition_pub = node.create_publisher(Transition, 'transitions', qos)
+        self.batch_pub = node.create_publisher(TransitionBatch, 'transition_batches', qos)
+        self.result_pub = node.create_publisher(EpisodeResult, 'episode_results', qos)
         self.batch = []
 
     def send(self, msg: Transition):
