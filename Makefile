@@ -11,7 +11,7 @@ SRC_FILES := $(shell find src -type f -not -path '*/__pycache__/*' -not -name '*
 ENV := source env.sh &&
 PYTEST_ARGS ?=
 
-.PHONY: help setup build test lint demo conformance bench-sim bench-learn bench-skill fuzz soak chaos study clean distclean
+.PHONY: help setup build test lint demo conformance bench-sim bench-learn bench-skill bench-scale fuzz soak chaos study clean distclean
 
 help:
 	@echo "make demo   - set up, train SAC through the ROS nodes, evaluate (runs/<name>/)"
@@ -24,6 +24,7 @@ help:
 	@echo "make bench-sim - simulator throughput figures (one JSON line)"
 	@echo "make bench-learn - learner figures vs stable-baselines3 (one JSON line)"
 	@echo "make bench-skill - wall seconds to 80/90/95 % success: rl_nav via ROS vs SB3 SAC"
+	@echo "make bench-scale - 1..3 actor hosts and a learner host (network namespaces; root)"
 	@echo "make fuzz   - hostile messages to every node input (REPEAT=20); runs/fuzz/fuzz_report.json"
 	@echo "make soak   - train for MINUTES=60 sampling memory, CPU, rates, losses; runs/soak/"
 	@echo "make chaos  - kill and restart a random process CYCLES=20 times; runs/chaos/"
@@ -70,6 +71,9 @@ bench-learn: setup
 
 bench-skill: setup
 	$(ENV) python benchmarks/time_to_skill.py $(BENCH_ARGS)
+
+bench-scale: setup
+	$(ENV) ros_ws/install/rl_nav_tools/lib/rl_nav_tools/multihost --out runs/scale $(BENCH_ARGS)
 
 REPEAT ?= 20
 fuzz: setup

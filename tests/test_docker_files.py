@@ -42,3 +42,21 @@ def test_compose_runs_sim_trainer_and_agent_from_real_executables():
         assert service['network_mode'] == 'host'
         assert service['restart'] == 'unless-stopped'     # what make chaos recovers from
     assert 'kinematic_sim' in scripts['rl_nav_sim']
+
+
+def test_multihost_compose_runs_one_learner_and_actor_replicas():
+    compose = yaml.safe_load((ROOT / 'docker' / 'compose.multihost.yaml').read_text())
+    services = compose['services']
+    assert set(services) == {'learner', 'actor'}
+    scripts = {p: console_scripts(p) for p in ('rl_nav_sim', 'rl_nav_agent', 'rl_nav_tools')}
+    for service in services.values():
+        cmd = service['command']
+        assert cmd[:2] == ['ros2', 'run'] and cmd[3] in scripts[cmd[2]], cmd
+        env = service['environment']
+        assert env['ROS_AUTOMATIC_DISCOVERY_RANGE'].endswith(':-SUBNET}')
+        assert 'ROS_DOMAIN_ID' in env and 'ROS_STATIC_PEERS' in env
+        assert service['networks'] == ['rl_nav'] and 'network_mode' not in service
+    assert services['learner']['command'][2:4] == ['rl_nav_agent', 'trainer_node']
+    assert 'use_sim_time:=false' in services['learner']['command']   # no clock needed
+    assert services['actor']['command'][2:4] == ['rl_nav_tools', 'actor_host']
+    assert services['actor']['deploy']['replicas'] >= 2

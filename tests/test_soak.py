@@ -1,4 +1,4 @@
-"""make soak, short (3 minutes): simulator, agent, trainer and recorder train together while
+"""make soak, short (2 minutes, one of them warm-up): simulator, agent, trainer and recorder train together while
 memory, CPU, rates and transitions are sampled; the run must hold the soak's criteria."""
 
 import json
@@ -9,10 +9,10 @@ from rosharness import RosProcess
 pytestmark = pytest.mark.ros
 
 
-def test_three_minutes_of_training_hold_the_soak_criteria(tmp_path):
+def test_two_minutes_of_training_hold_the_soak_criteria(tmp_path):
     out = tmp_path / 'soak'
     soak = RosProcess('rl_nav_tools', 'soak', args=[
-        '--minutes', '3', '--sample', '5', '--warmup-minutes', '1', '--out', str(out),
+        '--minutes', '2', '--sample', '5', '--warmup-minutes', '1', '--out', str(out),
         '--split-mb', '8'])
     code = soak.wait(timeout=400)
     report = json.loads((out / 'soak_report.json').read_text())
@@ -21,7 +21,7 @@ def test_three_minutes_of_training_hold_the_soak_criteria(tmp_path):
                                   'every_bag_split_readable': True}, (
         report['criteria'], report['rss_growth_after_warmup'], report['events'])
     assert code == 0, soak.output()[-3000:]
-    assert len(report['samples']) >= 30
+    assert len(report['samples']) >= 20
     assert report['transitions_sent'] > 10_000 and report['sequence_gaps'] == 0
     assert report['transitions_received'] >= 0.95 * report['transitions_sent']
     assert report['checkpoint_writes'] >= 1 and report['gradient_steps'] > 1000

@@ -26,5 +26,6 @@ setup(
         'study = rl_nav_tools.study.cli:main',
         'topic_probe = rl_nav_tools.topic_probe:main',
         'multihost = rl_nav_tools.multihost:main',
+        'actor_host = rl_nav_tools.actor_host:main',
     ]},
 )

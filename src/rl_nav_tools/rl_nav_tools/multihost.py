@@ -30,26 +30,14 @@ import statistics
 import sys
 import time
 
+from rl_nav_tools.actor_host import actor_remaps
 from rl_nav_tools.launcher import Launcher
 from rl_nav_tools.netns import Topology, unavailable
-
-SHARED = ('transition_batches', 'transitions', 'episode_results', 'policy_weights',
-          'training_stats')
 
 
 def host_env(domain: int) -> dict:
     return {'ROS_DOMAIN_ID': str(domain), 'ROS_AUTOMATIC_DISCOVERY_RANGE': 'SUBNET',
             'FASTDDS_BUILTIN_TRANSPORTS': 'UDPv4'}
-
-
-def actor_remaps(host: str) -> list[str]:
-    """An actor host's nodes in /<host>, its clock and tf there, the learning topics shared."""
-    out = ['-r', f'__ns:=/{host}']
-    for name in ('/clock', '/tf', '/tf_static'):
-        out += ['-r', f'{name}:=/{host}{name}']
-    for topic in SHARED:
-        out += ['-r', f'{topic}:=/{topic}']
-    return out
 
 
 class Cluster:
@@ -80,11 +68,13 @@ class Cluster:
         for k, host in enumerate(self.actors):
             self.start_actor(host, seed=k)
 
-    def start_trainer(self, name: str = 'trainer', params=()):
+    def start_trainer(self, name: str = 'trainer', params=None):
+        """A trainer on the learner host: with the cluster's trainer_params, or only with
+        `params` when given (a second, different trainer)."""
         self.launcher.start(name, 'rl_nav_agent', 'trainer_node', ros_args=[
             '-p', f'run_dir:={self.out / name}', '-p', 'tensorboard:=false',
-            *self.trainer_params, *params], prefix=self.net.prefix('learner'),
-            env=host_env(self.domain))
+            *(self.trainer_params if params is None else params)],
+            prefix=self.net.prefix('learner'), env=host_env(self.domain))
 
     def start_actor(self, host: str, seed: int = 0, agent_params=()):
         env, prefix = host_env(self.domain), self.net.prefix(host)
@@ -99,9 +89,10 @@ class Cluster:
     def probe(self, host: str):
         path = self.out / f'probe_{host}.jsonl'
         path.unlink(missing_ok=True)
-        self.launcher.start(f'{host}_probe', 'rl_nav_tools', 'topic_probe',
-                            ros_args=['-p', f'out:={path}'], prefix=self.net.prefix(host),
-                            env=host_env(self.domain))
+        clock = ['-p', f'clock_topic:=/{host}/clock'] if host != 'learner' else []
+        self.launcher.start(f'{host}_probe', 'rl_nav_tools', 'topic_probe', ros_args=[
+            '-p', f'out:={path}', *clock], prefix=self.net.prefix(host),
+            env=host_env(self.domain))
 
     def records(self, host: str, topic: str | None = None) -> list[dict]:
         path = self.out / f'probe_{host}.jsonl'

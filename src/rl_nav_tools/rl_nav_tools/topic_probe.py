@@ -1,7 +1,9 @@
 """topic_probe: what one host sees of a training run, as JSON lines (for multi-host runs).
 
   subscribes episode_results, training_stats, policy_weights (latched)
-  parameter  out: the file to append to ('' = stdout)
+             and, with clock_topic, that clock (one line a wall second)
+  parameters out: the file to append to ('' = stdout); clock_topic: a rosgraph_msgs/Clock
+             topic ('' = none), e.g. an actor host's /<host>/clock
 
 One line per message: {"topic", "wall" (s), "host", ...}; policy weights also carry
 "latency_s", the wall time from their publication (DDS source timestamp) to this host.
@@ -18,8 +20,9 @@ import time
 from rclpy.node import Node
 
 from rl_nav_common.node_main import run
-from rl_nav_common.qos import LATCHED, STREAM
+from rl_nav_common.qos import LATCHED, SENSOR, STREAM
 from rl_nav_msgs.msg import EpisodeResult, PolicyWeights, TrainingStats
+from rosgraph_msgs.msg import Clock
 
 
 class TopicProbe(Node):
@@ -31,6 +34,10 @@ class TopicProbe(Node):
         self.create_subscription(EpisodeResult, '/episode_results', self._on_result, STREAM)
         self.create_subscription(TrainingStats, '/training_stats', self._on_stats, STREAM)
         self.create_subscription(PolicyWeights, '/policy_weights', self._on_weights, LATCHED)
+        clock = self.declare_parameter('clock_topic', '').value
+        self.last_clock = 0.0
+        if clock:
+            self.create_subscription(Clock, clock, self._on_clock, SENSOR)
 
     def _write(self, topic: str, **fields):
         self.file.write(json.dumps({'topic': topic, 'wall': time.time(), 'host': self.host,
@@ -56,6 +63,11 @@ class TopicProbe(Node):
         self._write('policy_weights', version=int(m.version), trainer_id=m.trainer_id,
                     layout=m.observation_layout,
                     latency_s=(time.time_ns() - published) / 1e9 if published else None)
+
+    def _on_clock(self, m: Clock):
+        if time.time() - self.last_clock >= 1.0:
+            self.last_clock = time.time()
+            self._write('clock', sim_s=m.clock.sec + m.clock.nanosec * 1e-9)
 
     def close(self) -> str:
         if self.file is not sys.stdout:
