@@ -59,12 +59,13 @@ def test_actor_hosts_train_one_learner_host_through_link_faults(tmp_path, ros_pr
                                for h in cluster.actors), 90.0,
                    '1000 transitions from each actor host')
         phase('both actor hosts counted')
-        # the latched weights reach every actor host, and a host that joins late
+        # the latched weights reach every actor host, and a host that joins late (one that
+        # finds the learner through ROS_STATIC_PEERS rather than multicast discovery)
         # DDS stays inside the namespaces: this process, on LOCALHOST in the root namespace
         # and on the same ROS domain, discovers none of the run's nodes
         assert not {'trainer', 'actor1_agent', 'topic_probe'} & set(
             ros_probe.node.get_node_names())
-        cluster.start_actor('actor3', seed=2)
+        cluster.start_actor('actor3', seed=2, static=True)   # ROS_STATIC_PEERS, no SUBNET
         late = wait_until(lambda: cluster.records('actor3', 'policy_weights'), 30.0,
                           'the latched weights on the late actor host')
         assert late[0]['version'] >= 1

@@ -35,9 +35,16 @@ from rl_nav_tools.launcher import Launcher
 from rl_nav_tools.netns import Topology, unavailable
 
 
-def host_env(domain: int) -> dict:
-    return {'ROS_DOMAIN_ID': str(domain), 'ROS_AUTOMATIC_DISCOVERY_RANGE': 'SUBNET',
-            'FASTDDS_BUILTIN_TRANSPORTS': 'UDPv4'}
+def host_env(domain: int, static_peers=()) -> dict:
+    """A host's DDS settings: SUBNET discovery (multicast on the bridge), or with
+    static_peers no automatic discovery beyond the host itself and those addresses
+    contacted directly (ROS_STATIC_PEERS, for networks that pass no multicast)."""
+    env = {'ROS_DOMAIN_ID': str(domain), 'ROS_AUTOMATIC_DISCOVERY_RANGE': 'SUBNET',
+           'FASTDDS_BUILTIN_TRANSPORTS': 'UDPv4', 'ROS_STATIC_PEERS': ''}
+    if static_peers:
+        env.update(ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+                   ROS_STATIC_PEERS=';'.join(static_peers))
+    return env
 
 
 class Cluster:
@@ -76,9 +83,12 @@ class Cluster:
             *(self.trainer_params if params is None else params)],
             prefix=self.net.prefix('learner'), env=host_env(self.domain))
 
-    def start_actor(self, host: str, seed: int = 0, agent_params=()):
-        env, prefix = host_env(self.domain), self.net.prefix(host)
-        self.probe(host)
+    def start_actor(self, host: str, seed: int = 0, agent_params=(), static: bool = False):
+        """static: this host finds the learner through ROS_STATIC_PEERS (its address)
+        instead of SUBNET discovery."""
+        peers = [self.net.address['learner']] if static else ()
+        env, prefix = host_env(self.domain, peers), self.net.prefix(host)
+        self.probe(host, peers)
         self.launcher.start(f'{host}_sim', 'rl_nav_sim', 'sim_node', ros_args=[
             *actor_remaps(host), '-p', f'seed:={seed}', *self.sim_params], prefix=prefix,
             env=env, nice=5)
@@ -86,13 +96,13 @@ class Cluster:
             *actor_remaps(host), '-p', f'seed:={seed}', '-p', 'use_sim_time:=true',
             *self.agent_params, *agent_params], prefix=prefix, env=env, nice=5)
 
-    def probe(self, host: str):
+    def probe(self, host: str, static_peers=()):
         path = self.out / f'probe_{host}.jsonl'
         path.unlink(missing_ok=True)
         clock = ['-p', f'clock_topic:=/{host}/clock'] if host != 'learner' else []
         self.launcher.start(f'{host}_probe', 'rl_nav_tools', 'topic_probe', ros_args=[
             '-p', f'out:={path}', *clock], prefix=self.net.prefix(host),
-            env=host_env(self.domain))
+            env=host_env(self.domain, static_peers))
 
     def records(self, host: str, topic: str | None = None) -> list[dict]:
         path = self.out / f'probe_{host}.jsonl'
@@ -157,10 +167,11 @@ MODES = {
 
 
 def measure(out: pathlib.Path, actors: int, mode: str, seconds: float,
-            warmup: float) -> dict:
+            warmup: float, max_intake_lag: float = 5.0) -> dict:
     """One configuration: start, let it settle for `warmup` s, measure for `seconds` s."""
     cluster = Cluster(out / f'{mode}_{actors}', actors, trainer_params=[
-        '-p', 'learning_starts:=1000', *MODES[mode]])
+        '-p', 'learning_starts:=1000', '-p', f'max_intake_lag:={max_intake_lag}',
+        *MODES[mode]])
     try:
         cluster.start()
         wait_until(lambda: len(cluster.per_publisher()) == actors, 60.0,
@@ -204,6 +215,10 @@ def main(argv=None):
     ap.add_argument('--modes', default=','.join(MODES), help=', '.join(MODES))
     ap.add_argument('--seconds', type=float, default=60.0, help='measured seconds each')
     ap.add_argument('--warmup', type=float, default=20.0, help='seconds before measuring')
+    ap.add_argument('--max-intake-lag', type=float, default=5.0,
+                    help="the trainer's max_intake_lag, s: on one machine every host's "
+                    'processes share the cores, and at the default 1 s a starved trainer '
+                    'mostly pauses its updates (the queue holds far more than 5 s)')
     ap.add_argument('--out', default='runs/scale')
     args = ap.parse_args(sys.argv[1:] if argv is None else argv)
     why = unavailable()
@@ -214,7 +229,7 @@ def main(argv=None):
     rows = []
     for mode in args.modes.split(','):
         for n in (int(a) for a in args.actors.split(',')):
-            row = measure(out, n, mode, args.seconds, args.warmup)
+            row = measure(out, n, mode, args.seconds, args.warmup, args.max_intake_lag)
             rows.append(row)
             print(json.dumps(row), flush=True)
     (out / 'scale.json').write_text(json.dumps(rows, indent=2))
