@@ -1,5 +1,6 @@
-"""make soak, short (2 minutes, one of them warm-up): simulator, agent, trainer and recorder train together while
-memory, CPU, rates and transitions are sampled; the run must hold the soak's criteria."""
+"""make soak, short (2 minutes, one of them warm-up): simulator, agent, trainer and
+recorder train together while memory, CPU, rates and transitions are sampled; the run
+must hold the soak's criteria."""
 
 import json
 
