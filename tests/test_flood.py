@@ -91,7 +91,13 @@ def test_a_trainer_short_of_cpu_pauses_updates_instead_of_losing_transitions(ros
     try:
         for pub, _ in feeds.values():
             wait_for(lambda: pub.get_subscription_count() > 0, 30.0, message='a trainer')
-        seq = 0
+        # the steady state is the point: each learner made and updating before the stream
+        # (on a slow machine, building a [512, 512] learner took longer than the queue holds)
+        for pub, stats in feeds.values():
+            pub.publish(batch(0))
+            wait_for(lambda: stats and stats[-1].gradient_steps > 0, 60.0,
+                     message='a learner updating')
+        seq = 16
         for _ in range(600):                 # 100 batches a second, stamped as sent
             stamp = ros_probe.node.get_clock().now().to_msg()
             for pub, _ in feeds.values():

@@ -40,12 +40,9 @@ def test_actor_hosts_train_one_learner_host_through_link_faults(tmp_path, ros_pr
               layout=ObservationConfig().layout)
     cluster = Cluster(
         tmp_path / 'cluster', actors=2, domain=int(os.environ['ROS_DOMAIN_ID']),
-        # (max_intake_lag 5 s: four hosts' processes share two cores here, and the queue
-        # holds far more than that; at 1 s the trainer would mostly pause)
         trainer_params=['-p', 'learning_starts:=500', '-p', 'stats_period:=1.0',
-                        '-p', 'max_intake_lag:=5.0',
                         '-p', f'demonstration_bags:=[{bag}]', '-p', 'publish_every:=100'],
-        agent_params=['-p', 'transition_queue_depth:=20'],
+        agent_params=['-p', 'transition_queue_depth:=5'],
         sim_params=['-p', 'world:=empty_room', '-p', 'max_start_goal_distance:=3.0'])
     root_before = root_counters()
     t0 = time.monotonic()

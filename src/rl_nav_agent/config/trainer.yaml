@@ -39,7 +39,7 @@
     checkpoint_every: 2000
     checkpoint_period: 60.0
     stats_period: 2.0
-    max_intake_lag: 1.0
+    max_intake_lag: 5.0
     max_updates_per_tick: 4
     warm_start_bags: [""]
     demonstration_bags: [""]
@@ -51,4 +51,5 @@
     warn_period: 5.0
     queue_depth: 1000
     max_batch_transitions: 4096
+    max_batch_bytes: 8000000
     tensorboard: true

@@ -270,6 +270,15 @@ class Chaos:
                       + (f"recovered in {record['recovery_s']} s" if record['recovered']
                          else 'NOT recovered'), flush=True)
             self.spin(args.min_gap)          # the last cycle's window
+            # a resumed trainer first refills learning_starts transitions (its replay
+            # buffer is not in the checkpoint): on a slow machine that outlasts the window,
+            # so wait (bounded) until it updates again before the final stop
+            resumed = [c['resumed_gradient_steps'] for c in cycles
+                       if c.get('resumed_gradient_steps') is not None]
+            if resumed:
+                self.wait_until(lambda: self.watch.stats is not None and
+                                self.watch.stats.gradient_steps > max(resumed),
+                                args.recovery_timeout)
             codes = self.stop_all()
         except KeyboardInterrupt:
             print('chaos: interrupted; stopping and reporting the cycles done', flush=True)

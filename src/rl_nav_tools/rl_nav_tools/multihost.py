@@ -216,9 +216,7 @@ def main(argv=None):
     ap.add_argument('--seconds', type=float, default=60.0, help='measured seconds each')
     ap.add_argument('--warmup', type=float, default=20.0, help='seconds before measuring')
     ap.add_argument('--max-intake-lag', type=float, default=5.0,
-                    help="the trainer's max_intake_lag, s: on one machine every host's "
-                    'processes share the cores, and at the default 1 s a starved trainer '
-                    'mostly pauses its updates (the queue holds far more than 5 s)')
+                    help="the trainer's max_intake_lag, s (its default)")
     ap.add_argument('--out', default='runs/scale')
     args = ap.parse_args(sys.argv[1:] if argv is None else argv)
     why = unavailable()

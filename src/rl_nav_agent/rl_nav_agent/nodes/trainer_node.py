@@ -22,6 +22,7 @@ import torch
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 
 from rl_nav_common.complaints import Complaints, kind_of
 from rl_nav_common.node_main import ConfigError, run
@@ -69,6 +70,7 @@ class TrainerNode(Node):
                 self.get_logger().warning(f'tensorboard not usable ({exc}): CSV and PNG only')
         self.trainer_id = socket.gethostname() + self.get_fully_qualified_name()
         self.layout_dropped = 0         # transitions of another observation layout
+        self.dropped_batches = 0        # batches over max_batch_bytes, dropped unread
         self.weights_pub = self.create_publisher(PolicyWeights, 'policy_weights', LATCHED)
         self.stats_pub = self.create_publisher(TrainingStats, 'training_stats', STREAM)
         # Agents send batches (TransitionBatch on transition_batches) or single transitions;
@@ -77,7 +79,8 @@ class TrainerNode(Node):
         # step) rather than letting DDS drop transitions.
         inbound = QoSProfile(depth=p['queue_depth'], reliability=ReliabilityPolicy.RELIABLE)
         self.create_subscription(Transition, 'transitions', self._on_transition, inbound)
-        self.create_subscription(TransitionBatch, 'transition_batches', self._on_batch, inbound)
+        self.create_subscription(TransitionBatch, 'transition_batches', self._on_raw_batch,
+                                 inbound, raw=True)
         self.create_subscription(EpisodeResult, 'episode_results', self._on_result, STREAM)
         steady = Clock(clock_type=ClockType.STEADY_TIME)    # housekeeping: wall time
         self.create_timer(0.002, self._train, clock=steady)
@@ -162,6 +165,18 @@ class TrainerNode(Node):
                 'Use another run_dir, the checkpoint\'s configuration, or resume:=false '
                 '(the file is left as it is)') from None
         return learner
+
+    def _on_raw_batch(self, data: bytes, info):
+        """A batch's size is checked before it is read: deserialising a 10^5-transition
+        batch only to refuse it would cost a hundred MB of Python objects."""
+        if len(data) > self.p['max_batch_bytes']:
+            self._note_lag(info)
+            self.dropped_batches += 1
+            self.complaints.warn('batch size', (
+                f'dropped a TransitionBatch of {len(data)} bytes unread (more than '
+                f"max_batch_bytes {self.p['max_batch_bytes']}; {self.dropped_batches} so far)"))
+            return
+        self._on_batch(deserialize_message(data, TransitionBatch), info)
 
     def _on_batch(self, msg: TransitionBatch, info):
         self._note_lag(info)

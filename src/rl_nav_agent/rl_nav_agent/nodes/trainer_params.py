@@ -61,7 +61,7 @@ PARAMS = [
           'passed since the last and there was an update since (on-policy learners update '
           'rarely); 0 = by updates only', low=0.0),
     Param('stats_period', 2.0, 'Seconds (wall) between training statistics', low=0.01),
-    Param('max_intake_lag', 1.0, 'When the messages taken were published more than this '
+    Param('max_intake_lag', 5.0, 'When the messages taken were published more than this '
           'long ago (wall s, from the DDS source timestamp: no simulator clock needed, so '
           'it holds for actors on other hosts) the trainer stops updating until it has '
           'caught up with its inbound queue: short of CPU it learns less per step instead '
@@ -89,6 +89,9 @@ PARAMS = [
           'beyond it', low=1),
     Param('max_batch_transitions', 4096, 'A TransitionBatch with more transitions than this '
           'is dropped whole (and logged): bounds what one message can push', low=1),
+    Param('max_batch_bytes', 8_000_000, 'A TransitionBatch whose serialised size is over this '
+          'many bytes is dropped whole, and logged, before it is read (a huge one would '
+          'otherwise become Python objects first)', low=1024),
     Param('tensorboard', True, 'Also log the statistics to <run_dir>/tensorboard as '
           'TensorBoard scalars (losses/, charts/; tensorboard --logdir runs)'),
 ]
