@@ -77,10 +77,15 @@ def test_actor_hosts_train_one_learner_host_through_link_faults(tmp_path, ros_pr
         cluster.net.link('actor2', up=False)
         time.sleep(8.0)
         cluster.net.link('actor2', up=True)
-        wait_until(lambda: cluster.per_publisher()['actor2'][0] > before[0] + 500, 60.0,
+        # the trainer takes transitions seconds behind their arrival (up to max_intake_lag),
+        # so its counts run on after the cut; the gap shows with actor2's first message after
+        # the link is back, and the count goes on from there
+        wait_until(lambda: cluster.per_publisher()['actor2'][1] > before[1], 60.0,
+                   "the gap in actor2's sequence counted after its link came back")
+        resumed = cluster.per_publisher()['actor2'][0]
+        wait_until(lambda: cluster.per_publisher()['actor2'][0] > resumed + 300, 60.0,
                    'actor2 counted again after its link came back')
         after = cluster.per_publisher()
-        assert after['actor2'][1] > before[1], (before, after)        # the gap, counted
         assert after['actor1'][1] == lost_before['actor1'][1], after   # nobody else lost
 
         phase('actor2 gap counted')
