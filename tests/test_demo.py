@@ -59,11 +59,12 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
 
     again = RosProcess('rl_nav_tools', 'demo', args=[
         '--runs', str(tmp_path), '--name', 'short', '--eval-only', '--eval-episodes', '2',
-        '--sim', 'kinematic_sim', '--cross-eval', 'none'])
+        '--sim', 'kinematic_sim', '--cross-eval', 'none', '--unseen-episodes', '0'])
     assert again.wait(timeout=300) == 0, again.output()[-3000:]
     after = json.loads((run / 'summary.json').read_text())
     assert after['env_steps'] == summary['env_steps']          # training figures kept
     assert after['eval_simulator'] == 'kinematic_sim' and after['eval']['episodes'] == 2
+    assert 'unseen_worlds' not in after                   # not redone: no stale figures
     missing = RosProcess('rl_nav_tools', 'demo', args=[
         '--runs', str(tmp_path), '--name', 'nothing_here', '--eval-only'])
     assert missing.wait(timeout=120) != 0

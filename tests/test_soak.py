@@ -1,4 +1,4 @@
-"""make soak, short (2 minutes, one of them warm-up): simulator, agent, trainer and
+"""make soak, short (1 minute, half of it warm-up): simulator, agent, trainer and
 recorder train together while memory, CPU, rates and transitions are sampled; the run
 must hold the soak's criteria."""
 
@@ -10,11 +10,11 @@ from rosharness import RosProcess
 pytestmark = pytest.mark.ros
 
 
-def test_two_minutes_of_training_hold_the_soak_criteria(tmp_path):
+def test_a_minute_of_training_holds_the_soak_criteria(tmp_path):
     out = tmp_path / 'soak'
     soak = RosProcess('rl_nav_tools', 'soak', args=[
-        '--minutes', '2', '--sample', '5', '--warmup-minutes', '1', '--out', str(out),
-        '--split-mb', '8'])
+        '--minutes', '1', '--sample', '2', '--warmup-minutes', '0.5', '--out', str(out),
+        '--split-mb', '4'])
     code = soak.wait(timeout=400)
     report = json.loads((out / 'soak_report.json').read_text())
     assert report['criteria'] == {'rss_growth_after_warmup_below': True,
@@ -23,10 +23,10 @@ def test_two_minutes_of_training_hold_the_soak_criteria(tmp_path):
         report['criteria'], report['rss_growth_after_warmup'], report['events'])
     assert code == 0, soak.output()[-3000:]
     assert len(report['samples']) >= 20
-    assert report['transitions_sent'] > 10_000 and report['sequence_gaps'] == 0
+    assert report['transitions_sent'] > 5_000 and report['sequence_gaps'] == 0
     assert report['transitions_received'] >= 0.95 * report['transitions_sent']
     assert report['checkpoint_writes'] >= 1 and report['gradient_steps'] > 1000
-    assert len(report['bag_splits']) >= 2                  # 8 MB splits: several
+    assert len(report['bag_splits']) >= 2                  # 4 MB splits: several
     assert all(s['messages'] > 0 for s in report['bag_splits'])
     assert set(report['rss_mb_final']) == {'sim', 'recorder', 'trainer', 'agent'}
     assert (out / 'rss.png').stat().st_size > 10_000

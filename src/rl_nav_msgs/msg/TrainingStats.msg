@@ -7,6 +7,7 @@ uint64 gradient_steps            # total gradient updates
 uint64 env_steps                 # total transitions received
 uint64 transitions_lost          # total gaps detected in Transition.sequence
 uint64 transitions_dropped       # received but unused (stale policy version for on-policy)
+uint64 batches_dropped           # TransitionBatches over max_batch_bytes, dropped unread
 uint64 buffer_size               # transitions held in the replay / rollout buffer
 uint64 episodes                  # EpisodeResults seen
 float32 success_rate             # goal-reached fraction over the last window of episodes

@@ -50,6 +50,18 @@ def params(items) -> list[str]:
     return out
 
 
+def start_actor(launcher: Launcher, host: str, sim: str = 'sim_node', seed: int = 0,
+                sim_args=(), agent_args=(), names=('sim', 'agent'), **start):
+    """Start actor host `host`'s simulator and agent_node with `launcher` (under `names`),
+    remapped by actor_remaps; sim_args and agent_args are more ROS arguments ('-p', ...);
+    `start` goes to Launcher.start (prefix, env, nice)."""
+    remaps = actor_remaps(host)
+    launcher.start(names[0], 'rl_nav_sim', sim, ros_args=[
+        *remaps, '-p', f'seed:={seed}', *sim_args], **start)
+    launcher.start(names[1], 'rl_nav_agent', 'agent_node', ros_args=[
+        *remaps, '-p', f'seed:={seed}', '-p', 'use_sim_time:=true', *agent_args], **start)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--name', default='', help="namespace of this host ('' = its hostname)")
@@ -62,15 +74,11 @@ def main(argv=None) -> int:
     host = host_name(args.name or socket.gethostname())
     launcher = Launcher(args.logs or 'actor_logs')
     launcher.forward_signals()
-    remaps = actor_remaps(host)
     print(f'actor_host /{host}: {args.sim} and agent_node, logs in {launcher.log_dir}',
           flush=True)
     try:
-        launcher.start('sim', 'rl_nav_sim', args.sim, ros_args=[
-            *remaps, '-p', f'seed:={args.seed}', *params(args.sim_param)])
-        launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=[
-            *remaps, '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true',
-            *params(args.agent_param)])
+        start_actor(launcher, host, args.sim, args.seed, params(args.sim_param),
+                    params(args.agent_param))
         gone = launcher.wait_any_exit(['sim', 'agent'], timeout=float('inf'))
         code = launcher.procs[gone].returncode if gone else 0
         print(f'actor_host /{host}: {gone} exited with {code}', flush=True)

@@ -1,9 +1,10 @@
 """demo (make demo): train SAC through a simulator + agent_node + trainer_node, then evaluate.
 
 Starts the three executables with the launcher, prints a progress line every few seconds,
-stops at a rolling success target or a time budget, evaluates the checkpoint on held-out
-seeds in the training simulator and then, unchanged, in the other one (sim_node <->
-kinematic_sim: other physics, other lidar), and leaves a run folder:
+stops at a rolling success target (held in disjoint windows: stop_rule.py) or a time
+budget, evaluates the checkpoint on held-out seeds in the training simulator and then,
+unchanged, in the other one (sim_node <-> kinematic_sim: other physics, other lidar), and
+leaves a run folder:
 
     runs/<name>/checkpoint.pt  metrics.csv  learning_curve.png  eval.json  cross_eval.json
                 trajectory.png  summary.json  eval_bag/ (rosbag2, MCAP)  logs/<process>.log
@@ -31,6 +32,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rl_nav_msgs.msg import EpisodeResult, TrainingStats
 from rl_nav_tools.evaluate import render_examples, render_first, run_evaluation, table
 from rl_nav_tools.launcher import Launcher
+from rl_nav_tools.stop_rule import StopRule
 
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 SIMULATORS = ('sim_node', 'kinematic_sim')
@@ -54,6 +56,9 @@ def parse(argv):
     ap.add_argument('--target-collision', type=float, default=0.03,
                     help='... and its collision rate is at most this')
     ap.add_argument('--window', type=int, default=100)
+    ap.add_argument('--hold-windows', type=int, default=2,
+                    help='stop early only when the target holds in this many disjoint '
+                    'windows in a row (1 = the first window that holds it)')
     ap.add_argument('--eval-episodes', type=int, default=100)
     ap.add_argument('--unseen-episodes', type=int, default=100,
                     help='held-out episodes per world family not trained on, evaluated in '
@@ -225,6 +230,8 @@ def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
         *ros_params(args.agent_overrides)], nice=args.nice)
     last = (start, 0)
     reached = False
+    rule = StopRule(args.target_success, args.target_collision, args.window,
+                    args.hold_windows)
     thresholds = {}         # rolling training success mark -> wall s since the start
     while time.monotonic() - start < args.budget:
         monitor.spin_for(args.progress_every)
@@ -246,8 +253,8 @@ def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
             for mark in THRESHOLDS:
                 if success >= mark and mark not in thresholds:
                     thresholds[mark] = round(now - start, 1)
-            collision = monitor.rate(EpisodeResult.OUTCOME_COLLISION)
-            if success >= args.target_success and collision <= args.target_collision:
+            if rule.update(monitor.episodes, success,
+                           monitor.rate(EpisodeResult.OUTCOME_COLLISION)):
                 reached = True
                 break
     summary.update({'train_wall_s': round(time.monotonic() - start, 1),
@@ -293,11 +300,13 @@ def main(argv=None):
     if not args.eval_only:
         summary.update({'simulator': args.sim, 'seed': args.seed, 'budget_s': args.budget,
                         'target_success': args.target_success,
-                        'target_collision': args.target_collision})
+                        'target_collision': args.target_collision,
+                        'hold_windows': args.hold_windows})
     print(f'demo: run folder {run}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, ' + (
         'evaluation only' if args.eval_only else
         f'budget {args.budget:.0f} s, target {args.target_success:.0%} success and '
-        f'<= {args.target_collision:.0%} collision over the last {args.window} episodes'),
+        f'<= {args.target_collision:.0%} collision in {args.hold_windows} disjoint windows of '
+        f'{args.window} episodes'),
         flush=True)
     code = 1
     try:

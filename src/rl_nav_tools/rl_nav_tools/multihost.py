@@ -30,7 +30,7 @@ import statistics
 import sys
 import time
 
-from rl_nav_tools.actor_host import actor_remaps
+from rl_nav_tools.actor_host import start_actor
 from rl_nav_tools.launcher import Launcher
 from rl_nav_tools.netns import Topology, unavailable
 
@@ -89,12 +89,9 @@ class Cluster:
         peers = [self.net.address['learner']] if static else ()
         env, prefix = host_env(self.domain, peers), self.net.prefix(host)
         self.probe(host, peers)
-        self.launcher.start(f'{host}_sim', 'rl_nav_sim', 'sim_node', ros_args=[
-            *actor_remaps(host), '-p', f'seed:={seed}', *self.sim_params], prefix=prefix,
-            env=env, nice=5)
-        self.launcher.start(f'{host}_agent', 'rl_nav_agent', 'agent_node', ros_args=[
-            *actor_remaps(host), '-p', f'seed:={seed}', '-p', 'use_sim_time:=true',
-            *self.agent_params, *agent_params], prefix=prefix, env=env, nice=5)
+        start_actor(self.launcher, host, 'sim_node', seed, self.sim_params,
+                    [*self.agent_params, *agent_params], names=(f'{host}_sim', f'{host}_agent'),
+                    prefix=prefix, env=env, nice=5)
 
     def probe(self, host: str, static_peers=()):
         path = self.out / f'probe_{host}.jsonl'

@@ -12,7 +12,7 @@ import rclpy
 from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 
-from rl_nav_agent.training.learner import SequenceTracker
+from rl_nav_agent.training.publishers import SequenceTracker, stream_key
 from rl_nav_common.qos import LATCHED, STREAM
 from rl_nav_msgs.msg import EpisodeResult, PolicyWeights, TrainingStats, TransitionBatch
 
@@ -33,12 +33,12 @@ def proc_stat(pid: int) -> tuple[float, float]:
 
 
 class Watch:
-    """A node that counts what the run's topics carry. Transitions: sent (per robot, by
-    sequence number), gaps (numbers skipped: lost in transit), restarts (a number not above
-    the last: the publisher started again), the policy version the newest ones were chosen
-    with. Policy weights (weights=True): the latest version and when it came. Training
-    statistics: the latest message, and (t, transitions sent here, transitions the trainer
-    received) at each one."""
+    """A node that counts what the run's topics carry. Transitions: sent (per stream, the
+    publisher and robot, by sequence number), gaps (numbers skipped: lost in transit),
+    restarts (a number not above the last: the publisher started again), the policy version
+    the newest ones were chosen with. Policy weights (weights=True): the latest version and
+    when it came. Training statistics: the latest message, and (t, transitions sent here,
+    transitions the trainer received) at each one."""
 
     def __init__(self, name: str, weights: bool = False):
         self.context = rclpy.Context()
@@ -51,7 +51,7 @@ class Watch:
         self.stats = None
         self.stats_log = []             # (monotonic t, sent, trainer received, message)
         self.clock_msgs = self.episodes = self.sent = 0
-        self.sequences = SequenceTracker()    # per robot, as the trainer counts them
+        self.sequences = SequenceTracker()    # per stream, as the trainer counts them
         self.acting_version = None      # policy_version of the newest transition
         self.published = None           # (version, monotonic t) of the newest weights
         self.last_transition_t = None
@@ -83,7 +83,7 @@ class Watch:
     def _on_batch(self, msg: TransitionBatch):
         for t in msg.transitions:
             self.sent += 1
-            self.sequences.see(t.robot_id, int(t.sequence))
+            self.sequences.see(stream_key(t.publisher_id, t.robot_id), int(t.sequence))
             self.acting_version = int(t.policy_version)
         if msg.transitions:
             self.last_transition_t = time.monotonic()

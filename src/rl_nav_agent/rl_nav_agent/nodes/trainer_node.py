@@ -349,6 +349,7 @@ class TrainerNode(Node):
         msg.transitions_lost = self.learner.sequences.lost
         msg.transitions_dropped = (self.learner.rejected + self.learner.dropped + self.dropped
                                    + self.layout_dropped)
+        msg.batches_dropped = self.dropped_batches
         msg.buffer_size = len(self.learner.buffer)
         msg.episodes = self.episodes
         msg.success_rate = float(row['success_rate'])

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from rl_nav_common.param_table import Param
+from rl_nav_common.param_table import Param, defaults
 from rl_nav_agent.nodes.agent_params import PARAMS as AGENT, observation_config, task_config
 from rl_nav_agent.training.learner import ALGORITHMS, LearnerConfig
 
@@ -115,4 +115,4 @@ def learner_config(p: dict) -> LearnerConfig:
 
 def relabel_params(p: dict) -> dict:
     """The agent's parameter table filled with the trainer's HER parameters."""
-    return {**{q.name: q.default for q in AGENT}, **{n: p[n] for n in RELABEL_NAMES}}
+    return {**defaults(AGENT), **{n: p[n] for n in RELABEL_NAMES}}

@@ -23,14 +23,16 @@ def training_seed(rng: np.random.Generator) -> int:
 
 
 def point_segment_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
-    """(P, S) distances from points (P, 2) to segments (S, 4)."""
-    a = segments[None, :, 0:2]
-    d = segments[None, :, 2:4] - a
-    p = points[:, None, :]
-    length2 = np.maximum(np.sum(d * d, axis=-1), 1e-18)
-    t = np.clip(np.sum((p - a) * d, axis=-1) / length2, 0.0, 1.0)
-    closest = a + t[..., None] * d
-    return np.linalg.norm(p - closest, axis=-1)
+    """(P, S) distances from points (P, 2) to segments (S, 4). Written per coordinate: (P, S)
+    arrays only, no reductions over a trailing axis of two (a room's planning grid is
+    10^4 points against 10^2 segments, for every demonstration episode)."""
+    ax, ay = segments[:, 0], segments[:, 1]
+    dx, dy = segments[:, 2] - ax, segments[:, 3] - ay
+    length2 = np.maximum(dx * dx + dy * dy, 1e-18)
+    rx, ry = points[:, 0:1] - ax, points[:, 1:2] - ay
+    t = np.clip((rx * dx + ry * dy) / length2, 0.0, 1.0)
+    ex, ey = rx - t * dx, ry - t * dy
+    return np.sqrt(ex * ex + ey * ey)
 
 
 def inside_convex(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
@@ -48,8 +50,11 @@ def clearance(world: World, points: np.ndarray, include_moving: bool = False) ->
     segs = world.segments()
     if len(segs):
         best = np.minimum(best, point_segment_distance(points, segs).min(axis=1))
-    for poly in world.polygons():
-        best[inside_convex(points, poly)] = 0.0
+    for poly in world.polygons():             # only the points in its bounding box
+        lo, hi = poly.min(axis=0), poly.max(axis=0)
+        near = np.flatnonzero(np.all((points >= lo) & (points <= hi), axis=1))
+        if len(near):
+            best[near[inside_convex(points[near], poly)]] = 0.0
     circles = world.circles()
     if include_moving and world.moving:
         extra = [(m.waypoints[0][0], m.waypoints[0][1], m.radius) for m in world.moving]

@@ -36,6 +36,7 @@ class Case:
     what: str                 # what is wrong, for the table
     make: Callable[[int], object]   # stamp_ns -> message (or service request)
     paired: bool = False      # a scan/odom case: the harness sends the other half valid
+    counted: str = ''         # a TrainingStats counter the trainer must raise for it
 
 
 def stamp_of(msg, stamp_ns: int):
@@ -230,7 +231,7 @@ CASES = [
     Case('batch_nan_reward', 'transition_batches', ('trainer',),
          'a batch of 16 with NaN rewards', batch(16, reward=NAN)),
     Case('batch_huge', 'transition_batches', ('trainer',), '10^5 transitions in one batch',
-         batch(100_000, sequence=7)),
+         batch(100_000, sequence=7), counted='batches_dropped'),
     # the simulator's inputs
     Case('cmd_vel_nan', 'cmd_vel', ('sim',), 'NaN velocity', twist(NAN, 0.0)),
     Case('cmd_vel_inf', 'cmd_vel', ('sim',), 'infinite turn rate', twist(0.0, INF)),

@@ -231,6 +231,7 @@ class Harness:
             for tail in self.tails.values():
                 tail.mark()
             env_steps = self.stats.env_steps if self.stats else 0
+            count = getattr(self.stats, case.counted, 0) if case.counted else 0
             replies = []
             for _ in range(self.args.repeat):
                 replies.append(self.send(case))
@@ -238,7 +239,8 @@ class Harness:
             self.spin(0.5)
             self.new_goal()                    # a collision or goal ends the agent's episode
             answered = self.valid_steps(self.args.after)
-            self.spin(1.0)                         # a statistics period of the trainer
+            if {'trainer', 'sim'} & set(case.readers):   # a statistics period of the
+                self.spin(1.0)                     # trainer; the simulator logs as it steps
             alive = self.alive()
             said = {reader: self.tails[reader].new_complaints() for reader in case.readers}
             goes_on = {}
@@ -252,6 +254,9 @@ class Harness:
                         time.monotonic() < deadline:
                     self.valid_steps(2)
                 goes_on['trainer'] = bool(self.stats and self.stats.env_steps > env_steps)
+                if case.counted:                     # and it says so in its statistics
+                    goes_on[case.counted] = bool(
+                        self.stats and getattr(self.stats, case.counted) > count)
             if 'sim' in case.readers:
                 goes_on['sim'] = self.sim_works()
                 answers = [r for r in replies if r is not None]

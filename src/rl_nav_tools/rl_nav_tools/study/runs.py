@@ -12,7 +12,7 @@ import torch
 from rl_nav_agent.nodes.agent_params import PARAMS as AGENT, observation_config, task_config
 from rl_nav_agent.nodes.trainer_params import PARAMS as TRAINER, learner_config
 from rl_nav_agent.training.learner import ALGORITHMS, OFF_POLICY
-from rl_nav_common.param_table import check_values
+from rl_nav_common.param_table import check_values, defaults
 from rl_nav_tools.core_training import train
 
 
@@ -44,13 +44,23 @@ BASE = {'hidden': [128, 128], 'updates_per_step': 0.42, 'learning_starts': 2000,
         'n_steps': 1024, 'minibatch_size': 64, 'batch_size': 256}
 
 
+# the sparse reward's collision penalty in the study: with -1 a step and the default 10, a
+# crash in the first ten steps costs less than any episode that reaches a goal later, and
+# at the quick budget most sparse runs learned exactly that (80-100 % collisions). 100 is
+# the discounted cost of never arriving (1 / (1 - gamma) at gamma 0.99): a crash is never
+# cheaper than wandering on.
+SPARSE_COLLISION_PENALTY = 100.0
+
+
 def trainer_params(variant: Variant, tuned: dict | None = None, seed: int = 0) -> dict:
     """trainer_node's full parameter table for a variant (checked like the node checks)."""
-    p = {q.name: q.default for q in TRAINER}
+    p = defaults(TRAINER)
     p.update(BASE, **(tuned or {}))
     p.update(algorithm=variant.algorithm, her=variant.her, reward=variant.reward, seed=seed)
     if variant.her:
         p['n_step'] = 1                 # relabelled transitions are one-step
+    if variant.reward == 'sparse':      # HER relabels with the same penalty the agent gives
+        p['collision_penalty'] = SPARSE_COLLISION_PENALTY
     check_values(p, TRAINER)
     return p
 
@@ -61,8 +71,8 @@ def run(variant: Variant, seed: int, steps: int, eval_every: int, eval_episodes:
     steps and at the end (the final policy)."""
     torch.set_num_threads(1)
     p = trainer_params(variant, tuned, seed)
-    agent = {q.name: q.default for q in AGENT}
-    agent['reward'] = variant.reward
+    agent = defaults(AGENT)
+    agent.update(reward=variant.reward, collision_penalty=p['collision_penalty'])
     _, curve = train(learner_config(p), steps, observation_config(agent), seed=seed,
                      eval_every=eval_every, eval_episodes=eval_episodes,
                      task_cfg=task_config(agent), on_point=on_point)
