@@ -34,8 +34,8 @@ PRESETS = {
                                          'batch_size': 64, 'hidden': [32, 32]}},
     # make study STUDY=quick: within 30 minutes on two cores
     'quick': {'algorithms': list(ALGORITHMS), 'rewards': ['dense', 'sparse'], 'seeds': 2,
-              'steps': 25_000, 'evals': 5, 'eval_episodes': 20, 'trials': 4,
-              'search_steps': 8_000, 'search_evals': 2,
+              'steps': 16_000, 'evals': 4, 'eval_episodes': 20, 'trials': 4,
+              'search_steps': 6_000, 'search_evals': 2,
               'base': {'learning_starts': 1000, 'n_steps': 512}},
     # make study STUDY=full: hours
     'full': {'algorithms': list(ALGORITHMS), 'rewards': ['dense', 'sparse'], 'seeds': 3,
