@@ -144,7 +144,7 @@ def evaluate_gym(env, act, episodes=10, seed=10_000):
     return float(np.mean(total))
 
 
-def ours_pendulum(algorithm, seed):
+def ours_pendulum(algorithm, seed, obs_norm=True):
     env = gym.make('Pendulum-v1')
     scale = float(env.action_space.high[0])
     on_policy = algorithm in ON_POLICY
@@ -155,6 +155,8 @@ def ours_pendulum(algorithm, seed):
     settings.update(TRPO if algorithm in ('trpo', 'qprop') else {})
     cfg = LearnerConfig(algorithm=algorithm, **settings)
     learner = make_learner(cfg, 3, 1)
+    if on_policy and not obs_norm:       # raw observations, as stable-baselines3's
+        learner.algo.obs_rms = None
     policy = Policy(3, 1, seed=seed)
     if on_policy:
         policy.load(learner.new_policy_version())
@@ -210,6 +212,9 @@ def main():
     ap.add_argument('--seeds', type=int, default=2, help='Pendulum seeds per algorithm')
     ap.add_argument('--algorithms', default='sac,td3,ddpg,ppo')
     ap.add_argument('--skip-pendulum', action='store_true')
+    ap.add_argument('--no-obs-norm', action='store_true',
+                    help="Pendulum: rl_nav's on-policy learners without their running "
+                    'observation normalisation')
     ap.add_argument('--skip-e2e', action='store_true')
     ap.add_argument('--trainer-param', action='append', default=[],
                     help="name:=value for the end-to-end trainer (repeatable)")
@@ -231,7 +236,8 @@ def main():
         out['e2e_trainer_params'] = args.trainer_param
     if not args.skip_pendulum:
         for algorithm in args.algorithms.split(','):
-            mine = [ours_pendulum(algorithm, s) for s in range(args.seeds)]
+            mine = [ours_pendulum(algorithm, s, not args.no_obs_norm)
+                    for s in range(args.seeds)]
             out[f'pendulum_{algorithm}_return'] = round(float(np.mean(mine)), 1)
             out[f'pendulum_{algorithm}_returns'] = [round(r, 1) for r in mine]
             if 'sb3' not in out and algorithm != 'qprop':
