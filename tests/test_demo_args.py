@@ -33,3 +33,10 @@ def test_an_unknown_or_mistyped_agent_param_is_refused_with_the_reason():
         agent_overrides(['goal_tolerance:=-1'])
     with pytest.raises(SystemExit):
         parse(['--agent-param', 'nope:=1'])
+
+
+def test_a_stop_rule_of_no_windows_is_refused_before_anything_starts(capsys):
+    assert parse([]).hold_windows == 2
+    with pytest.raises(SystemExit):
+        parse(['--hold-windows', '0'])
+    assert '--hold-windows (0) must be at least 1' in capsys.readouterr().err

@@ -82,6 +82,9 @@ def parse(argv):
     ap.add_argument('--eval-only', action='store_true', help='no training: evaluate the '
                     "run folder's checkpoint (in --sim, then the other simulator)")
     args = ap.parse_args(argv)
+    if args.window < 1 or args.hold_windows < 1:   # refused now, not after the demonstrations
+        ap.error(f'--window ({args.window}) and --hold-windows ({args.hold_windows}) must be '
+                 'at least 1')
     try:
         args.agent_overrides = agent_overrides(args.agent_param)
     except ValueError as exc:
