@@ -10,11 +10,13 @@ import torch
 
 from rl_nav_agent.nodes.trainer_params import PARAMS
 from rl_nav_agent.training.learner import LearnerConfig
+from rl_nav_common.param_table import defaults
 from rl_nav_tools.core_training import train
+from rl_nav_tools.study.runs import SPARSE_COLLISION_PENALTY
 
-DEFAULTS = {p.name: p.default for p in PARAMS}
+DEFAULTS = defaults(PARAMS)
 # the HER test: the sparse task's collision penalty, the budget, and the floor
-HER_PENALTY, HER_STEPS, HER_FLOOR = 100.0, 20_000, 0.2
+HER_PENALTY, HER_STEPS, HER_FLOOR = SPARSE_COLLISION_PENALTY, 20_000, 0.2
 
 
 def two_processes():

@@ -8,7 +8,7 @@ import yaml
 from rosharness import RosProcess, wait_for
 
 from rl_nav_agent.nodes.trainer_params import PARAMS
-from rl_nav_common.param_table import check_values
+from rl_nav_common.param_table import check_values, defaults
 
 pytestmark = pytest.mark.ros
 
@@ -32,7 +32,7 @@ def test_tiny_study_tunes_runs_every_variant_and_writes_loadable_parameters(tmp_
         values = yaml.safe_load((out / 'tuned' / f'{algorithm}.yaml').read_text())
         tuned = values['/**']['ros__parameters']
         assert tuned['algorithm'] == algorithm and 'learning_rate' in tuned
-        check_values({**{p.name: p.default for p in PARAMS}, **tuned}, PARAMS)
+        check_values({**defaults(PARAMS), **tuned}, PARAMS)
     # the node itself loads the file
     trainer = RosProcess('rl_nav_agent', 'trainer_node', ros_args=[
         '--params-file', str(out / 'tuned' / 'ppo.yaml'), '-p', f"run_dir:={tmp_path / 'run'}"])
@@ -50,8 +50,9 @@ def test_sparse_variants_penalise_a_collision_more_than_never_arriving():
     from rl_nav_tools.study.runs import SPARSE_COLLISION_PENALTY, Variant, trainer_params
     dense = trainer_params(Variant('sac', False, 'dense'))
     sparse = trainer_params(Variant('sac', True, 'sparse'))
-    assert dense['collision_penalty'] == {p.name: p.default for p in PARAMS}['collision_penalty']
-    # HER relabels with the penalty the agent gives (the trainer's copy of it)
+    assert dense['collision_penalty'] == defaults(PARAMS)['collision_penalty']
+    # HER relabels with the penalty the agent gives (the trainer's copy of it), at least the
+    # discounted cost of never arriving at the trainer's default discount
     assert sparse['collision_penalty'] == SPARSE_COLLISION_PENALTY
-    assert SPARSE_COLLISION_PENALTY >= 1.0 / (1.0 - 0.99)   # at least never arriving, discounted
+    assert SPARSE_COLLISION_PENALTY >= 1.0 / (1.0 - defaults(PARAMS)['gamma']) - 1e-6
     assert sparse['n_step'] == 1 and sparse['reward'] == 'sparse'
