@@ -44,15 +44,3 @@ def test_tiny_study_tunes_runs_every_variant_and_writes_loadable_parameters(tmp_
     assert again.wait(timeout=400) == 0, again.output()[-3000:]
     searches = json.loads((out / 'study.json').read_text())['searches']
     assert searches[0]['algorithm'] == 'sac' and searches[0]['trials'] == 2
-
-
-def test_sparse_variants_penalise_a_collision_more_than_never_arriving():
-    from rl_nav_tools.study.runs import SPARSE_COLLISION_PENALTY, Variant, trainer_params
-    dense = trainer_params(Variant('sac', False, 'dense'))
-    sparse = trainer_params(Variant('sac', True, 'sparse'))
-    assert dense['collision_penalty'] == defaults(PARAMS)['collision_penalty']
-    # HER relabels with the penalty the agent gives (the trainer's copy of it), at least the
-    # discounted cost of never arriving at the trainer's default discount
-    assert sparse['collision_penalty'] == SPARSE_COLLISION_PENALTY
-    assert SPARSE_COLLISION_PENALTY >= 1.0 / (1.0 - defaults(PARAMS)['gamma']) - 1e-6
-    assert sparse['n_step'] == 1 and sparse['reward'] == 'sparse'

@@ -6,6 +6,7 @@ where it was; the best trial's parameters are written as a parameters YAML for
 from __future__ import annotations
 
 import pathlib
+import zlib
 
 import yaml
 
@@ -32,6 +33,15 @@ def space(trial, algorithm: str) -> dict:
     return p
 
 
+def sampler_settings(algorithm: str, trials: int, seed: int = 0) -> dict:
+    """TPE's seed and start-up trials for one algorithm's search. The seed differs per
+    algorithm (a stable hash of its name), so that searches with the same space do not
+    start from the same random points; half the trials (at most Optuna's default 10, at
+    least 1) are random start-up trials, so that a short search still gets TPE trials."""
+    return {'seed': seed + zlib.crc32(algorithm.encode()) % 100_000,
+            'n_startup_trials': max(1, min(10, trials // 2))}
+
+
 def tune(algorithm: str, storage: pathlib.Path, trials: int, steps: int, evals: int,
          eval_episodes: int, seed: int = 0, base: dict | None = None) -> dict:
     """Run (or resume) the search of one algorithm; returns the best trial's parameters
@@ -41,7 +51,8 @@ def tune(algorithm: str, storage: pathlib.Path, trials: int, steps: int, evals: 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.create_study(
         study_name=f'rl_nav_{algorithm}', storage=f'sqlite:///{storage}', load_if_exists=True,
-        direction='maximize', sampler=optuna.samplers.TPESampler(seed=seed),
+        direction='maximize',
+        sampler=optuna.samplers.TPESampler(**sampler_settings(algorithm, trials, seed)),
         pruner=optuna.pruners.MedianPruner(n_startup_trials=2, n_warmup_steps=1))
     done = len([t for t in study.trials if t.state.is_finished()])
 

@@ -1,0 +1,49 @@
+"""make study's pieces that need no ROS process: the search's sampler settings and the
+sparse variants' reward."""
+
+import optuna
+
+from rl_nav_agent.nodes.trainer_params import PARAMS
+from rl_nav_common.param_table import defaults
+from rl_nav_tools.study.search import sampler_settings, space
+
+
+def first_points(algorithm: str, trials: int) -> list[dict]:
+    """The first `trials` points TPE offers an algorithm's search (a constant objective)."""
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = optuna.create_study(
+        direction='maximize',
+        sampler=optuna.samplers.TPESampler(**sampler_settings(algorithm, trials)))
+    points = []
+    for _ in range(trials):
+        trial = study.ask()
+        points.append(space(trial, algorithm))
+        study.tell(trial, 0.0)
+    return points
+
+
+def test_searches_of_the_same_space_start_from_different_points():
+    # SAC, TD3 and DDPG share the off-policy space; with one sampler seed for all they were
+    # offered the same points
+    sac, td3, ddpg = (first_points(a, 4) for a in ('sac', 'td3', 'ddpg'))
+    assert sac[0] != td3[0] and sac[0] != ddpg[0] and td3[0] != ddpg[0]
+    assert first_points('sac', 4) == sac          # and each is reproducible
+
+
+def test_short_searches_still_get_tpe_trials():
+    assert sampler_settings('sac', 4)['n_startup_trials'] == 2
+    assert sampler_settings('sac', 1)['n_startup_trials'] == 1
+    assert sampler_settings('sac', 20)['n_startup_trials'] == 10   # Optuna's default
+    assert sampler_settings('sac', 4, seed=1)['seed'] == sampler_settings('sac', 4)['seed'] + 1
+
+
+def test_sparse_variants_penalise_a_collision_more_than_never_arriving():
+    from rl_nav_tools.study.runs import SPARSE_COLLISION_PENALTY, Variant, trainer_params
+    dense = trainer_params(Variant('sac', False, 'dense'))
+    sparse = trainer_params(Variant('sac', True, 'sparse'))
+    assert dense['collision_penalty'] == defaults(PARAMS)['collision_penalty']
+    # HER relabels with the penalty the agent gives (the trainer's copy of it), at least the
+    # discounted cost of never arriving at the trainer's default discount
+    assert sparse['collision_penalty'] == SPARSE_COLLISION_PENALTY
+    assert SPARSE_COLLISION_PENALTY >= 1.0 / (1.0 - defaults(PARAMS)['gamma']) - 1e-6
+    assert sparse['n_step'] == 1 and sparse['reward'] == 'sparse'
