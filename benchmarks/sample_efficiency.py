@@ -53,6 +53,8 @@ def main():
     ap.add_argument('--bc', type=float, default=0.0, help='behaviour-cloning weight')
     ap.add_argument('--bc-updates', type=int, default=20_000)
     ap.add_argument('--step-cost', type=float, default=TaskConfig().step_cost)
+    ap.add_argument('--collision-penalty', type=float,
+                    default=TaskConfig().collision_penalty)
     ap.add_argument('--proximity-penalty', type=float, default=0.0)
     ap.add_argument('--proximity-distance', type=float,
                     default=TaskConfig().proximity_distance)
@@ -85,7 +87,8 @@ def main():
                         policy_averaging=args.policy_averaging, crossq=args.crossq,
                         policy_delay=args.policy_delay)
     obs_cfg = ObservationConfig(sectors=args.sectors, time_feature=args.time_feature)
-    task_cfg = TaskConfig(step_cost=args.step_cost, proximity_penalty=args.proximity_penalty,
+    task_cfg = TaskConfig(step_cost=args.step_cost, collision_penalty=args.collision_penalty,
+                          proximity_penalty=args.proximity_penalty,
                           proximity_distance=args.proximity_distance,
                           min_linear_velocity=args.min_linear_velocity,
                           shield_radius=args.shield_radius,
