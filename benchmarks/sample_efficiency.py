@@ -43,6 +43,8 @@ def main():
     ap.add_argument('--learning-starts', type=int, default=2000)
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--sectors', type=int, default=20, help='lidar sectors in the observation')
+    ap.add_argument('--fov', type=float, default=ObservationConfig().fov,
+                    help='arc the sectors cover, rad, centred ahead (agent sector_fov)')
     ap.add_argument('--eval-every', type=int, default=20_000)
     ap.add_argument('--eval-episodes', type=int, default=50)
     ap.add_argument('--demos', type=int, default=0,
@@ -86,7 +88,8 @@ def main():
                         bc_weight=args.bc, bc_updates=args.bc_updates,
                         policy_averaging=args.policy_averaging, crossq=args.crossq,
                         policy_delay=args.policy_delay)
-    obs_cfg = ObservationConfig(sectors=args.sectors, time_feature=args.time_feature)
+    obs_cfg = ObservationConfig(sectors=args.sectors, fov=args.fov,
+                                time_feature=args.time_feature)
     task_cfg = TaskConfig(step_cost=args.step_cost, collision_penalty=args.collision_penalty,
                           proximity_penalty=args.proximity_penalty,
                           proximity_distance=args.proximity_distance,

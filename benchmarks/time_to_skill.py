@@ -8,7 +8,8 @@ for rl_nav through ROS and for stable-baselines3 SAC in one process, on the same
   process listens to the latched policy_weights topic and keeps the policy current at
   every `--every` seconds after the demo started, and the final one.
 - stable-baselines3: SAC on rl_nav_tools.gym_task.NavTaskEnv (the agent's own observation,
-  reward and episode code over the same simulator core), the same network ([128, 128]),
+  reward and episode code over the same simulator core, with the demo's agent parameters:
+  its lidar sectors over the front 270 degrees), the same network ([128, 128]),
   batch 256, learning_starts 2000, both cores (torch threads 2), SB3's other defaults
   (one update per step); its actor is copied every `--every` seconds of training time.
 - Afterwards (not on the clock), each kept policy is evaluated, deterministic, on the
@@ -38,12 +39,20 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 MARKS = (0.8, 0.9, 0.95)
 
 
-def evaluate_actor(act, episodes: int) -> dict:
+def demo_configs(args):
+    """(ObservationConfig, TaskConfig) of the demo's agent with these --demo-args: the task
+    both systems learn and are evaluated on."""
+    from rl_nav_tools.demo import agent_configs, parse
+    return agent_configs(parse(args.demo_args.split()).agent_overrides)
+
+
+def evaluate_actor(act, episodes: int, configs) -> dict:
     """Success / collision of act(obs) -> action on the first held-out seeds."""
     from rl_nav_agent.core import outcomes
     from rl_nav_common.episodes import eval_seeds
     from rl_nav_tools.nav_task import NavTask
-    env = NavTask(seed=12345)
+    obs_cfg, task_cfg = configs
+    env = NavTask(seed=12345, obs_cfg=obs_cfg, task_cfg=task_cfg)
     counts = {outcomes.GOAL: 0, outcomes.COLLISION: 0, outcomes.TIMEOUT: 0}
     for seed in eval_seeds(episodes):
         obs, done = env.reset(seed), False
@@ -108,7 +117,7 @@ def run_rl_nav(args) -> list:
         point = {'system': 'rl_nav', 'wall_s': wall, 'policy_version': msg.version,
                  'updates': msg.gradient_steps, 'env_steps': msg.env_steps,
                  **evaluate_actor(lambda o: policy.act(o, deterministic=True)[0],
-                                  args.eval_episodes)}
+                                  args.eval_episodes, demo_configs(args))}
         print(json.dumps(point), flush=True)
         points.append(point)
     return points
@@ -142,7 +151,8 @@ def run_sb3(args) -> list:
                 self.mark += args.every
             return self.clock() < args.sb3_budget
 
-    env = NavTaskEnv(seed=args.seed)
+    obs_cfg, task_cfg = demo_configs(args)          # the demo's observation and task
+    env = NavTaskEnv(seed=args.seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
     model = SAC('MlpPolicy', env, policy_kwargs={'net_arch': [128, 128]}, batch_size=256,
                 learning_starts=2000, seed=args.seed, device='cpu', verbose=0)
     snaps = Snapshots()
@@ -155,7 +165,7 @@ def run_sb3(args) -> list:
         model.policy.actor.load_state_dict(state)
         point = {'system': 'sb3_sac', 'wall_s': wall, 'env_steps': steps,
                  **evaluate_actor(lambda o: model.predict(o, deterministic=True)[0],
-                                  args.eval_episodes)}
+                                  args.eval_episodes, demo_configs(args))}
         print(json.dumps(point), flush=True)
         points.append(point)
     return points

@@ -24,6 +24,7 @@ from rl_nav_agent.core.policy import Policy  # noqa: E402
 from rl_nav_agent.training.checkpoint import load_checkpoint  # noqa: E402
 from rl_nav_agent.training.learner import LearnerBase  # noqa: E402
 from rl_nav_tools.core_training import evaluate  # noqa: E402
+from rl_nav_tools.demo import run_configs  # noqa: E402
 
 WORLDS = ('random_obstacles', 'maze', 'warehouse', 'moving_obstacles')
 
@@ -42,8 +43,9 @@ def main():
             load_checkpoint(pathlib.Path(run) / 'checkpoint.pt'))
         policy = Policy(bundle.obs_dim, bundle.act_dim)
         policy.load(bundle)
+        obs_cfg, task_cfg = run_configs(run)     # the observation it was trained with
         for world in worlds:
-            result = evaluate(policy, args.episodes, world=world)
+            result = evaluate(policy, args.episodes, obs_cfg, world=world, task_cfg=task_cfg)
             print(json.dumps({'run': run, 'world': world, 'episodes': args.episodes,
                               **result}), flush=True)
             rows.setdefault(run, {})[world] = result

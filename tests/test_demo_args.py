@@ -4,21 +4,41 @@ configurations derived from it)."""
 
 import pytest
 
-from rl_nav_tools.demo import agent_configs, agent_overrides, parse, ros_params
+import math
+
+from rl_nav_tools.demo import AGENT_DEFAULTS, agent_configs, agent_overrides, parse
+from rl_nav_tools.demo import ros_params, trained_overrides
 
 
 def test_agent_params_are_parsed_typed_and_passed_on():
     args = parse(['--agent-param', 'time_feature:=true',
                   '--agent-param', 'min_linear_velocity:=-0.25',
                   '--agent-param', 'max_steps:=300'])
-    assert args.agent_overrides == {'time_feature': True, 'min_linear_velocity': -0.25,
-                                    'max_steps': 300}
+    assert args.agent_overrides == {**AGENT_DEFAULTS, 'time_feature': True,
+                                    'min_linear_velocity': -0.25, 'max_steps': 300}
     obs_cfg, task_cfg = agent_configs(args.agent_overrides)
     assert obs_cfg.time_feature and obs_cfg.dim == 26
     assert task_cfg.min_linear_velocity == -0.25 and task_cfg.max_steps == 300
     assert ros_params(args.agent_overrides) == [
-        '-p', 'time_feature:=true', '-p', 'min_linear_velocity:=-0.25', '-p', 'max_steps:=300']
-    assert agent_configs({})[0].dim == 25 and parse([]).agent_overrides == {}
+        '-p', f'sector_fov:={1.5 * math.pi!r}', '-p', 'time_feature:=true',
+        '-p', 'min_linear_velocity:=-0.25', '-p', 'max_steps:=300']
+    assert agent_configs({})[0].dim == 25 and parse([]).agent_overrides == AGENT_DEFAULTS
+
+
+def test_the_demo_sees_the_front_270_degrees_unless_told_otherwise():
+    assert agent_configs(parse([]).agent_overrides)[0].fov == pytest.approx(1.5 * math.pi)
+    full = parse(['--agent-param', 'sector_fov:=6.283185307179586'])
+    assert agent_configs(full.agent_overrides)[0].fov == pytest.approx(2 * math.pi)
+
+
+def test_eval_only_uses_the_observation_the_run_was_trained_with():
+    old_run = {'demo_args': {'agent_overrides': {}}}            # agent_node's defaults then
+    tf_run = {'demo_args': {'agent_overrides': {'time_feature': True}}}
+    assert trained_overrides(parse(['--eval-only']), old_run) == {}
+    assert trained_overrides(parse(['--eval-only']), tf_run) == {'time_feature': True}
+    given = parse(['--eval-only', '--agent-param', 'sector_fov:=3.0'])
+    assert trained_overrides(given, tf_run) == {'sector_fov': 3.0}   # what was asked for
+    assert trained_overrides(parse(['--eval-only']), {}) == AGENT_DEFAULTS   # no summary
 
 
 def test_an_unknown_or_mistyped_agent_param_is_refused_with_the_reason():

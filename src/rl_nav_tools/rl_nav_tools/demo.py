@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import collections
 import json
+import math
 import os
 import pathlib
 import random
@@ -37,6 +38,11 @@ from rl_nav_tools.stop_rule import StopRule
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 SIMULATORS = ('sim_node', 'kinematic_sim')
 WORLDS = ('random_obstacles', 'maze', 'warehouse', 'moving_obstacles')
+# agent_node parameters the demo sets unless --agent-param does: the 20 lidar sectors over
+# the front 270 degrees (13.5 degrees each, the arc kinematic_sim's lidar covers) instead of
+# the full circle (docs/LEARNING.md: through ROS, seed 0 evaluated at 94 / 4 % in sim_node
+# and 92 / 4 % in kinematic_sim against 87 / 10 % and 82 / 10 % with the full circle)
+AGENT_DEFAULTS = {'sector_fov': 1.5 * math.pi}
 THRESHOLDS = (0.8, 0.9, 0.95)     # rolling success marks whose first time summary.json gives
 
 
@@ -76,7 +82,9 @@ def parse(argv):
     ap.add_argument('--agent-param', action='append', default=[], metavar='NAME:=VALUE',
                     help="an agent_node parameter for training and every evaluation, e.g. "
                     "time_feature:=true (repeatable); the demonstrations and the core's "
-                    'unseen-world evaluation use the same observation and task')
+                    'unseen-world evaluation use the same observation and task. The demo '
+                    f'sets {AGENT_DEFAULTS} unless given here; --eval-only takes the '
+                    "training run's (its summary.json) unless given here")
     ap.add_argument('--progress-every', type=float, default=5.0, help='seconds')
     ap.add_argument('--fresh', action='store_true', help='ignore an existing checkpoint')
     ap.add_argument('--eval-only', action='store_true', help='no training: evaluate the '
@@ -86,10 +94,19 @@ def parse(argv):
         ap.error(f'--window ({args.window}) and --hold-windows ({args.hold_windows}) must be '
                  'at least 1')
     try:
-        args.agent_overrides = agent_overrides(args.agent_param)
+        args.agent_overrides = {**AGENT_DEFAULTS, **agent_overrides(args.agent_param)}
     except ValueError as exc:
         ap.error(str(exc))
     return args
+
+
+def trained_overrides(args, summary: dict) -> dict:
+    """--eval-only: the agent parameters to evaluate with. Those the training run used (its
+    summary's demo_args; a run without them used agent_node's defaults), unless
+    --agent-param gave any: a policy is evaluated with the observation it was trained on."""
+    if args.agent_param or 'demo_args' not in summary:
+        return args.agent_overrides
+    return dict(summary['demo_args'].get('agent_overrides', {}))
 
 
 def agent_overrides(items) -> dict:
@@ -122,6 +139,13 @@ def agent_configs(overrides: dict):
     from rl_nav_common.param_table import defaults
     table = {**defaults(PARAMS), **overrides}
     return observation_config(table), task_config(table)
+
+
+def run_configs(run: pathlib.Path):
+    """(ObservationConfig, TaskConfig) a demo run folder's policy was trained with (its
+    summary.json's agent parameters; a run without them used agent_node's defaults)."""
+    summary = json.loads((pathlib.Path(run) / 'summary.json').read_text())
+    return agent_configs(summary.get('demo_args', {}).get('agent_overrides', {}))
 
 
 def ros_params(overrides: dict) -> list[str]:
@@ -297,6 +321,7 @@ def main(argv=None):
         summary = json.loads((run / 'summary.json').read_text())
         for key in ('eval', 'cross_eval', 'unseen_worlds', 'examples'):   # redone now
             summary.pop(key, None)
+        args.agent_overrides = trained_overrides(args, summary)
     summary.update({'world': args.world, 'algorithm': 'sac', 'eval_simulator': args.sim,
                     'ros_domain_id': int(os.environ['ROS_DOMAIN_ID'])})
     summary['demo_args' if not args.eval_only else 'eval_args'] = vars(args)
