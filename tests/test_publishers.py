@@ -110,13 +110,16 @@ def test_trainer_counts_each_publisher_and_keeps_one_layout(ros_probe, tmp_path)
         pub.publish(batch('hostB/agent', 0, 10))
         pub.publish(batch('hostB/agent', 15, 10))          # 5 lost from host B only
         pub.publish(batch('hostC/agent', 0, 20, layout='s21r3.5g10f6.2832t0'))
-        got = wait_for(lambda: [s for s in list(stats) if len(s.publishers) == 2
-                                and s.env_steps == 50], 30.0, message='both publishers')
+        # host C's batch may be taken a tick after the others: wait for statistics that
+        # have seen all four batches (every transition either counted or dropped)
+        got = wait_for(lambda: [s for s in list(stats) if len(s.publishers) >= 2
+                                and s.env_steps + s.transitions_dropped >= 70], 30.0,
+                       message='all four batches taken')
         s = got[-1]
         assert list(s.publishers) == ['hostA/agent', 'hostB/agent']
         assert list(s.publisher_transitions) == [30, 20]
         assert list(s.publisher_lost) == [0, 5] and s.transitions_lost == 5
-        assert s.transitions_dropped >= 20                   # host C's other layout
+        assert s.env_steps == 50 and s.transitions_dropped >= 20   # host C's other layout
         w = wait_for(lambda: list(weights), 30.0, message='policy weights')[-1]
         assert w.observation_layout == LAYOUT and w.trainer_id.endswith('/trainer')
     finally:
