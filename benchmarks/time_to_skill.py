@@ -110,14 +110,14 @@ def run_rl_nav(args) -> list:
     log.close()
     node.destroy_node()
     rclpy.shutdown(context=context)
-    points = []
+    points, configs = [], demo_configs(args)
     for wall, msg in kept:
         policy = Policy(msg.observation_dim, msg.action_dim)
         policy.load(msg_to_bundle(msg))
         point = {'system': 'rl_nav', 'wall_s': wall, 'policy_version': msg.version,
                  'updates': msg.gradient_steps, 'env_steps': msg.env_steps,
                  **evaluate_actor(lambda o: policy.act(o, deterministic=True)[0],
-                                  args.eval_episodes, demo_configs(args))}
+                                  args.eval_episodes, configs)}
         print(json.dumps(point), flush=True)
         points.append(point)
     return points
@@ -151,8 +151,8 @@ def run_sb3(args) -> list:
                 self.mark += args.every
             return self.clock() < args.sb3_budget
 
-    obs_cfg, task_cfg = demo_configs(args)          # the demo's observation and task
-    env = NavTaskEnv(seed=args.seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
+    configs = demo_configs(args)                    # the demo's observation and task
+    env = NavTaskEnv(seed=args.seed, obs_cfg=configs[0], task_cfg=configs[1])
     model = SAC('MlpPolicy', env, policy_kwargs={'net_arch': [128, 128]}, batch_size=256,
                 learning_starts=2000, seed=args.seed, device='cpu', verbose=0)
     snaps = Snapshots()
@@ -165,7 +165,7 @@ def run_sb3(args) -> list:
         model.policy.actor.load_state_dict(state)
         point = {'system': 'sb3_sac', 'wall_s': wall, 'env_steps': steps,
                  **evaluate_actor(lambda o: model.predict(o, deterministic=True)[0],
-                                  args.eval_episodes, demo_configs(args))}
+                                  args.eval_episodes, configs)}
         print(json.dumps(point), flush=True)
         points.append(point)
     return points

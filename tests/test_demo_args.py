@@ -2,9 +2,9 @@
 demonstrations and the core's unseen-world evaluation (no ROS here: the parsing and the
 configurations derived from it)."""
 
-import pytest
-
 import math
+
+import pytest
 
 from rl_nav_tools.demo import AGENT_DEFAULTS, agent_configs, agent_overrides, parse
 from rl_nav_tools.demo import ros_params, trained_overrides

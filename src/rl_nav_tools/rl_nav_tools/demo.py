@@ -40,8 +40,9 @@ SIMULATORS = ('sim_node', 'kinematic_sim')
 WORLDS = ('random_obstacles', 'maze', 'warehouse', 'moving_obstacles')
 # agent_node parameters the demo sets unless --agent-param does: the 20 lidar sectors over
 # the front 270 degrees (13.5 degrees each, the arc kinematic_sim's lidar covers) instead of
-# the full circle (docs/LEARNING.md: through ROS, seed 0 evaluated at 94 / 4 % in sim_node
-# and 92 / 4 % in kinematic_sim against 87 / 10 % and 82 / 10 % with the full circle)
+# the full circle (docs/MEASURED.md: three seeds through ROS, 91.7 / 3.7 % success /
+# collision in sim_node and 91.3 / 3.7 % in kinematic_sim, against 89.0 / 5.0 and
+# 83.0 / 5.7 with the full circle)
 AGENT_DEFAULTS = {'sector_fov': 1.5 * math.pi}
 THRESHOLDS = (0.8, 0.9, 0.95)     # rolling success marks whose first time summary.json gives
 
@@ -106,7 +107,13 @@ def trained_overrides(args, summary: dict) -> dict:
     --agent-param gave any: a policy is evaluated with the observation it was trained on."""
     if args.agent_param or 'demo_args' not in summary:
         return args.agent_overrides
-    return dict(summary['demo_args'].get('agent_overrides', {}))
+    return summary_overrides(summary)
+
+
+def summary_overrides(summary: dict) -> dict:
+    """The agent parameters a run was trained with, from its summary.json (a run without
+    them used agent_node's defaults)."""
+    return dict(summary.get('demo_args', {}).get('agent_overrides', {}))
 
 
 def agent_overrides(items) -> dict:
@@ -144,8 +151,8 @@ def agent_configs(overrides: dict):
 def run_configs(run: pathlib.Path):
     """(ObservationConfig, TaskConfig) a demo run folder's policy was trained with (its
     summary.json's agent parameters; a run without them used agent_node's defaults)."""
-    summary = json.loads((pathlib.Path(run) / 'summary.json').read_text())
-    return agent_configs(summary.get('demo_args', {}).get('agent_overrides', {}))
+    return agent_configs(summary_overrides(
+        json.loads((pathlib.Path(run) / 'summary.json').read_text())))
 
 
 def ros_params(overrides: dict) -> list[str]:
