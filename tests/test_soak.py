@@ -24,7 +24,8 @@ def test_a_minute_of_training_holds_the_soak_criteria(tmp_path):
     assert code == 0, soak.output()[-3000:]
     assert len(report['samples']) >= 20
     assert report['transitions_sent'] > 5_000 and report['sequence_gaps'] == 0
-    assert report['transitions_received'] >= 0.95 * report['transitions_sent']
+    # counted after the agent stopped and the trainer's statistics caught up: all of them
+    assert report['transitions_received'] >= report['transitions_sent']
     assert report['checkpoint_writes'] >= 1 and report['gradient_steps'] > 1000
     assert len(report['bag_splits']) >= 2                  # 4 MB splits: several
     assert all(s['messages'] > 0 for s in report['bag_splits'])

@@ -11,8 +11,10 @@ At the end it stops every process, reads every bag split back, and writes
 
   - RSS growth after the warm-up (the first --warmup-minutes, default a fifth of the run
     up to 10 min) under --max-rss-growth (10 %) for every process;
-  - no transition lost between agent and trainer (no sequence gap seen here, and none
-    counted by the trainer);
+  - no transition lost between agent and trainer: no sequence gap seen here, none counted
+    by the trainer, and, once the agent has stopped and the trainer's statistics have
+    caught up (--drain-timeout), every transition seen here taken by the trainer (into its
+    buffer, or dropped and counted);
   - no process exited or was restarted during the run, and each stopped cleanly;
   - every bag split readable (rosbags), with the message count of each.
 """
@@ -52,6 +54,24 @@ def plot_rss(samples: list[dict], names, warmup_s: float, path: pathlib.Path):
     plt.close(fig)
 
 
+def received(stats) -> int:
+    """Transitions the trainer has taken: into its buffer, or dropped and counted."""
+    return stats.env_steps + stats.transitions_dropped if stats is not None else 0
+
+
+def drain(monitor: Watch, timeout: float) -> dict:
+    """Spin until the trainer's statistics account for every transition sent (the
+    publishers have stopped), or timeout seconds; what was counted then."""
+    start = time.monotonic()
+    while (received(monitor.stats) < monitor.sent
+           and time.monotonic() - start < timeout):
+        monitor.spin(0.2)
+    return {'transitions_sent': monitor.sent, 'transitions_received': received(monitor.stats),
+            'sequence_gaps': monitor.gaps,
+            'trainer_lost': monitor.stats.transitions_lost if monitor.stats else 0,
+            'waited_s': round(time.monotonic() - start, 1)}
+
+
 def run(args) -> dict:
     out = pathlib.Path(args.out)
     if out.exists():
@@ -64,6 +84,7 @@ def run(args) -> dict:
     monitor = Watch('soak_monitor')
     checkpoint = out / 'trainer' / 'checkpoint.pt'
     samples, events = [], []
+    drained = {}
     try:
         launcher.start('sim', 'rl_nav_sim', 'sim_node', ros_args=[
             '-p', f'seed:={args.seed}', '-p', f'n_robots:={args.robots}'], nice=5)
@@ -111,7 +132,7 @@ def run(args) -> dict:
                 'episodes_per_s': round((monitor.episodes - last['episodes']) / dt, 2),
                 'env_steps_per_s': round((env_steps - last['env_steps']) / dt, 1),
                 'transitions_sent': monitor.sent, 'sequence_gaps': monitor.gaps,
-                'transitions_received': env_steps + (stats.transitions_dropped if stats else 0),
+                'transitions_received': received(stats),
                 'trainer_lost': stats.transitions_lost if stats else 0,
                 'buffer_size': stats.buffer_size if stats else 0,
                 'gradient_steps': stats.gradient_steps if stats else 0,
@@ -130,8 +151,13 @@ def run(args) -> dict:
                 print(f"soak: [{t / 60:5.1f} min] rss {rss} cpu {cpu} steps/s "
                       f"{sample['env_steps_per_s']} sent {monitor.sent} gaps {monitor.gaps} "
                       f"success {sample['success_rate']}", flush=True)
-        codes = {}
-        for name in ('agent', 'trainer', 'recorder', 'sim'):
+        # the agent stops first; then the trainer's statistics (every stats_period) are
+        # waited for until they account for every transition seen on the topic, so that
+        # 'received' is compared with 'sent' once nothing is in flight
+        monitor.spin(0.5)
+        codes = {'agent': launcher.stop('agent')}
+        drained = drain(monitor, args.drain_timeout)
+        for name in ('trainer', 'recorder', 'sim'):
             monitor.spin(0.5)
             codes[name] = launcher.stop(name)
     finally:
@@ -148,8 +174,9 @@ def run(args) -> dict:
     criteria = {
         'rss_growth_after_warmup_below': bool(after) and all(
             g < args.max_rss_growth for g in growth.values()),
-        'no_transition_lost': bool(samples) and final['sequence_gaps'] == 0
-        and final['trainer_lost'] == 0,
+        'no_transition_lost': bool(drained) and drained['sequence_gaps'] == 0
+        and drained['trainer_lost'] == 0
+        and drained['transitions_received'] >= drained['transitions_sent'],
         'no_process_restarted': not events and all(c == 0 for c in codes.values()),
         'every_bag_split_readable': bool(splits) and all(s['readable'] for s in splits)}
     report = {'minutes': args.minutes, 'sample_s': args.sample, 'warmup_s': warmup,
@@ -160,10 +187,12 @@ def run(args) -> dict:
               'mean_cpu_percent': {n: round(sum(s['cpu_percent'][n] for s in samples)
                                             / len(samples), 1) for n in names} if samples
               else {},
-              'transitions_sent': final.get('transitions_sent'),
-              'transitions_received': final.get('transitions_received'),
-              'sequence_gaps': final.get('sequence_gaps'),
-              'trainer_lost': final.get('trainer_lost'),
+              # counted once the agent had stopped and the trainer had taken the rest
+              'transitions_sent': drained.get('transitions_sent'),
+              'transitions_received': drained.get('transitions_received'),
+              'sequence_gaps': drained.get('sequence_gaps'),
+              'trainer_lost': drained.get('trainer_lost'),
+              'drain_waited_s': drained.get('waited_s'),
               'gradient_steps': final.get('gradient_steps'),
               'final_success_rate': final.get('success_rate'),
               'checkpoint_writes': final.get('checkpoint_writes'),
@@ -186,6 +215,9 @@ def main(argv=None):
     ap.add_argument('--robots', type=int, default=1)
     ap.add_argument('--split-mb', type=int, default=64, help='bag split size, MB')
     ap.add_argument('--seed', type=int, default=0)
+    ap.add_argument('--drain-timeout', type=float, default=30.0,
+                    help='seconds to wait, once the agent has stopped, for the trainer to '
+                    'account for every transition sent')
     ap.add_argument('--progress', action='store_true', help='a line per sample')
     args = ap.parse_args(sys.argv[1:] if argv is None else argv)
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
