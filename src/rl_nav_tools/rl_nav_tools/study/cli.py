@@ -32,11 +32,14 @@ PRESETS = {
              'evals': 2, 'eval_episodes': 3, 'trials': 2, 'search_steps': 600,
              'search_evals': 2, 'base': {'learning_starts': 200, 'n_steps': 256,
                                          'batch_size': 64, 'hidden': [32, 32]}},
-    # make study STUDY=quick: within 30 minutes on two cores
+    # make study STUDY=quick: within 30 minutes on two cores, also on a day the VM runs at
+    # 0.7 of its speed (16,000 steps and 6,000-step searches at [128, 128] took 32.8 min on
+    # such a day). [64, 64] costs 0.7 of [128, 128] per update; in the core, given 1.4x the
+    # updates, it learned as well (docs/LEARNING.md)
     'quick': {'algorithms': list(ALGORITHMS), 'rewards': ['dense', 'sparse'], 'seeds': 2,
-              'steps': 16_000, 'evals': 4, 'eval_episodes': 20, 'trials': 4,
-              'search_steps': 6_000, 'search_evals': 2,
-              'base': {'learning_starts': 1000, 'n_steps': 512}},
+              'steps': 14_000, 'evals': 4, 'eval_episodes': 20, 'trials': 4,
+              'search_steps': 5_000, 'search_evals': 2,
+              'base': {'learning_starts': 1000, 'n_steps': 512, 'hidden': [64, 64]}},
     # make study STUDY=full: hours
     'full': {'algorithms': list(ALGORITHMS), 'rewards': ['dense', 'sparse'], 'seeds': 3,
              'steps': 100_000, 'evals': 10, 'eval_episodes': 50, 'trials': 20,
