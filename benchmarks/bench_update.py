@@ -26,7 +26,8 @@ from rl_nav_agent.algorithms.sac import SAC, SACConfig  # noqa: E402
 
 OBS, ACT = 25, 2
 VARIANTS = {'sac': {}, 'delay3': {'policy_delay': 3}, 'crossq': {'crossq': True},
-            'crossq_delay3': {'crossq': True, 'policy_delay': 3}}   # SACConfig fields
+            'crossq_delay3': {'crossq': True, 'policy_delay': 3},
+            'tqc': {'quantiles': 25}}                                 # SACConfig fields
 
 
 def filled_buffer(n=20_000):

@@ -69,6 +69,10 @@ def main():
                     help='also evaluate the sampled (not only the mean) policy')
     ap.add_argument('--crossq', action='store_true',
                     help='SAC with CrossQ critics (batch normalisation, no target network)')
+    ap.add_argument('--quantiles', type=int, default=0,
+                    help='SAC: TQC quantile critics with this many quantiles (0 = off)')
+    ap.add_argument('--quantiles-dropped', type=int, default=2,
+                    help='TQC: largest target quantiles dropped per critic')
     ap.add_argument('--policy-delay', type=int, default=1,
                     help='SAC: critic updates per actor update')
     ap.add_argument('--time-feature', action='store_true',
@@ -87,7 +91,8 @@ def main():
                         n_step=args.n_step, demo_fraction=args.demo_fraction,
                         bc_weight=args.bc, bc_updates=args.bc_updates,
                         policy_averaging=args.policy_averaging, crossq=args.crossq,
-                        policy_delay=args.policy_delay)
+                        policy_delay=args.policy_delay, quantiles=args.quantiles,
+                        quantiles_dropped=args.quantiles_dropped)
     obs_cfg = ObservationConfig(sectors=args.sectors, fov=args.fov,
                                 time_feature=args.time_feature)
     task_cfg = TaskConfig(step_cost=args.step_cost, collision_penalty=args.collision_penalty,

@@ -159,6 +159,11 @@ def test_crossq_sac_learns_to_reach_a_goal_without_a_target_network():
     assert learned > -6.0, learned
 
 
+def test_tqc_sac_learns_to_reach_a_goal():
+    learned = learned_return(train_point_goal('sac', quantiles=25))
+    assert learned > -6.0, learned
+
+
 def test_stacked_batch_norm_normalises_each_network_over_its_batch():
     torch.manual_seed(0)
     norm = StackedBatchNorm(2, 3)

@@ -148,9 +148,9 @@ class TwinQ(nn.Module):
     """Two Q networks evaluated as one batched network (stacked weights, torch.baddbmm):
     the same functions as two QNetworks at about half the per-call overhead."""
 
-    def __init__(self, obs_dim, act_dim, hidden=(256, 256), activation='relu', n=2):
+    def __init__(self, obs_dim, act_dim, hidden=(256, 256), activation='relu', n=2, out=1):
         super().__init__()
-        sizes = [obs_dim + act_dim, *hidden, 1]
+        sizes = [obs_dim + act_dim, *hidden, out]
         self.weights = nn.ParameterList()
         self.biases = nn.ParameterList()
         for fan_in, fan_out in zip(sizes[:-1], sizes[1:]):
@@ -159,17 +159,17 @@ class TwinQ(nn.Module):
                 -bound, bound)))
             self.biases.append(nn.Parameter(torch.empty(n, 1, fan_out).uniform_(-bound, bound)))
         self.act = ACTIVATIONS[activation]()
-        self.n = n
+        self.n, self.out = n, out
 
     def forward(self, obs, act):
-        """(n, batch) Q values."""
+        """(n, batch) Q values; with out > 1, (n, batch, out) (TQC's quantiles)."""
         x = torch.cat([obs, act], dim=-1).unsqueeze(0).expand(self.n, -1, -1)
         last = len(self.weights) - 1
         for i, (w, b) in enumerate(zip(self.weights, self.biases)):
             x = torch.baddbmm(b, x, w)
             if i < last:
                 x = self.act(x)
-        return x.squeeze(-1)
+        return x.squeeze(-1) if self.out == 1 else x
 
 
 class StackedBatchNorm(nn.Module):

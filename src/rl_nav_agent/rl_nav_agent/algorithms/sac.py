@@ -15,6 +15,13 @@
   (running statistics); Adam's beta1 is 0.5 as in the paper. BatchRenorm's warm-up in the
   reference implementation (100k steps of plain batch normalisation) outlasts our runs, so
   this is plain batch normalisation.
+- quantiles > 0: TQC (Kuznetsov et al. 2020, "Controlling Overestimation Bias with
+  Truncated Mixture of Continuous Distributional Quantile Critics"): each of the two
+  critics gives `quantiles` quantiles of the return (at tau_i = (i + 0.5) / quantiles);
+  the target pools both critics' next-state quantiles, sorts them and drops the largest
+  `quantiles_dropped` per critic (the truncation that replaces clipped double Q), and the
+  critics minimise the quantile Huber loss against every kept target atom; the actor
+  maximises the mean over all quantiles of both critics.
 """
 
 from __future__ import annotations
@@ -45,10 +52,31 @@ class SACConfig:
     target_entropy: float | None = None    # None: -dim(A)
     policy_delay: int = 1                  # critic updates per actor/temperature update
     crossq: bool = False                   # batch-normalised critics, no target network
+    quantiles: int = 0                     # > 0: TQC, quantiles per critic
+    quantiles_dropped: int = 2             # TQC: largest target atoms dropped per critic
 
     def __post_init__(self):
         if self.policy_delay < 1:
             raise ValueError(f'policy_delay must be >= 1, got {self.policy_delay}')
+        if self.quantiles < 0:
+            raise ValueError(f'quantiles must be >= 0 (0: plain SAC), got {self.quantiles}')
+        if self.quantiles and not 0 <= self.quantiles_dropped < self.quantiles:
+            raise ValueError(f'quantiles_dropped must be in [0, quantiles), got '
+                             f'{self.quantiles_dropped} with quantiles {self.quantiles}')
+        if self.quantiles and self.crossq:
+            raise ValueError('quantile critics (TQC) and crossq cannot be combined')
+
+
+def quantile_huber_loss(current: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """TQC's critic loss: current (n, batch, Q) quantiles at tau_i = (i + 0.5) / Q against
+    every atom of target (batch, K); Huber threshold 1, the mean over all pairs."""
+    q = current.shape[-1]
+    tau = (torch.arange(q, dtype=current.dtype) + 0.5) / q
+    delta = target[None, :, None, :] - current[..., None]         # (n, batch, Q, K)
+    abs_delta = delta.abs()
+    huber = torch.where(abs_delta > 1.0, abs_delta - 0.5, 0.5 * delta * delta)
+    weight = torch.abs(tau[:, None] - (delta.detach() < 0).to(current.dtype))
+    return (weight * huber).mean()
 
 
 class SAC:
@@ -59,8 +87,10 @@ class SAC:
         self.generator = torch.Generator().manual_seed(seed)   # ours, not torch's global
         with torch.random.fork_rng(devices=[]):      # building draws from the global RNG
             self.actor = SquashedGaussianActor(obs_dim, act_dim, cfg.hidden)
-            critic = BatchNormTwinQ if cfg.crossq else TwinQ
-            self.q = critic(obs_dim, act_dim, cfg.hidden)         # Q1 and Q2, batched
+            if cfg.crossq:
+                self.q = BatchNormTwinQ(obs_dim, act_dim, cfg.hidden)   # Q1 and Q2, batched
+            else:
+                self.q = TwinQ(obs_dim, act_dim, cfg.hidden, out=max(cfg.quantiles, 1))
         seeded(self.generator, self.actor, self.q)
         self._q_params = list(self.q.parameters())
         self.q_target = None
@@ -84,15 +114,25 @@ class SAC:
         return float(self.log_alpha.detach().exp())
 
     def critic_target(self, batch) -> torch.Tensor:
+        """(batch,) targets; with quantile critics (batch, K) target atoms."""
         with torch.no_grad():
             next_act, next_logp = self.actor.sample(batch['next_obs'], self.generator)
-            q_next = self.q_target(batch['next_obs'], next_act).min(dim=0).values
             alpha = self.log_alpha.exp()
             bootstrap = discount_of(batch, self.cfg.gamma) * (1.0 - batch['terminated'])
-            return batch['rew'] + bootstrap * (q_next - alpha * next_logp)
+            z = self.q_target(batch['next_obs'], next_act)
+            if not self.cfg.quantiles:
+                return batch['rew'] + bootstrap * (z.min(dim=0).values - alpha * next_logp)
+            n, rows, q = z.shape      # both critics' atoms pooled, sorted, the top dropped
+            pooled = z.permute(1, 0, 2).reshape(rows, n * q).sort(dim=1).values
+            kept = pooled[:, :n * (q - self.cfg.quantiles_dropped)]
+            return batch['rew'][:, None] + bootstrap[:, None] * (
+                kept - alpha * next_logp[:, None])
 
     def critic_loss(self, batch) -> tuple[torch.Tensor, torch.Tensor]:
-        """(loss, Q(s, a) of both critics (2, batch))."""
+        """(loss, Q(s, a) of both critics (2, batch); quantile critics: their means)."""
+        if self.cfg.quantiles:
+            z = self.q(batch['obs'], batch['act'])                  # (2, batch, Q)
+            return quantile_huber_loss(z, self.critic_target(batch)), z.mean(-1).detach()
         if not self.cfg.crossq:
             target = self.critic_target(batch)
             q = self.q(batch['obs'], batch['act'])
@@ -128,7 +168,9 @@ class SAC:
         self.q.requires_grad_(False)
         self.q.eval()
         act, logp = self.actor.sample(batch['obs'], self.generator)
-        q_pi = self.q(batch['obs'], act).min(dim=0).values
+        q_all = self.q(batch['obs'], act)
+        q_pi = (q_all.mean(dim=(0, 2)) if self.cfg.quantiles      # TQC: the mean atom
+                else q_all.min(dim=0).values)
         alpha = self.log_alpha.exp().detach()
         actor_loss = (alpha * logp - q_pi).mean() + bc_loss(self.actor, batch, q_pi)
         self.actor_opt.zero_grad(set_to_none=True)
@@ -162,6 +204,11 @@ class SAC:
             raise ValueError(f"checkpoint critics are {'CrossQ' if saved else 'plain'} ones "
                              f"(crossq {str(saved).lower()}), this SAC has crossq "
                              f'{str(self.cfg.crossq).lower()}')
+        width = state['q']['weights.' + str(len(self.q.weights) - 1)].shape[-1]
+        if width != self.q.out:
+            raise ValueError(f'checkpoint critics give {width} value(s) per action (quantiles '
+                             f'{width if width > 1 else 0}), this SAC has quantiles '
+                             f'{self.cfg.quantiles}')
         for name in ('actor', 'q') + (('q_target',) if self.q_target is not None else ()):
             getattr(self, name).load_state_dict(state[name])
         with torch.no_grad():

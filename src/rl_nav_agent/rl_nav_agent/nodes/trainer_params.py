@@ -38,6 +38,10 @@ PARAMS = [
     Param('policy_delay', 1, 'SAC: critic updates per actor and temperature update', low=1),
     Param('crossq', False, 'SAC: CrossQ critics (batch normalisation, no target network; '
           'Adam beta1 0.5)'),
+    Param('quantiles', 0, 'SAC: TQC, quantile critics with this many quantiles each and a '
+          'truncated target (0 = plain SAC critics)', low=0, high=200),
+    Param('quantiles_dropped', 2, 'TQC: the largest target quantiles dropped per critic',
+          low=0),
     Param('n_steps', 2048, 'On-policy: transitions per update (all robots together)', low=1),
     Param('epochs', 10, 'PPO: passes over each rollout', low=1),
     Param('minibatch_size', 64, 'PPO: minibatch size', low=1),
@@ -108,7 +112,8 @@ def learner_config(p: dict) -> LearnerConfig:
         bc_updates=p['bc_updates'], policy_averaging=p['policy_averaging'],
         max_kl=p['max_kl'], cg_damping=p['cg_damping'], qprop_eta=p['qprop_eta'],
         q_updates=p['q_updates'], q_lr=p['q_learning_rate'],
-        policy_delay=p['policy_delay'], crossq=p['crossq'],
+        policy_delay=p['policy_delay'], crossq=p['crossq'], quantiles=p['quantiles'],
+        quantiles_dropped=p['quantiles_dropped'],
         her_k=p['her_k'] if p['her'] else 0, task=task_config(relabel_params(p)),
         observation=observation_config(relabel_params(p)))
 

@@ -71,6 +71,8 @@ class LearnerConfig:
     q_lr: float = 1e-3                 # Q-Prop critic learning rate
     policy_delay: int = 1              # SAC: critic updates per actor update
     crossq: bool = False               # SAC: batch-normalised critics, no target network
+    quantiles: int = 0                 # SAC: > 0, TQC quantile critics with this many each
+    quantiles_dropped: int = 2         # TQC: largest target atoms dropped per critic
     her_k: int = 0                     # off-policy: HER relabelled goals per transition
     task: TaskConfig = TaskConfig()    # HER: the agent's reward, to relabel with
     observation: ObservationConfig = ObservationConfig()   # HER: the agent's layout
@@ -101,7 +103,10 @@ def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
                                                gamma=cfg.gamma, tau=cfg.tau,
                                                batch_size=cfg.batch_size,
                                                policy_delay=cfg.policy_delay,
-                                               crossq=cfg.crossq), seed=cfg.seed)
+                                               crossq=cfg.crossq,
+                                               quantiles=cfg.quantiles,
+                                               quantiles_dropped=cfg.quantiles_dropped),
+                   seed=cfg.seed)
     if cfg.algorithm == 'td3':
         from rl_nav_agent.algorithms.td3 import TD3, TD3Config
         return TD3(obs_dim, act_dim, TD3Config(hidden=hidden, actor_lr=cfg.lr,
