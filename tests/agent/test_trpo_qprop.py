@@ -1,6 +1,7 @@
 """TRPO and Q-Prop: the conjugate-gradient solve, the trust region the accepted step keeps,
 a surrogate computed by hand, and the variance Q-Prop's control variate removes."""
 
+import copy
 import math
 
 import numpy as np
@@ -100,6 +101,35 @@ def test_the_accepted_step_improves_the_surrogate_within_the_kl_bound(cls):
         assert torch.equal(before, flat(p.detach() for p in tiny.actor.parameters()))
     else:                                   # or a step within even that region
         assert stats['kl'] <= 1e-12
+
+
+@pytest.mark.parametrize('cls', [TRPO, QProp])
+def test_normalised_observations_are_updated_before_the_step_it_bounds(cls):
+    """With running observation statistics, the step sees the rollout normalised with
+    statistics that include it, and the published policy (new weights, the statistics now)
+    stays within max_kl of the old weights under the same statistics: updated after the
+    step, the statistics would move the policy outside the trust region."""
+    cfg = PGConfig(hidden=(16,), max_kl=0.005, q_updates=0)
+    algo = cls(3, 2, cfg, seed=0)
+    segments = rollout()
+    for _, seg in segments:                   # far from the initial statistics (0, 1)
+        seg['obs'] += 50.0
+        seg['next_obs'] = seg['obs']
+    segments = with_behaviour_log_probs(algo, segments)
+    old_actor = copy.deepcopy(algo.actor)
+    seen, step = {}, algo.trust_region_step
+
+    def spy(objective, obs):
+        seen['obs'] = obs
+        return step(objective, obs)
+    algo.trust_region_step = spy
+    stats = algo.update(segments)
+    assert abs(float(seen['obs'].mean())) < 0.5, float(seen['obs'].mean())
+    assert stats['step_accepted'] == 1.0
+    obs = torch.from_numpy(algo.normalise(segments[0][1]['obs']))
+    with torch.no_grad():
+        kl = gaussian_kl(*old_actor(obs), *algo.actor(obs)).mean().item()
+    assert 0 < kl <= cfg.max_kl
 
 
 class TrueQ(torch.nn.Module):

@@ -151,7 +151,17 @@ class TRPO(PolicyGradient):
         return float(np.mean(losses)) if losses else float('nan')
 
     def update(self, segments) -> dict:
+        if self.obs_rms is not None:
+            # the statistics first, then the step (baselines' order): the old policy is the
+            # current weights under the new statistics, its log-probabilities recomputed, so
+            # the trust region bounds the whole move. Updated after the step, as PPO does,
+            # the new statistics moved the policy outside the KL bound after each step.
+            self.obs_rms.update(np.concatenate([seg['obs'] for _, seg in segments]))
         data = self.prepare(segments)
+        if self.obs_rms is not None:
+            with torch.no_grad():
+                data['log_prob'] = self.actor.distribution(data['obs']).log_prob(
+                    data['act']).sum(-1)
         for group in self.opt.param_groups:
             group['lr'] = self.learning_rate()
         stats = self.trust_region_step(self.policy_objective(data), data['obs'])
@@ -166,7 +176,5 @@ class TRPO(PolicyGradient):
             stats['explained_variance'] = (float('nan') if var == 0 else
                                            1.0 - float((data['ret'] - value).var()) / var)
         stats['learning_rate'] = self.opt.param_groups[0]['lr']
-        if self.obs_rms is not None:
-            self.obs_rms.update(data['raw_obs'])
         self.iterations += 1
         return stats
