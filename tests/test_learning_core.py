@@ -4,6 +4,7 @@ regresses badly (with one-step returns, the previous default, the same budget re
 0 %: see docs/LEARNING.md's ablation table)."""
 
 import concurrent.futures
+import math
 import multiprocessing
 
 import torch
@@ -15,8 +16,12 @@ from rl_nav_tools.core_training import train
 from rl_nav_tools.study.runs import SPARSE_COLLISION_PENALTY
 
 DEFAULTS = defaults(PARAMS)
-# the HER test: the sparse task's collision penalty, the budget, and the floor
+# the HER test: the sparse task's collision penalty, the budget, and the floor; the lidar
+# sectors over the full circle, the observation it was measured with (with the default
+# since, the front 270 degrees, the same budget gave 14 % with HER and 4 % without: HER
+# still ahead, both below the floor)
 HER_PENALTY, HER_STEPS, HER_FLOOR = SPARSE_COLLISION_PENALTY, 20_000, 0.2
+HER_FOV = 2 * math.pi
 
 
 def two_processes():
@@ -58,14 +63,16 @@ def test_the_default_configuration_learns_and_demonstrations_lift_it():
 def her_final_success(her_k: int) -> float:
     """Final held-out success of seeded SAC on the sparse-reward task, with HER (her_k
     relabelled goals per transition) or without (0)."""
+    from rl_nav_agent.core.observation import ObservationConfig
     from rl_nav_agent.core.task import TaskConfig
     torch.set_num_threads(1)
     task = TaskConfig(reward='sparse', collision_penalty=HER_PENALTY)
+    obs = ObservationConfig(fov=HER_FOV)
     cfg = LearnerConfig(algorithm='sac', hidden=(128, 128), batch_size=256,
                         updates_per_step=0.42, learning_starts=2000, seed=0, n_step=1,
                         gamma=DEFAULTS['gamma'], lr=DEFAULTS['learning_rate'],
-                        tau=DEFAULTS['tau'], her_k=her_k, task=task)
-    _, curve = train(cfg, HER_STEPS, seed=0, eval_episodes=50, task_cfg=task)
+                        tau=DEFAULTS['tau'], her_k=her_k, task=task, observation=obs)
+    _, curve = train(cfg, HER_STEPS, obs, seed=0, eval_episodes=50, task_cfg=task)
     return curve[-1]['success']
 
 

@@ -10,7 +10,7 @@ from rl_nav_agent.core.observation import (ObservationConfig, build_observation,
 from rl_nav_agent.core.task import (COLLISION, GOAL, TIMEOUT, TaskConfig, action_to_command,
                                     collided_from_scan, evaluate_step)
 
-CFG = ObservationConfig(sectors=8, max_range=3.5)
+CFG = ObservationConfig(sectors=8, max_range=3.5, fov=2 * math.pi)   # the full circle
 
 
 def room_scan(beams, fov, x=2.0, y=3.0, size=(4.0, 5.0), range_max=10.0):
@@ -99,7 +99,7 @@ def test_proximity_penalty_falls_linearly_with_clearance_and_is_off_by_default()
 
 def test_episode_takes_the_clearance_from_the_closest_sector():
     from rl_nav_agent.core.episode import Episode
-    obs_cfg = ObservationConfig(sectors=4, max_range=2.0)
+    obs_cfg = ObservationConfig(sectors=4, max_range=2.0, fov=2 * np.pi)   # the full circle
     episode = Episode(obs_cfg, TaskConfig(proximity_penalty=1.0, proximity_distance=0.5))
     episode.start(1, (5.0, 0.0), 0)
     scan = {'ranges': [0.25, 2.0, 2.0, 2.0], 'angle_min': -np.pi, 'angle_increment': np.pi / 2,

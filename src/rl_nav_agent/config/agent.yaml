@@ -18,7 +18,7 @@
     max_pending_steps: 20
     use_contact: "auto"
     sectors: 20
-    sector_fov: 6.283185307179586
+    sector_fov: 4.71238898038469
     max_range: 3.5
     max_goal_distance: 10.0
     time_feature: false

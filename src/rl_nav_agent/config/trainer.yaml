@@ -17,6 +17,8 @@
     learning_rate: 0.0003
     policy_delay: 1
     crossq: false
+    quantiles: 0
+    quantiles_dropped: 2
     n_steps: 2048
     epochs: 10
     minibatch_size: 64

@@ -20,7 +20,6 @@ from __future__ import annotations
 import argparse
 import collections
 import json
-import math
 import os
 import pathlib
 import random
@@ -30,6 +29,7 @@ import time
 import rclpy
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
+from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_msgs.msg import EpisodeResult, TrainingStats
 from rl_nav_tools.evaluate import render_examples, render_first, run_evaluation, table
 from rl_nav_tools.launcher import Launcher
@@ -38,12 +38,13 @@ from rl_nav_tools.stop_rule import StopRule
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 SIMULATORS = ('sim_node', 'kinematic_sim')
 WORLDS = ('random_obstacles', 'maze', 'warehouse', 'moving_obstacles')
-# agent_node parameters the demo sets unless --agent-param does: the 20 lidar sectors over
-# the front 270 degrees (13.5 degrees each, the arc kinematic_sim's lidar covers) instead of
-# the full circle (docs/MEASURED.md: three seeds through ROS, 91.7 / 3.7 % success /
-# collision in sim_node and 91.3 / 3.7 % in kinematic_sim, against 89.0 / 5.0 and
-# 83.0 / 5.7 with the full circle)
-AGENT_DEFAULTS = {'sector_fov': 1.5 * math.pi}
+# agent_node parameters the demo sets, and records in summary.json, unless --agent-param
+# does: the arc of the lidar sectors, agent_node's default (the front 270 degrees) written
+# out, so that a run says which arc it was trained with whatever the default is later
+# (before 2026-12-18 agent_node's default was the full circle; docs/MEASURED.md: three
+# seeds through ROS, 91.7 / 3.7 % success / collision in sim_node and 91.3 / 3.7 % in
+# kinematic_sim with 270 degrees, against 89.0 / 5.0 and 83.0 / 5.7 with the full circle)
+AGENT_DEFAULTS = {'sector_fov': ObservationConfig.fov}
 THRESHOLDS = (0.8, 0.9, 0.95)     # rolling success marks whose first time summary.json gives
 
 

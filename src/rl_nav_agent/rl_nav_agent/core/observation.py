@@ -29,7 +29,9 @@ class ObservationConfig:
     sectors: int = 20
     max_range: float = 3.5            # m, sector distances are divided by this
     max_goal_distance: float = 10.0   # m
-    fov: float = 2 * math.pi          # rad, arc covered by the sectors, centred ahead
+    # rad, arc covered by the sectors, centred ahead: the front 270 degrees (13.5 degrees
+    # a sector; a 270-degree lidar is covered too; docs/LEARNING.md has why)
+    fov: float = 1.5 * math.pi
     time_feature: bool = False        # append the episode's elapsed fraction of max_steps
 
     def __post_init__(self):

@@ -3,8 +3,6 @@ core configs built from them."""
 
 from __future__ import annotations
 
-import math
-
 from rl_nav_common.param_table import Param
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.core.task import REWARDS, TaskConfig
@@ -47,7 +45,8 @@ PARAMS = [
     Param('use_contact', 'auto', "Collision signal: 'auto' (contact topic when published, "
           "else scan), 'contact', or 'scan'", choices=('auto', 'contact', 'scan')),
     Param('sectors', 20, 'Lidar sectors in the observation', low=1),
-    Param('sector_fov', 2 * math.pi, 'Arc covered by the sectors, rad', low=1e-3),
+    Param('sector_fov', ObservationConfig.fov, 'Arc covered by the sectors, centred '
+          'ahead, rad (the front 270 degrees; 2 pi = the full circle)', low=1e-3),
     Param('max_range', 3.5, 'Sector distances are divided by this, m', low=1e-3),
     Param('max_goal_distance', 10.0, 'Goal distances are divided by this, m', low=1e-3),
     Param('time_feature', False, 'Append the episode\'s elapsed steps / max_steps to the '
