@@ -24,7 +24,10 @@ def test_agent_and_trainer_train_in_the_kinematic_simulator_unchanged(ros_probe,
     listen = Listener(ros_probe)
     sim = RosProcess('rl_nav_sim', 'kinematic_sim')      # random_obstacles, no contact topic
     train = trainer(tmp_path / 'run')
-    agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=['-p', 'max_steps:=100'])
+    # sectors over the full circle (the default is the front 270 degrees, the lidar's arc):
+    # the quarter behind, which this lidar cannot see, must read free (docs/CONTRACT.md)
+    agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+        '-p', 'max_steps:=100', '-p', f'sector_fov:={2 * math.pi!r}'])
     procs = [sim, train, agent]
     try:
         wait_for(lambda: listen.version_seen() >= 2 and len(listen.results) >= 5, 120.0,
@@ -34,7 +37,7 @@ def test_agent_and_trainer_train_in_the_kinematic_simulator_unchanged(ros_probe,
         assert EpisodeResult.OUTCOME_COLLISION in outcomes, outcomes
         assert ros_probe.node.count_publishers('/contact') == 0
         t = listen.transitions[-1]
-        assert len(t.observation) == 25        # 216 beams over 270 deg -> the same 20 sectors
+        assert len(t.observation) == 25        # 216 beams over 270 deg -> 20 sectors
         rear = [tr.observation[k] for tr in listen.transitions for k in (0, 19)]
         assert all(v == 1.0 for v in rear), 'the rear sectors the lidar cannot see read free'
     finally:
