@@ -26,7 +26,7 @@ for package in ('rl_nav_tools', 'rl_nav_agent', 'rl_nav_sim', 'rl_nav_common'):
 from rl_nav_agent.core.observation import ObservationConfig  # noqa: E402
 from rl_nav_agent.core.task import TaskConfig  # noqa: E402
 from rl_nav_agent.training.learner import LearnerConfig  # noqa: E402
-from rl_nav_tools.core_training import train  # noqa: E402
+from rl_nav_tools.core_training import evaluate, train  # noqa: E402
 from rl_nav_tools.demonstrations import expert_transitions  # noqa: E402
 
 
@@ -77,10 +77,18 @@ def main():
                     help='SAC: critic updates per actor update')
     ap.add_argument('--time-feature', action='store_true',
                     help="observation: append the episode's elapsed steps / max_steps")
+    ap.add_argument('--scan-history', type=int, default=0,
+                    help="observation: append the sectors of this many previous steps")
+    ap.add_argument('--stall-feature', action='store_true',
+                    help='observation: append the steps since the last new closest approach '
+                    'to the goal / max_steps')
     ap.add_argument('--shield-radius', type=float, default=TaskConfig().shield_radius,
                     help="the safety shield's protected disc, m (0 = off)")
     ap.add_argument('--shield-penalty', type=float, default=0.0,
                     help='reward penalty per step times the share of speed the shield cut')
+    ap.add_argument('--final-episodes', type=int, default=0,
+                    help='also evaluate the final policy on this many held-out seeds '
+                    '(deterministic; the first --eval-episodes of them are the curve\'s)')
     ap.add_argument('--label', default='')
     args = ap.parse_args()
     torch.set_num_threads(1)
@@ -94,7 +102,9 @@ def main():
                         policy_delay=args.policy_delay, quantiles=args.quantiles,
                         quantiles_dropped=args.quantiles_dropped)
     obs_cfg = ObservationConfig(sectors=args.sectors, fov=args.fov,
-                                time_feature=args.time_feature)
+                                time_feature=args.time_feature,
+                                scan_history=args.scan_history,
+                                stall_feature=args.stall_feature)
     task_cfg = TaskConfig(step_cost=args.step_cost, collision_penalty=args.collision_penalty,
                           proximity_penalty=args.proximity_penalty,
                           proximity_distance=args.proximity_distance,
@@ -103,13 +113,16 @@ def main():
                           shield_penalty=args.shield_penalty)
     demos = list(expert_transitions(args.demos, 1000 + args.seed, args.demo_noise,
                                     obs_cfg=obs_cfg, task_cfg=task_cfg)) if args.demos else []
-    _, curve = train(cfg, args.steps, obs_cfg, args.seed, demonstrations=demos,
-                     task_cfg=task_cfg,
-                     on_point=lambda p: print(json.dumps({'label': args.label, **p}),
-                                              flush=True),
-                     eval_every=args.eval_every, eval_episodes=args.eval_episodes,
-                     stochastic_eval=args.stochastic_eval)
-    print(json.dumps({'label': args.label, 'final': curve[-1], 'config': vars(args)}),
+    policy, curve = train(
+        cfg, args.steps, obs_cfg, args.seed, demonstrations=demos, task_cfg=task_cfg,
+        on_point=lambda p: print(json.dumps({'label': args.label, **p}), flush=True),
+        eval_every=args.eval_every, eval_episodes=args.eval_episodes,
+        stochastic_eval=args.stochastic_eval)
+    final = dict(curve[-1])
+    if args.final_episodes:
+        final[f'held_out_{args.final_episodes}'] = evaluate(
+            policy, args.final_episodes, obs_cfg, task_cfg=task_cfg)
+    print(json.dumps({'label': args.label, 'final': final, 'config': vars(args)}),
           flush=True)
 
 

@@ -69,3 +69,21 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
         '--runs', str(tmp_path), '--name', 'nothing_here', '--eval-only'])
     assert missing.wait(timeout=120) != 0
     assert 'nothing_here/checkpoint.pt to evaluate' in missing.output()
+
+
+def test_demo_stops_early_only_once_the_target_holds_in_two_disjoint_windows(tmp_path):
+    """A target any policy meets (success >= 0, collisions <= 100 %): the demo must stop
+    early, and not before two windows of 5 training episodes have both held it."""
+    args = ['--runs', str(tmp_path), '--name', 'early', '--budget', '300',
+            '--target-success', '0', '--target-collision', '1', '--window', '5',
+            '--hold-windows', '2', '--progress-every', '1', '--eval-episodes', '1',
+            '--cross-eval', 'none', '--unseen-episodes', '0', '--demonstrations', '0',
+            '--learning-starts', '200', '--hidden', '32,32']
+    demo = RosProcess('rl_nav_tools', 'demo', args=args)
+    assert demo.wait(timeout=400) == 0, demo.output()[-3000:]
+    summary = json.loads((tmp_path / 'early' / 'summary.json').read_text())
+    assert summary['target_reached'] is True, summary
+    assert summary['hold_windows'] == 2
+    assert summary['train_episodes'] >= 10, summary        # two disjoint windows of 5
+    assert summary['train_wall_s'] < 300
+    assert '(target reached)' in demo.output()

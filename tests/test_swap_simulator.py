@@ -135,8 +135,12 @@ def test_goal_from_the_topic_without_reset_and_bad_goal_parameters(ros_probe):
     res = client.reset(use_start=True, start=Pose2D(x=2.0, y=2.0, theta=0.0), use_goal=True,
                        goal=Point(x=5.0, y=2.0))
     assert res.success
+    # slow, so that the robot, driving on from episode to episode without a reset, stays
+    # clear of the walls for as long as the test looks (at 0.5 m/s it reached one within
+    # a few 1 s episodes, and every episode after started in contact: a 1-step collision)
     agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
-        '-p', 'use_reset:=false', '-p', 'mode:=evaluate', '-p', 'max_steps:=10'])
+        '-p', 'use_reset:=false', '-p', 'mode:=evaluate', '-p', 'max_steps:=10',
+        '-p', 'max_linear_velocity:=0.05'])
     try:
         try:
             wait_for(lambda: listen.results, 60.0, message='an episode')

@@ -132,6 +132,51 @@ def test_time_feature_counts_the_steps_taken_and_is_off_by_default():
     assert len(obs) == obs_cfg.dim
 
 
+def _step(episode, scan, pose, t):
+    obs, distance = episode.observe(scan, pose, 100 * t)
+    episode.act(obs, distance, [0.0, 0.0], 0.0, np.nan, 0)
+    return obs
+
+
+def test_scan_history_appends_the_previous_steps_sectors_newest_first():
+    from rl_nav_agent.core.episode import Episode
+    obs_cfg = ObservationConfig(sectors=4, scan_history=2, fov=2 * math.pi)
+    assert obs_cfg.dim == 4 * 3 + 5
+    assert obs_cfg.layout.endswith('h2') and not ObservationConfig().layout.endswith('h0')
+    episode = Episode(obs_cfg, TaskConfig())
+    episode.start(1, (5.0, 0.0), 0)
+    scans = [{'ranges': [r, 3.0, 3.0, 3.0], 'angle_min': -np.pi,
+              'angle_increment': np.pi / 2, 'range_min': 0.1, 'range_max': 3.5}
+             for r in (0.7, 1.4, 2.1)]
+    seen = [_step(episode, scan, (0.0, 0.0, 0.0), t) for t, scan in enumerate(scans)]
+    first = seen[0][:4]
+    assert first[0] == pytest.approx(0.2)                     # 0.7 m / 3.5 m
+    np.testing.assert_allclose(seen[0][9:13], first)         # before any: the first scan
+    np.testing.assert_allclose(seen[0][13:17], first)
+    np.testing.assert_allclose(seen[2][9:13], seen[1][:4])    # the step before, then ...
+    np.testing.assert_allclose(seen[2][13:17], first)         # ... the one before it
+    episode.start(2, (5.0, 0.0), 0)                           # a new episode forgets them
+    again = _step(episode, scans[2], (0.0, 0.0, 0.0), 0)
+    np.testing.assert_allclose(again[13:17], again[:4])
+    with pytest.raises(ValueError, match='scan_history'):
+        ObservationConfig(scan_history=-1)
+
+
+def test_stall_feature_counts_the_steps_since_the_last_closer_approach():
+    from rl_nav_agent.core.episode import Episode
+    obs_cfg = ObservationConfig(sectors=4, stall_feature=True, stall_margin=0.1)
+    assert obs_cfg.dim == 10 and obs_cfg.layout.endswith('p0.1')
+    episode = Episode(obs_cfg, TaskConfig(max_steps=10))
+    episode.start(1, (5.0, 0.0), 0)
+    scan = {'ranges': [2.0] * 4, 'angle_min': -np.pi, 'angle_increment': np.pi / 2,
+            'range_min': 0.1, 'range_max': 3.0}
+    # closer by 0.5 m, by 0.05 m (under the margin), back off, circle, then closer again
+    xs = [0.0, 0.5, 0.55, 0.3, 0.5, 0.58, 0.61, 1.0]
+    seen = [round(float(_step(episode, scan, (x, 0.0, 0.0), t)[-1]) * 10)
+            for t, x in enumerate(xs)]
+    assert seen == [0, 0, 1, 2, 3, 4, 0, 0]
+
+
 def test_collision_from_scan_fallback():
     assert collided_from_scan([1.0, 0.15, np.inf], 0.1, 0.2)
     assert collided_from_scan([1.0, -np.inf], 0.1, 0.2)

@@ -22,6 +22,9 @@
     max_range: 3.5
     max_goal_distance: 10.0
     time_feature: false
+    scan_history: 0
+    stall_feature: false
+    stall_margin: 0.1
     goal_tolerance: 0.3
     progress_weight: 1.0
     goal_reward: 10.0

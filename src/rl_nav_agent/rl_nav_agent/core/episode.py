@@ -67,15 +67,28 @@ class Episode:
         self.prev = None            # (obs, action, log_prob, value, version, distance)
         self.shield_cut = 0.0
         self.last_action = np.zeros(self.act_dim, np.float32)
+        self.history = []           # previous steps' sectors, newest first (scan_history)
+        self.closest = math.inf     # the closest approach to the goal so far, m
+        self.stalled = 0            # steps since it last improved by stall_margin
 
     def observe(self, scan, pose, stamp_ns: int) -> tuple[np.ndarray, float]:
         """Observation vector and goal distance for a synchronised step."""
         sectors = scan_sectors(scan['ranges'], scan['angle_min'], scan['angle_increment'],
                                scan['range_min'], scan['range_max'], self.obs_cfg)
         taken = self.steps + (self.prev is not None)     # steps before this observation
-        obs = build_observation(sectors, pose, self.goal, self.last_action, self.obs_cfg,
-                                taken / max(self.task_cfg.max_steps, 1))
         distance = math.hypot(self.goal[0] - pose[0], self.goal[1] - pose[1])
+        if distance < self.closest - self.obs_cfg.stall_margin or self.last_pose is None:
+            self.closest, self.stalled = distance, 0
+        else:
+            self.stalled += 1
+        h = self.obs_cfg.scan_history
+        if h and not self.history:
+            self.history = [sectors] * h    # before the episode's first scan: itself
+        steps = max(self.task_cfg.max_steps, 1)
+        obs = build_observation(sectors, pose, self.goal, self.last_action, self.obs_cfg,
+                                taken / steps, self.stalled / steps, self.history)
+        if h:
+            self.history = [sectors] + self.history[:h - 1]
         if self.last_pose is not None:
             self.path += math.hypot(pose[0] - self.last_pose[0], pose[1] - self.last_pose[1])
         else:

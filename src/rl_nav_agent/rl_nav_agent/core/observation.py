@@ -8,7 +8,12 @@ Layout (ObservationConfig.dim = sectors + 3 + 2):
   sectors + 3, + 4  the previous action (policy space, [-1, 1]);
   sectors + 5       with time_feature only: the steps taken this episode / max_steps, in
                     [0, 1] (a standing robot's observation then changes from step to step:
-                    no fixed point for a deterministic policy).
+                    no fixed point for a deterministic policy);
+  next              with stall_feature only: the steps since the goal distance last fell
+                    below its episode minimum by stall_margin, / max_steps, in [0, 1] (it
+                    grows while the robot circles without getting closer);
+  then              with scan_history h > 0: the sectors of the h previous steps, the
+                    newest first (the episode's first scan repeated before it has any).
 
 REP-117 readings: +inf (no return) counts as max_range, -inf (too close) as 0, NaN
 (invalid) is ignored; a sector with no valid reading counts as free (1). Ranges beyond
@@ -33,6 +38,9 @@ class ObservationConfig:
     # a sector; a 270-degree lidar is covered too; docs/LEARNING.md has why)
     fov: float = 1.5 * math.pi
     time_feature: bool = False        # append the episode's elapsed fraction of max_steps
+    scan_history: int = 0             # previous steps' sectors appended (0 = none)
+    stall_feature: bool = False       # append the steps since the last new closest approach
+    stall_margin: float = 0.1         # m, a new closest approach must beat the old by this
 
     def __post_init__(self):
         if self.sectors < 1:
@@ -41,18 +49,25 @@ class ObservationConfig:
             raise ValueError('max_range and max_goal_distance must be > 0')
         if not 0 < self.fov <= 2 * math.pi + 1e-9:
             raise ValueError(f'fov must be in (0, 2 pi], got {self.fov}')
+        if self.scan_history < 0:
+            raise ValueError(f'scan_history must be >= 0, got {self.scan_history}')
+        if self.stall_margin < 0:
+            raise ValueError(f'stall_margin must be >= 0, got {self.stall_margin}')
 
     @property
     def dim(self) -> int:
-        return self.sectors + 5 + int(self.time_feature)
+        return (self.sectors * (1 + self.scan_history) + 5 + int(self.time_feature)
+                + int(self.stall_feature))
 
     @property
     def layout(self) -> str:
         """What the observation's entries mean, in a few characters: transitions carry it,
         weights are stamped with it, and an agent refuses weights of another layout (the
         same length can mean other things, e.g. 21 sectors against 20 plus the time)."""
+        extra = (f'h{self.scan_history}' if self.scan_history else '') + (
+            f'p{self.stall_margin:g}' if self.stall_feature else '')
         return (f's{self.sectors}r{self.max_range:g}g{self.max_goal_distance:g}'
-                f'f{self.fov:.4f}t{int(self.time_feature)}')
+                f'f{self.fov:.4f}t{int(self.time_feature)}{extra}')
 
 
 def scan_sectors(ranges, angle_min: float, angle_increment: float, range_min: float,
@@ -106,12 +121,20 @@ def with_goal(obs: np.ndarray, pose, goal, cfg: ObservationConfig) -> np.ndarray
 
 
 def build_observation(sectors: np.ndarray, pose, goal, last_action,
-                      cfg: ObservationConfig, elapsed: float = 0.0) -> np.ndarray:
-    """elapsed: the episode's steps so far / max_steps (used with cfg.time_feature)."""
+                      cfg: ObservationConfig, elapsed: float = 0.0, stalled: float = 0.0,
+                      history=()) -> np.ndarray:
+    """elapsed: the episode's steps so far / max_steps (used with cfg.time_feature);
+    stalled: steps since the last new closest approach / max_steps (cfg.stall_feature);
+    history: the cfg.scan_history previous sector vectors, newest first."""
+    if len(history) != cfg.scan_history:
+        raise ValueError(f'{len(history)} previous scans given, the layout has '
+                         f'{cfg.scan_history}')
     return np.concatenate([
         sectors, goal_features(pose, goal, cfg),
         np.asarray(last_action, dtype=np.float64).reshape(2),
         [min(max(elapsed, 0.0), 1.0)] if cfg.time_feature else [],
+        [min(max(stalled, 0.0), 1.0)] if cfg.stall_feature else [],
+        *history,
     ]).astype(np.float32)
 
 

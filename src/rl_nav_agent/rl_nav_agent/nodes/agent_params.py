@@ -51,6 +51,12 @@ PARAMS = [
     Param('max_goal_distance', 10.0, 'Goal distances are divided by this, m', low=1e-3),
     Param('time_feature', False, 'Append the episode\'s elapsed steps / max_steps to the '
           'observation (one more input: policies of the other layout are refused)'),
+    Param('scan_history', 0, "Append the sectors of this many previous steps to the "
+          "observation, the newest first (sectors more inputs each; 0 = none)", low=0),
+    Param('stall_feature', False, 'Append the steps since the goal distance last fell '
+          'below its episode minimum by stall_margin, / max_steps (one more input)'),
+    Param('stall_margin', 0.1, 'stall_feature: a new closest approach to the goal must beat '
+          'the previous one by this, m', low=0.0),
     Param('goal_tolerance', 0.3, 'Goal reached within this distance, m', low=0.0),
     Param('progress_weight', 1.0, 'Reward per m of progress toward the goal'),
     Param('goal_reward', 10.0, 'Reward for reaching the goal'),
@@ -94,7 +100,8 @@ PARAMS = [
 
 def observation_config(p: dict) -> ObservationConfig:
     return ObservationConfig(p['sectors'], p['max_range'], p['max_goal_distance'],
-                             p['sector_fov'], p['time_feature'])
+                             p['sector_fov'], p['time_feature'], p['scan_history'],
+                             p['stall_feature'], p['stall_margin'])
 
 
 def task_config(p: dict) -> TaskConfig:
