@@ -26,6 +26,7 @@ for package in ('rl_nav_tools', 'rl_nav_agent', 'rl_nav_sim', 'rl_nav_common'):
 from rl_nav_agent.core.observation import ObservationConfig  # noqa: E402
 from rl_nav_agent.core.task import TaskConfig  # noqa: E402
 from rl_nav_agent.training.learner import LearnerConfig  # noqa: E402
+from rl_nav_common.episodes import EVAL_EPISODES  # noqa: E402
 from rl_nav_tools.core_training import evaluate, train  # noqa: E402
 from rl_nav_tools.demonstrations import expert_transitions  # noqa: E402
 
@@ -91,6 +92,8 @@ def main():
                     '(deterministic; the first --eval-episodes of them are the curve\'s)')
     ap.add_argument('--label', default='')
     args = ap.parse_args()
+    if not 0 <= args.final_episodes <= EVAL_EPISODES:
+        ap.error(f'--final-episodes: there are {EVAL_EPISODES} held-out seeds')
     torch.set_num_threads(1)
     cfg = LearnerConfig(algorithm=args.algorithm,
                         hidden=tuple(int(h) for h in args.hidden.split(',')),

@@ -125,3 +125,32 @@ def test_trainer_counts_each_publisher_and_keeps_one_layout(ros_probe, tmp_path)
     finally:
         assert trainer.stop() == 0
     assert "of observation layout 's21r3.5g10f6.2832t0'" in trainer.output()
+
+
+@pytest.mark.ros
+def test_a_her_trainer_refuses_observations_with_the_stall_feature(ros_probe, tmp_path):
+    """The stall feature depends on the episode's goal and history: relabelled toward
+    another goal it would be wrong, so a HER trainer learns none of those transitions."""
+    stall = ObservationConfig(stall_feature=True)
+    assert stall.dim == 26 and stall.layout != LAYOUT
+    node = ros_probe.node
+    stats = []
+    node.create_subscription(TrainingStats, 'training_stats', stats.append, STREAM)
+    pub = node.create_publisher(TransitionBatch, 'transition_batches', STREAM)
+    trainer = RosProcess('rl_nav_agent', 'trainer_node', ros_args=[
+        '-p', f'run_dir:={tmp_path}', '-p', 'hidden:=[8]', '-p', 'learning_starts:=10',
+        '-p', 'batch_size:=8', '-p', 'stats_period:=0.3', '-p', 'her:=true',
+        '-p', 'tensorboard:=false'])
+    try:
+        wait_for(lambda: node.count_subscribers('transition_batches') >= 1, 30.0,
+                 message='the trainer')
+        msg = batch('hostA/agent', 0, 20, layout=stall.layout)
+        for t in msg.transitions:
+            t.observation, t.next_observation = [0.1] * 26, [0.2] * 26
+        pub.publish(msg)
+        s = wait_for(lambda: [s for s in list(stats) if s.transitions_dropped >= 20], 30.0,
+                     message='the batch taken')[-1]
+        assert s.env_steps == 0
+    finally:
+        assert trainer.stop() == 0
+    assert 'HER cannot relabel observations' in trainer.output()

@@ -24,6 +24,7 @@ the same policy runs on scans of any beam count, field of view or range limits.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,6 +69,12 @@ class ObservationConfig:
             f'p{self.stall_margin:g}' if self.stall_feature else '')
         return (f's{self.sectors}r{self.max_range:g}g{self.max_goal_distance:g}'
                 f'f{self.fov:.4f}t{int(self.time_feature)}{extra}')
+
+
+def layout_has_stall(layout: str) -> bool:
+    """Whether observations of this layout carry the stall feature, which depends on the
+    episode's goal and history: hindsight relabelling cannot recompute it."""
+    return re.search(r't[01](h[0-9]+)?p', layout) is not None
 
 
 def scan_sectors(ranges, angle_min: float, angle_increment: float, range_min: float,

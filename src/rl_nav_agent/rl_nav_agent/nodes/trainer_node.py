@@ -30,6 +30,7 @@ from rl_nav_common.qos import LATCHED, STREAM
 from rl_nav_common.ros_params import declare_table
 from rl_nav_msgs.msg import (EpisodeResult, PolicyWeights, TrainingStats, Transition,
                              TransitionBatch)
+from rl_nav_agent.core.observation import layout_has_stall
 from rl_nav_agent.nodes.messages import bundle_to_msg
 from rl_nav_agent.nodes.trainer_params import PARAMS, learner_config
 from rl_nav_agent.training.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
@@ -252,6 +253,15 @@ class TrainerNode(Node):
                 first = transitions[0]
                 self.get_logger().info(f'observation layout {stated!r} (from '
                                        f'{first.publisher_id or first.robot_id!r})')
+        if getattr(learner, 'her', None) is not None and layout_has_stall(
+                learner.observation_layout):
+            self.layout_dropped += len(transitions)
+            self.complaints.warn('her stall', (
+                f'dropped {len(transitions)} transition(s): HER cannot relabel observations '
+                f'of layout {learner.observation_layout!r} (their stall feature depends on '
+                "the episode's goal): run the agent with stall_feature:=false or the trainer "
+                f'with her:=false ({self.layout_dropped} dropped so far)'))
+            return []
         keep = [t for t in transitions if getattr(t, 'observation_layout', '') in (
             '', learner.observation_layout)]
         if len(keep) < len(transitions):
