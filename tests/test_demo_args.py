@@ -60,3 +60,13 @@ def test_a_stop_rule_of_no_windows_is_refused_before_anything_starts(capsys):
     with pytest.raises(SystemExit):
         parse(['--hold-windows', '0'])
     assert '--hold-windows (0) must be at least 1' in capsys.readouterr().err
+
+
+def test_the_memory_options_reach_the_observation_the_demo_builds():
+    args = parse(['--agent-param', 'scan_history:=2', '--agent-param', 'stall_feature:=true',
+                  '--agent-param', 'stall_margin:=0.2'])
+    obs_cfg, _ = agent_configs(args.agent_overrides)
+    assert (obs_cfg.scan_history, obs_cfg.stall_feature, obs_cfg.stall_margin) == (2, True, 0.2)
+    assert obs_cfg.dim == 20 * 3 + 5 + 1 and obs_cfg.layout.endswith('h2p0.2')
+    with pytest.raises(ValueError, match='minimum'):
+        agent_overrides(['scan_history:=-1'])
