@@ -80,6 +80,8 @@ def main():
                     help="observation: append the episode's elapsed steps / max_steps")
     ap.add_argument('--scan-history', type=int, default=0,
                     help="observation: append the sectors of this many previous steps")
+    ap.add_argument('--sector-encoding', default='linear', choices=('linear', 'log'),
+                    help='observation: sector distances linear or log-scaled')
     ap.add_argument('--stall-feature', action='store_true',
                     help='observation: append the steps since the last new closest approach '
                     'to the goal / max_steps')
@@ -107,7 +109,8 @@ def main():
     obs_cfg = ObservationConfig(sectors=args.sectors, fov=args.fov,
                                 time_feature=args.time_feature,
                                 scan_history=args.scan_history,
-                                stall_feature=args.stall_feature)
+                                stall_feature=args.stall_feature,
+                                sector_encoding=args.sector_encoding)
     task_cfg = TaskConfig(step_cost=args.step_cost, collision_penalty=args.collision_penalty,
                           proximity_penalty=args.proximity_penalty,
                           proximity_distance=args.proximity_distance,

@@ -177,6 +177,32 @@ def test_stall_feature_counts_the_steps_since_the_last_closer_approach():
     assert seen == [0, 0, 1, 2, 3, 4, 0, 0]
 
 
+def test_log_sector_encoding_spreads_the_close_range_and_keeps_the_ends():
+    from rl_nav_agent.core.episode import Episode
+    from rl_nav_agent.core.observation import encode_sectors
+    log = ObservationConfig(sectors=4, max_range=3.5, fov=2 * math.pi, sector_encoding='log')
+    d = np.array([0.0, 0.05, 0.18, 0.25, 3.5, 5.0])
+    enc = encode_sectors(np.minimum(d, 3.5) / 3.5, log)
+    np.testing.assert_allclose(enc[[0, 1, 4, 5]], [0.0, 0.0, 1.0, 1.0], atol=1e-12)
+    assert enc[3] - enc[2] > 3 * (0.25 - 0.18) / 3.5       # a contact's margin, spread out
+    assert np.all(np.diff(enc[1:5]) > 0)
+    assert log.layout.endswith('L') and log.dim == ObservationConfig(sectors=4).dim
+    with pytest.raises(ValueError, match='sector_encoding'):
+        ObservationConfig(sector_encoding='sqrt')
+    # the proximity penalty still sees metres: the same reward with either encoding
+    rewards = []
+    for cfg in (log, ObservationConfig(sectors=4, max_range=3.5, fov=2 * math.pi)):
+        episode = Episode(cfg, TaskConfig(proximity_penalty=1.0, proximity_distance=0.5))
+        episode.start(1, (5.0, 0.0), 0)
+        scan = {'ranges': [0.25, 3.0, 3.0, 3.0], 'angle_min': -np.pi,
+                'angle_increment': np.pi / 2, 'range_min': 0.1, 'range_max': 3.5}
+        obs, distance = episode.observe(scan, (0.0, 0.0, 0.0), 0)
+        episode.act(obs, distance, [0.0, 0.0], 0.0, np.nan, 0)
+        nxt, distance = episode.observe(scan, (0.0, 0.0, 0.0), 100)
+        rewards.append(episode.close_step(nxt, distance, False)[1].reward)
+    assert rewards[0] == pytest.approx(rewards[1]) and rewards[0] == pytest.approx(-0.01 - 0.5)
+
+
 def test_collision_from_scan_fallback():
     assert collided_from_scan([1.0, 0.15, np.inf], 0.1, 0.2)
     assert collided_from_scan([1.0, -np.inf], 0.1, 0.2)

@@ -25,6 +25,7 @@
     scan_history: 0
     stall_feature: false
     stall_margin: 0.1
+    sector_encoding: linear
     goal_tolerance: 0.3
     progress_weight: 1.0
     goal_reward: 10.0

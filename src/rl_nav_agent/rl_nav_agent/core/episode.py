@@ -81,6 +81,7 @@ class Episode:
             self.closest, self.stalled = distance, 0
         else:
             self.stalled += 1
+        self.clearance = float(np.min(sectors)) * self.obs_cfg.max_range   # nearest, m
         h = self.obs_cfg.scan_history
         if h and not self.history:
             self.history = [sectors] * h    # before the episode's first scan: itself
@@ -104,8 +105,7 @@ class Episode:
             return None
         p_obs, p_act, p_logp, p_value, p_version, p_distance, p_pose = self.prev
         self.steps += 1
-        clearance = (float(np.min(obs[:self.obs_cfg.sectors])) * self.obs_cfg.max_range
-                     if self.task_cfg.proximity_penalty > 0 else math.inf)
+        clearance = self.clearance if self.task_cfg.proximity_penalty > 0 else math.inf
         out = evaluate_step(self.task_cfg, p_distance, distance, in_contact, self.steps,
                             clearance, self.shield_cut)
         self.ret += out.reward

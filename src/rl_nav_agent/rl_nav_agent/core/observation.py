@@ -2,7 +2,10 @@
 
 Layout (ObservationConfig.dim = sectors + 3 + 2):
   [0, sectors)      lidar sectors: the scan's field of view cut into `sectors` equal arcs,
-                    min-pooled, divided by max_range (1 = nothing within max_range);
+                    min-pooled, divided by max_range (1 = nothing within max_range); with
+                    sector_encoding 'log', log(d / LOG_FLOOR) / log(max_range / LOG_FLOOR)
+                    clipped to [0, 1] instead, which spreads the close range (0.18 m and
+                    0.25 m read 0.30 and 0.38, not 0.051 and 0.071);
   sectors + 0       goal distance / max_goal_distance, clipped to [0, 1];
   sectors + 1, + 2  cos and sin of the goal bearing in the robot frame;
   sectors + 3, + 4  the previous action (policy space, [-1, 1]);
@@ -30,6 +33,10 @@ from dataclasses import dataclass
 import numpy as np
 
 
+SECTOR_ENCODINGS = ('linear', 'log')
+LOG_FLOOR = 0.05      # m, the distance the log encoding reads as 0
+
+
 @dataclass(frozen=True)
 class ObservationConfig:
     sectors: int = 20
@@ -42,6 +49,7 @@ class ObservationConfig:
     scan_history: int = 0             # previous steps' sectors appended (0 = none)
     stall_feature: bool = False       # append the steps since the last new closest approach
     stall_margin: float = 0.1         # m, a new closest approach must beat the old by this
+    sector_encoding: str = 'linear'   # sector distances: 'linear' (d / max_range) or 'log'
 
     def __post_init__(self):
         if self.sectors < 1:
@@ -52,6 +60,11 @@ class ObservationConfig:
             raise ValueError(f'fov must be in (0, 2 pi], got {self.fov}')
         if self.scan_history < 0:
             raise ValueError(f'scan_history must be >= 0, got {self.scan_history}')
+        if self.sector_encoding not in SECTOR_ENCODINGS:
+            raise ValueError(f'sector_encoding must be one of {SECTOR_ENCODINGS}, got '
+                             f'{self.sector_encoding!r}')
+        if self.sector_encoding == 'log' and not self.max_range > LOG_FLOOR:
+            raise ValueError(f'sector_encoding log needs max_range > {LOG_FLOOR} m')
         if self.stall_margin < 0:
             raise ValueError(f'stall_margin must be >= 0, got {self.stall_margin}')
 
@@ -66,7 +79,8 @@ class ObservationConfig:
         weights are stamped with it, and an agent refuses weights of another layout (the
         same length can mean other things, e.g. 21 sectors against 20 plus the time)."""
         extra = (f'h{self.scan_history}' if self.scan_history else '') + (
-            f'p{self.stall_margin:g}' if self.stall_feature else '')
+            f'p{self.stall_margin:g}' if self.stall_feature else '') + (
+            'L' if self.sector_encoding == 'log' else '')
         return (f's{self.sectors}r{self.max_range:g}g{self.max_goal_distance:g}'
                 f'f{self.fov:.4f}t{int(self.time_feature)}{extra}')
 
@@ -127,6 +141,14 @@ def with_goal(obs: np.ndarray, pose, goal, cfg: ObservationConfig) -> np.ndarray
     return out
 
 
+def encode_sectors(sectors: np.ndarray, cfg: ObservationConfig) -> np.ndarray:
+    """Sector distances / max_range (scan_sectors' output) as the policy reads them."""
+    if cfg.sector_encoding == 'linear':
+        return sectors
+    d = np.maximum(np.asarray(sectors, np.float64) * cfg.max_range, LOG_FLOOR)
+    return np.clip(np.log(d / LOG_FLOOR) / math.log(cfg.max_range / LOG_FLOOR), 0.0, 1.0)
+
+
 def build_observation(sectors: np.ndarray, pose, goal, last_action,
                       cfg: ObservationConfig, elapsed: float = 0.0, stalled: float = 0.0,
                       history=()) -> np.ndarray:
@@ -137,11 +159,11 @@ def build_observation(sectors: np.ndarray, pose, goal, last_action,
         raise ValueError(f'{len(history)} previous scans given, the layout has '
                          f'{cfg.scan_history}')
     return np.concatenate([
-        sectors, goal_features(pose, goal, cfg),
+        encode_sectors(sectors, cfg), goal_features(pose, goal, cfg),
         np.asarray(last_action, dtype=np.float64).reshape(2),
         [min(max(elapsed, 0.0), 1.0)] if cfg.time_feature else [],
         [min(max(stalled, 0.0), 1.0)] if cfg.stall_feature else [],
-        *history,
+        *(encode_sectors(h, cfg) for h in history),
     ]).astype(np.float32)
 
 

@@ -55,6 +55,9 @@ PARAMS = [
           "observation, the newest first (sectors more inputs each; 0 = none)", low=0),
     Param('stall_feature', False, 'Append the steps since the goal distance last fell '
           'below its episode minimum by stall_margin, / max_steps (one more input)'),
+    Param('sector_encoding', 'linear', "Sector distances as the policy reads them: 'linear' "
+          "(d / max_range) or 'log' (log(d / 0.05 m) / log(max_range / 0.05 m): more "
+          'resolution close to obstacles)', choices=('linear', 'log')),
     Param('stall_margin', 0.1, 'stall_feature: a new closest approach to the goal must beat '
           'the previous one by this, m', low=0.0),
     Param('goal_tolerance', 0.3, 'Goal reached within this distance, m', low=0.0),
@@ -101,7 +104,7 @@ PARAMS = [
 def observation_config(p: dict) -> ObservationConfig:
     return ObservationConfig(p['sectors'], p['max_range'], p['max_goal_distance'],
                              p['sector_fov'], p['time_feature'], p['scan_history'],
-                             p['stall_feature'], p['stall_margin'])
+                             p['stall_feature'], p['stall_margin'], p['sector_encoding'])
 
 
 def task_config(p: dict) -> TaskConfig:
