@@ -89,6 +89,10 @@ def main():
                     help="the safety shield's protected disc, m (0 = off)")
     ap.add_argument('--shield-penalty', type=float, default=0.0,
                     help='reward penalty per step times the share of speed the shield cut')
+    ap.add_argument('--lr-decay-updates', type=int, default=0,
+                    help='the learning rate falls linearly over this many updates (0 = off)')
+    ap.add_argument('--lr-final', type=float, default=0.1,
+                    help='... to this fraction of --lr')
     ap.add_argument('--final-episodes', type=int, default=0,
                     help='also evaluate the final policy on this many held-out seeds '
                     '(deterministic; the first --eval-episodes of them are the curve\'s)')
@@ -104,6 +108,7 @@ def main():
                         n_step=args.n_step, demo_fraction=args.demo_fraction,
                         bc_weight=args.bc, bc_updates=args.bc_updates,
                         policy_averaging=args.policy_averaging, crossq=args.crossq,
+                        lr_decay_updates=args.lr_decay_updates, lr_final=args.lr_final,
                         policy_delay=args.policy_delay, quantiles=args.quantiles,
                         quantiles_dropped=args.quantiles_dropped)
     obs_cfg = ObservationConfig(sectors=args.sectors, fov=args.fov,

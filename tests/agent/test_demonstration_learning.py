@@ -125,3 +125,23 @@ def test_policy_averaging_publishes_an_ema_of_the_actor_and_checkpoints_it():
                for k in published)
     plain = learner(demo_fraction=0.0)
     assert plain.published_actor() is plain.algo.actor
+
+
+@pytest.mark.parametrize('algorithm', ['sac', 'td3'])
+def test_the_learning_rate_falls_linearly_to_its_floor_in_every_optimiser(algorithm):
+    lr = learner(algorithm=algorithm, lr=1e-3, lr_decay_updates=4, lr_final=0.25,
+                 demo_fraction=0.0, n_step=1)
+    for i in range(20):
+        lr.add('robot', i, np.random.default_rng(i).normal(size=3), np.zeros(2), 1.0,
+               np.zeros(3), False)
+    optimisers = [v for v in vars(lr.algo).values() if isinstance(v, torch.optim.Optimizer)]
+    assert len(optimisers) == (3 if algorithm == 'sac' else 2)   # actor, critic (, alpha)
+    seen = []
+    for _ in range(6):
+        lr.update(1)
+        seen.append({g['lr'] for opt in optimisers for g in opt.param_groups})
+    # the rate each update used: 1e-3 at update 0, down 1.875e-4 per update, floor 2.5e-4
+    expected = [1e-3, 8.125e-4, 6.25e-4, 4.375e-4, 2.5e-4, 2.5e-4]
+    assert [len(s) for s in seen] == [1] * 6
+    assert [s.pop() for s in seen] == pytest.approx(expected)
+    assert learner(lr=1e-3, demo_fraction=0.0).learning_rate() == 1e-3   # off: constant

@@ -49,6 +49,8 @@
     bc_weight: 0.0
     bc_updates: 20000
     policy_averaging: 0.0
+    lr_decay_updates: 0
+    lr_final: 0.1
     torch_threads: 1
     warn_period: 5.0
     queue_depth: 1000

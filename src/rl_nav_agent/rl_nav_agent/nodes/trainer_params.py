@@ -85,6 +85,10 @@ PARAMS = [
     Param('policy_averaging', 0.0, 'Off-policy: publish (and checkpoint as the policy) an '
           'exponential moving average of the actor weights, this rate per update; 0 = the '
           'latest weights', low=0.0, high=1.0),
+    Param('lr_decay_updates', 0, 'Off-policy: the learning rate falls linearly over this '
+          'many updates to learning_rate * lr_final, then stays there (0 = constant)', low=0),
+    Param('lr_final', 0.1, 'lr_decay_updates: the final learning rate, a fraction of '
+          'learning_rate', low=0.0, high=1.0),
     Param('torch_threads', 1, 'torch intra-op threads', low=1),
     Param('warn_period', 5.0, 'Seconds between warnings of one kind about bad input (the '
           'others are counted and the count logged with the next)', low=0.0),
@@ -110,6 +114,7 @@ def learner_config(p: dict) -> LearnerConfig:
         epochs=p['epochs'], minibatch_size=p['minibatch_size'], n_step=p['n_step'],
         demo_fraction=p['demo_fraction'], bc_weight=p['bc_weight'],
         bc_updates=p['bc_updates'], policy_averaging=p['policy_averaging'],
+        lr_decay_updates=p['lr_decay_updates'], lr_final=p['lr_final'],
         max_kl=p['max_kl'], cg_damping=p['cg_damping'], qprop_eta=p['qprop_eta'],
         q_updates=p['q_updates'], q_lr=p['q_learning_rate'],
         policy_delay=p['policy_delay'], crossq=p['crossq'], quantiles=p['quantiles'],

@@ -64,6 +64,8 @@ class LearnerConfig:
     bc_weight: float = 0.0             # behaviour cloning on demonstration rows, at update 0
     bc_updates: int = 20_000           # ... annealed linearly to 0 over this many updates
     policy_averaging: float = 0.0      # off-policy: publish an EMA of the actor (rate/update)
+    lr_decay_updates: int = 0          # off-policy: lr falls linearly over this many updates
+    lr_final: float = 0.1              # ... to this fraction of lr, then stays there
     max_kl: float = 0.01               # TRPO / Q-Prop trust region
     cg_damping: float = 0.1            # TRPO / Q-Prop Fisher-vector damping
     qprop_eta: str = 'conservative'    # Q-Prop control-variate variant
@@ -260,6 +262,8 @@ class OffPolicyLearner(LearnerBase):
         self.refill = 0                 # transitions collected again after resumes
         self.her = (HindsightRelabeller(cfg.her_k, cfg.task, cfg.observation, cfg.seed)
                     if cfg.her_k > 0 else None)
+        self._optimizers = [v for v in vars(self.algo).values()
+                            if isinstance(v, torch.optim.Optimizer)]
         self.averaged = None            # EMA of the actor's weights (policy_averaging > 0)
         if cfg.policy_averaging > 0:
             self.averaged = copy.deepcopy(self.algo.actor).requires_grad_(False)
@@ -375,7 +379,21 @@ class OffPolicyLearner(LearnerBase):
             self.update_on(self.minibatch())
         return n
 
+    def learning_rate(self) -> float:
+        """The learning rate of the next update: lr, or with lr_decay_updates falling
+        linearly to lr * lr_final over that many updates."""
+        cfg = self.cfg
+        if cfg.lr_decay_updates <= 0:
+            return cfg.lr
+        done = min(self.updates / cfg.lr_decay_updates, 1.0)
+        return cfg.lr * (1.0 - done * (1.0 - cfg.lr_final))
+
     def update_on(self, batch: dict):
+        if self.cfg.lr_decay_updates > 0:
+            lr = self.learning_rate()
+            for opt in self._optimizers:
+                for group in opt.param_groups:
+                    group['lr'] = lr
         self.last_stats = self.algo.update(batch)
         if self.averaged is not None:
             with torch.no_grad():
