@@ -148,13 +148,24 @@ def test_goal_from_the_topic_without_reset_and_bad_goal_parameters(ros_probe):
             raise AssertionError(f'{exc}\nagent:\n{agent.output()[-3000:]}\nsim:\n'
                                  f'{sim.output()[-2000:]}') from None
         wait_for(lambda: len(listen.results) >= 2, 30.0, message='two episodes')
+
+        def start_of(r):     # an episode without reset starts at its first step
+            return stamp_ns(r.header.stamp) - (r.sim_duration.sec * 1_000_000_000
+                                               + r.sim_duration.nanosec)
+
+        # the odometry comes on another topic from another process: its subscription may
+        # match later than the results', and its messages arrive on their own (a lockstep
+        # simulator steps hundreds a second); the episodes go on, so wait for one whose
+        # start this probe has seen
+        wait_for(lambda: {start_of(r) for r in list(listen.results)} & {
+            stamp_ns(o.header.stamp) for o in list(odoms)}, 30.0,
+            message="an episode start's odometry")
+        results = list(listen.results)      # the first may have gone before we matched
         by_stamp = {stamp_ns(o.header.stamp): o for o in list(odoms)}
         checked = 0
-        for r in list(listen.results):      # the first may have gone before we matched
+        for r in results:
             assert r.steps == 10 and r.outcome == EpisodeResult.OUTCOME_TIMEOUT
-            # an episode without reset starts at its first step: its duration says when
-            start = stamp_ns(r.header.stamp) - (r.sim_duration.sec * 1_000_000_000
-                                                + r.sim_duration.nanosec)
+            start = start_of(r)
             assert r.sim_duration.sec * 10 + r.sim_duration.nanosec // 100_000_000 == 10
             o = by_stamp.get(start)
             if o is not None:
