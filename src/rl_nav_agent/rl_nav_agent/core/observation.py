@@ -1,6 +1,7 @@
 """Observation: any LaserScan + odometry + goal -> a fixed-size vector for the policy.
 
-Layout (ObservationConfig.dim = sectors + 3 + 2):
+Layout (ObservationConfig.dim = sectors x (1 + scan_history) + 3 + 2, + 1 for each of
+time_feature and stall_feature):
   [0, sectors)      lidar sectors: the scan's field of view cut into `sectors` equal arcs,
                     min-pooled, divided by max_range (1 = nothing within max_range); with
                     sector_encoding 'log', log(d / LOG_FLOOR) / log(max_range / LOG_FLOOR)
