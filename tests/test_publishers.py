@@ -82,14 +82,30 @@ def test_an_agent_refuses_weights_of_another_observation_layout(tmp_path):
     assert load_policy(path)[0].observation_layout == cfg.layout
 
 
-def batch(publisher: str, start: int, n: int, layout: str = LAYOUT) -> TransitionBatch:
+def batch(publisher: str, start: int, n: int, layout: str = LAYOUT,
+          dim: int = 25) -> TransitionBatch:
     msg = TransitionBatch()
     for i in range(start, start + n):
         msg.transitions.append(Transition(
             robot_id='robot_0', publisher_id=publisher, observation_layout=layout,
-            sequence=i, observation=[0.1] * 25, action=[0.0, 0.0], reward=0.5,
-            next_observation=[0.2] * 25, policy_version=0, log_prob=-1.0))
+            sequence=i, observation=[0.1] * dim, action=[0.0, 0.0], reward=0.5,
+            next_observation=[0.2] * dim, policy_version=0, log_prob=-1.0))
     return msg
+
+
+def small_trainer(node, tmp_path, *params) -> RosProcess:
+    """A trainer_node with tiny networks and frequent statistics, once it listens."""
+    trainer = RosProcess('rl_nav_agent', 'trainer_node', ros_args=[
+        '-p', f'run_dir:={tmp_path}', '-p', 'hidden:=[8]', '-p', 'learning_starts:=10',
+        '-p', 'batch_size:=8', '-p', 'stats_period:=0.3', '-p', 'tensorboard:=false',
+        *params])
+    try:
+        wait_for(lambda: node.count_subscribers('transition_batches') >= 1, 30.0,
+                 message='the trainer')
+    except AssertionError:
+        trainer.stop()
+        raise
+    return trainer
 
 
 @pytest.mark.ros
@@ -99,13 +115,8 @@ def test_trainer_counts_each_publisher_and_keeps_one_layout(ros_probe, tmp_path)
     node.create_subscription(TrainingStats, 'training_stats', stats.append, STREAM)
     node.create_subscription(PolicyWeights, 'policy_weights', weights.append, LATCHED)
     pub = node.create_publisher(TransitionBatch, 'transition_batches', STREAM)
-    trainer = RosProcess('rl_nav_agent', 'trainer_node', ros_args=[
-        '-p', f'run_dir:={tmp_path}', '-p', 'hidden:=[8]', '-p', 'learning_starts:=10',
-        '-p', 'batch_size:=8', '-p', 'stats_period:=0.3', '-p', 'publish_every:=5',
-        '-p', 'tensorboard:=false'])
+    trainer = small_trainer(node, tmp_path, '-p', 'publish_every:=5')
     try:
-        wait_for(lambda: node.count_subscribers('transition_batches') >= 1, 30.0,
-                 message='the trainer')
         pub.publish(batch('hostA/agent', 0, 30))
         pub.publish(batch('hostB/agent', 0, 10))
         pub.publish(batch('hostB/agent', 15, 10))          # 5 lost from host B only
@@ -137,17 +148,9 @@ def test_a_her_trainer_refuses_observations_with_the_stall_feature(ros_probe, tm
     stats = []
     node.create_subscription(TrainingStats, 'training_stats', stats.append, STREAM)
     pub = node.create_publisher(TransitionBatch, 'transition_batches', STREAM)
-    trainer = RosProcess('rl_nav_agent', 'trainer_node', ros_args=[
-        '-p', f'run_dir:={tmp_path}', '-p', 'hidden:=[8]', '-p', 'learning_starts:=10',
-        '-p', 'batch_size:=8', '-p', 'stats_period:=0.3', '-p', 'her:=true',
-        '-p', 'tensorboard:=false'])
+    trainer = small_trainer(node, tmp_path, '-p', 'her:=true')
     try:
-        wait_for(lambda: node.count_subscribers('transition_batches') >= 1, 30.0,
-                 message='the trainer')
-        msg = batch('hostA/agent', 0, 20, layout=stall.layout)
-        for t in msg.transitions:
-            t.observation, t.next_observation = [0.1] * 26, [0.2] * 26
-        pub.publish(msg)
+        pub.publish(batch('hostA/agent', 0, 20, layout=stall.layout, dim=stall.dim))
         s = wait_for(lambda: [s for s in list(stats) if s.transitions_dropped >= 20], 30.0,
                      message='the batch taken')[-1]
         assert s.env_steps == 0
