@@ -7,6 +7,7 @@ configuration. Run it alone (nothing else timed at the same time).
     python benchmarks/bench_update.py --compile      # also the torch.compile'd update
     python benchmarks/bench_update.py --adam fused,foreach   # Adam's fused kernel or not
     python benchmarks/bench_update.py --variant sac,delay3,crossq,crossq_delay3
+    python benchmarks/bench_update.py --variant sac,tqc,tqc10,tqc5   # TQC, 25 / 10 / 5 quantiles
 """
 
 import argparse
@@ -27,7 +28,8 @@ from rl_nav_agent.algorithms.sac import SAC, SACConfig  # noqa: E402
 OBS, ACT = 25, 2
 VARIANTS = {'sac': {}, 'delay3': {'policy_delay': 3}, 'crossq': {'crossq': True},
             'crossq_delay3': {'crossq': True, 'policy_delay': 3},
-            'tqc': {'quantiles': 25}}                                 # SACConfig fields
+            'tqc': {'quantiles': 25}, 'tqc10': {'quantiles': 10},
+            'tqc5': {'quantiles': 5, 'quantiles_dropped': 1}}          # SACConfig fields
 
 
 def filled_buffer(n=20_000):

@@ -7,6 +7,7 @@ import pytest
 from pagecheck import check_page
 from rosharness import RosProcess
 
+from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.training.tensorboard_log import read_scalars
 
 pytestmark = pytest.mark.ros
@@ -44,6 +45,9 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
     assert summary['examples'] and all((run / 'trajectories' / e['file']).stat().st_size
                                        for e in summary['examples'])
     assert summary['demo_args']['seed'] == 0
+    observed = summary['observation']          # the policy's input, as trained
+    assert observed['layout'] == observed['trained_layout'] == ObservationConfig().layout
+    assert observed['dim'] == ObservationConfig().dim and observed['config']['sectors'] == 20
     keys, _ = check_page(run, summary, tmp_path / 'report.png')     # headless Chromium
     assert {'eval.success_rate', 'cross_eval.collision_rate',
             'unseen_worlds.maze.success_rate', 'env_steps'} <= keys

@@ -156,6 +156,15 @@ def run_configs(run: pathlib.Path):
         json.loads((pathlib.Path(run) / 'summary.json').read_text())))
 
 
+def observation_record(obs_cfg, trained_layout: str) -> dict:
+    """summary.json's record of the policy's input: every ObservationConfig field, its
+    size and layout string, and the layout the trainer stamped on the checkpoint (the one
+    its transitions carried; '' if it was never stated)."""
+    import dataclasses
+    return {'config': dataclasses.asdict(obs_cfg), 'dim': obs_cfg.dim,
+            'layout': obs_cfg.layout, 'trained_layout': trained_layout}
+
+
 def ros_params(overrides: dict) -> list[str]:
     """The overrides as -p arguments (JSON is YAML, which -p reads)."""
     return [a for name, value in overrides.items() for a in ('-p', f'{name}:={json.dumps(value)}')]
@@ -305,7 +314,11 @@ def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
     launcher.stop('trainer')          # writes checkpoint.pt and learning_curve.png
     if (run / 'checkpoint.pt').exists():  # the evaluated policy's own step count
         from rl_nav_agent.training.checkpoint import load_checkpoint
-        summary['env_steps'] = int(load_checkpoint(run / 'checkpoint.pt')['env_steps'])
+        state = load_checkpoint(run / 'checkpoint.pt')
+        summary['env_steps'] = int(state['env_steps'])
+        summary['observation'] = observation_record(
+            agent_configs(args.agent_overrides)[0],
+            str(state.get('observation_layout', '')))
     print(f"demo: training stopped after {summary['train_wall_s']:.0f} s "
           f"({'target reached' if reached else 'time budget'}); evaluating on "
           f'{args.eval_episodes} held-out seeds', flush=True)
