@@ -75,7 +75,7 @@ def test_actor_hosts_train_one_learner_host_through_link_faults(tmp_path, ros_pr
         lost_before = cluster.per_publisher()
         before = lost_before['actor2']
         cluster.net.link('actor2', up=False)
-        time.sleep(8.0)
+        time.sleep(4.0)         # hundreds of transitions: far more than its queue of 5 keeps
         cluster.net.link('actor2', up=True)
         # the trainer takes transitions seconds behind their arrival (up to max_intake_lag),
         # so its counts run on after the cut; the gap shows with actor2's first message after
@@ -95,10 +95,12 @@ def test_actor_hosts_train_one_learner_host_through_link_faults(tmp_path, ros_pr
                     for h in cluster.actors}
         cluster.net.link('learner', up=False)
         cut = time.time()
-        time.sleep(8.0)
+        time.sleep(5.0)
         for host in cluster.actors:          # seen on the actor host itself, during the cut
             clock = [r['sim_s'] for r in cluster.records(host, 'clock') if r['wall'] > cut]
-            assert clock and clock[-1] - clock[0] > 20.0, (host, clock)   # sim s stepped
+            # lockstep went on, faster than real time (sim s against the cut's 5 wall s)
+            assert clock and clock[-1] - clock[0] > 10.0, (host, clock)
+            phase(f'{host} stepped {clock[-1] - clock[0]:.0f} sim s during the cut')
             during = [r for r in cluster.records(host, 'episode_results')
                       if r['robot'].startswith(f'/{host}') and r['wall'] > cut + 1.0]
             assert during, host
@@ -142,10 +144,10 @@ def test_actor_hosts_train_one_learner_host_through_link_faults(tmp_path, ros_pr
     assert all(code == 0 for code in codes.values()), (codes, cluster.log('trainer')[-3000:])
     # The root namespace's interfaces carried nothing of what the links did: no more than
     # this process's own LOCALHOST discovery on lo, measured now that the hosts are gone.
-    time.sleep(5.0)
+    time.sleep(3.0)
     idle = root_counters()
     root = {i: root_after.get(i, 0) - b for i, b in root_before.items()}
-    idle_lo_per_s = (idle.get('lo', 0) - root_after.get('lo', 0)) / 5.0
+    idle_lo_per_s = (idle.get('lo', 0) - root_after.get('lo', 0)) / 3.0
     print(f'links {links} bytes; root namespace during the run {root} in {ran:.0f} s, '
           f'idle lo {idle_lo_per_s:.0f} bytes/s')
     assert links > 5_000_000

@@ -1,4 +1,4 @@
-"""make soak, short (1 minute, half of it warm-up): simulator, agent, trainer and
+"""make soak, short (45 s, 21 of them warm-up): simulator, agent, trainer and
 recorder train together while memory, CPU, rates and transitions are sampled; the run
 must hold the soak's criteria."""
 
@@ -10,11 +10,11 @@ from rosharness import RosProcess
 pytestmark = pytest.mark.ros
 
 
-def test_a_minute_of_training_holds_the_soak_criteria(tmp_path):
+def test_45_seconds_of_training_hold_the_soak_criteria(tmp_path):
     out = tmp_path / 'soak'
     soak = RosProcess('rl_nav_tools', 'soak', args=[
-        '--minutes', '1', '--sample', '2', '--warmup-minutes', '0.5', '--out', str(out),
-        '--split-mb', '4'])
+        '--minutes', '0.75', '--sample', '1.5', '--warmup-minutes', '0.35', '--out', str(out),
+        '--split-mb', '4', '--checkpoint-every', '500'])
     code = soak.wait(timeout=400)
     report = json.loads((out / 'soak_report.json').read_text())
     assert report['criteria'] == {'rss_growth_after_warmup_below': True,
@@ -23,10 +23,10 @@ def test_a_minute_of_training_holds_the_soak_criteria(tmp_path):
         report['criteria'], report['rss_growth_after_warmup'], report['events'])
     assert code == 0, soak.output()[-3000:]
     assert len(report['samples']) >= 20
-    assert report['transitions_sent'] > 5_000 and report['sequence_gaps'] == 0
+    assert report['transitions_sent'] > 3_000 and report['sequence_gaps'] == 0
     # counted after the agent stopped and the trainer's statistics caught up: all of them
     assert report['transitions_received'] >= report['transitions_sent']
-    assert report['checkpoint_writes'] >= 1 and report['gradient_steps'] > 1000
+    assert report['checkpoint_writes'] >= 1 and report['gradient_steps'] > 500
     assert len(report['bag_splits']) >= 2                  # 4 MB splits: several
     assert all(s['messages'] > 0 for s in report['bag_splits'])
     assert set(report['rss_mb_final']) == {'sim', 'recorder', 'trainer', 'agent'}

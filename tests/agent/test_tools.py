@@ -68,3 +68,40 @@ def test_launcher_escalates_to_sigkill_when_signals_are_ignored(tmp_path, monkey
     assert code == -9                  # SIGINT and SIGTERM ignored, SIGKILL worked
     with pytest.raises(FileNotFoundError, match='no executable'):
         find_executable('fake_pkg', 'missing')
+
+
+def test_launcher_stops_all_together_with_one_sigint_each(tmp_path, monkeypatch):
+    """stop_all(together=True): every process gets its SIGINT before any has exited (their
+    shutdowns overlap instead of adding up), and only one (a second one would interrupt a
+    node's shutdown)."""
+    import time
+    pkg = tmp_path / 'prefix' / 'lib' / 'fake_pkg'
+    pkg.mkdir(parents=True)
+    exe = pkg / 'slow_exit'
+    # prints when its first SIGINT came and when it exits, 0.5 s later; exit code 3 if a
+    # second SIGINT arrived meanwhile
+    exe.write_text(f'#!{sys.executable}\nimport signal, sys, time\n'
+                   'hits = []\n'
+                   'signal.signal(signal.SIGINT, lambda *a: hits.append(time.time()))\n'
+                   'print("ready", flush=True)\n'
+                   'while not hits:\n    time.sleep(0.01)\n'
+                   'time.sleep(0.5)\n'
+                   'print("times", hits[0], time.time(), flush=True)\n'
+                   'sys.exit(0 if len(hits) == 1 else 3)\n')
+    exe.chmod(0o755)
+    monkeypatch.setenv('AMENT_PREFIX_PATH',
+                       f"{tmp_path / 'prefix'}:{os.environ.get('AMENT_PREFIX_PATH', '')}")
+    launcher = Launcher(tmp_path / 'logs')
+    names = [f'p{i}' for i in range(4)]
+    for name in names:
+        launcher.start(name, 'fake_pkg', 'slow_exit')
+    logs = {n: tmp_path / 'logs' / f'{n}.log' for n in names}
+    deadline = time.monotonic() + 20
+    while not all(b'ready' in log.read_bytes() for log in logs.values()):
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    assert launcher.stop_all(timeout=10.0, together=True) == {n: 0 for n in names}
+    times = [[float(x) for x in log.read_text().split('times')[1].split()]
+             for log in logs.values()]
+    assert max(sigint for sigint, _ in times) < min(exit_ for _, exit_ in times), times
+    assert not launcher.procs

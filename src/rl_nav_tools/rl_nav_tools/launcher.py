@@ -49,7 +49,9 @@ class Launcher:
         proc = self.procs.get(name)
         return proc is not None and proc.poll() is None
 
-    def stop(self, name: str, timeout: float = 20.0) -> int | None:
+    def stop(self, name: str, timeout: float = 20.0, interrupted: bool = False) -> int | None:
+        """SIGINT, then SIGTERM after `timeout` s, then SIGKILL; the exit code.
+        interrupted: the SIGINT was sent already (it is not sent twice)."""
         proc = self.procs.pop(name, None)
         if proc is None:
             return None
@@ -58,7 +60,8 @@ class Launcher:
             if proc.poll() is not None:
                 break
             try:
-                os.killpg(proc.pid, sig)
+                if not (interrupted and sig == signal.SIGINT):
+                    os.killpg(proc.pid, sig)
             except ProcessLookupError:
                 break
             try:
@@ -67,8 +70,18 @@ class Launcher:
                 continue
         return proc.returncode
 
-    def stop_all(self, timeout: float = 20.0) -> dict:
-        return {name: self.stop(name, timeout) for name in list(reversed(self.procs))}
+    def stop_all(self, timeout: float = 20.0, together: bool = False) -> dict:
+        """Stop every process, the last started first, each as stop() does; together: send
+        SIGINT to all of them at once and then wait (for processes whose shutdown does not
+        depend on the others': the escalation of stop() still applies to each)."""
+        names = list(reversed(self.procs))
+        if together:
+            for name in names:
+                try:
+                    os.killpg(self.procs[name].pid, signal.SIGINT)
+                except ProcessLookupError:
+                    pass
+        return {name: self.stop(name, timeout, interrupted=together) for name in names}
 
     def forward_signals(self):
         """SIGINT/SIGTERM to this process raise KeyboardInterrupt, so callers can stop_all()."""

@@ -137,7 +137,7 @@ class Cluster:
 
     def stop(self) -> dict:
         try:
-            return self.launcher.stop_all()
+            return self.launcher.stop_all(together=True)     # hosts stop independently
         finally:
             if self.net is not None:
                 self.net.destroy()

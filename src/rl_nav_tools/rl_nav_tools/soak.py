@@ -93,7 +93,8 @@ def run(args) -> dict:
             '-p', 'use_sim_time:=true'])
         launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=[
             '-p', f"run_dir:={out / 'trainer'}", '-p', f'seed:={args.seed}',
-            '-p', 'hidden:=[128,128]', '-p', 'use_sim_time:=true'])
+            '-p', 'hidden:=[128,128]', '-p', 'use_sim_time:=true',
+            '-p', f'checkpoint_every:={args.checkpoint_every}'])
         robots = ("['" + "','".join(f'robot_{i}' for i in range(args.robots)) + "']"
                   if args.robots > 1 else "['']")
         launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=[
@@ -214,6 +215,8 @@ def main(argv=None):
                     help='fraction of the RSS at the end of the warm-up')
     ap.add_argument('--robots', type=int, default=1)
     ap.add_argument('--split-mb', type=int, default=64, help='bag split size, MB')
+    ap.add_argument('--checkpoint-every', type=int, default=2000,
+                    help="the trainer's checkpoint_every (updates; its default)")
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--drain-timeout', type=float, default=30.0,
                     help='seconds to wait, once the agent has stopped, for the trainer to '
