@@ -75,7 +75,7 @@ def policy_from_checkpoint(path, obs_dim: int) -> Policy:
         bundle = load_policy(path)[0]
     else:
         bundle = LearnerBase.policy_from_state(load_checkpoint(path))
-    policy = Policy(obs_dim, 2)
+    policy = Policy(obs_dim, 2, backend='numpy')       # as agent_node acts
     policy.load(bundle)
     return policy
 

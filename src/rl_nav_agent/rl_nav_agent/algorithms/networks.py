@@ -10,6 +10,8 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
+from rl_nav_agent.core.network_spec import parse_network
+
 LOG_STD_MIN, LOG_STD_MAX = -5.0, 2.0
 ACTIVATIONS = {'relu': nn.ReLU, 'tanh': nn.Tanh}
 
@@ -238,17 +240,5 @@ def describe(actor: nn.Module, obs_dim: int, hidden, activation: str) -> str:
 
 def build_actor(description: str) -> nn.Module:
     """An actor from its JSON description; ValueError if it is not one we can build."""
-    try:
-        spec = json.loads(description)
-        kind, obs_dim, act_dim = spec['kind'], int(spec['obs_dim']), int(spec['act_dim'])
-        hidden = [int(h) for h in spec['hidden']]
-        activation = spec.get('activation', 'relu')
-    except (ValueError, KeyError, TypeError) as exc:
-        raise ValueError(f'network description is not valid: {exc} ({description[:200]!r})')
-    if kind not in ACTORS:
-        raise ValueError(f"unknown actor kind {kind!r} (known: {sorted(ACTORS)})")
-    if activation not in ACTIVATIONS:
-        raise ValueError(f'unknown activation {activation!r}')
-    if obs_dim < 1 or act_dim < 1 or any(h < 1 for h in hidden):
-        raise ValueError(f'bad dimensions in network description {spec}')
-    return ACTORS[kind](obs_dim, act_dim, hidden, activation)
+    spec = parse_network(description)
+    return ACTORS[spec.kind](spec.obs_dim, spec.act_dim, list(spec.hidden), spec.activation)

@@ -9,14 +9,25 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import torch
 
+from rl_nav_agent.core.numpy_actor import NumpyActor
 from rl_nav_agent.core.weights import PolicyBundle, WeightsError, import_actor
+
+BACKENDS = ('torch', 'numpy')
 
 
 class Policy:
-    def __init__(self, obs_dim: int, act_dim: int, seed: int = 0):
+    """backend 'torch': the actor as its torch module (training in one process, where
+    torch is loaded anyway; samples from a seeded torch.Generator); 'numpy': NumpyActor
+    (agent_node and the ROS evaluation: no torch import; samples from a seeded NumPy
+    generator). The same weights give the same deterministic actions either way (to float
+    rounding); the samples differ as their random streams do."""
+
+    def __init__(self, obs_dim: int, act_dim: int, seed: int = 0, backend: str = 'torch'):
+        if backend not in BACKENDS:
+            raise ValueError(f'policy backend must be one of {BACKENDS}, got {backend!r}')
         self.obs_dim, self.act_dim = obs_dim, act_dim
+        self.backend = backend
         self.version = 0
         self.layout = ''          # ObservationConfig.layout this policy's user builds
         self.algorithm = 'random'
@@ -24,7 +35,11 @@ class Policy:
         self.mean = self.std = None
         self.clip = 10.0
         self.rng = np.random.default_rng(seed)
-        self.generator = torch.Generator().manual_seed(seed)
+        if backend == 'torch':
+            import torch
+            self.generator = torch.Generator().manual_seed(seed)
+        else:
+            self.generator = np.random.default_rng([seed, 1])    # samples of the actor
 
     def load(self, bundle: PolicyBundle):
         """Swap in new weights (WeightsError leaves the current policy in place)."""
@@ -32,7 +47,10 @@ class Policy:
             raise WeightsError(f'policy was trained on observation layout '
                                f'{bundle.observation_layout!r}, this agent builds {self.layout!r} '
                                '(sectors, ranges, field of view, time feature differ)')
-        actor = import_actor(bundle, self.obs_dim, self.act_dim)
+        if self.backend == 'torch':
+            actor = import_actor(bundle, self.obs_dim, self.act_dim)
+        else:
+            actor = NumpyActor.from_bundle(bundle, self.obs_dim, self.act_dim)
         self.actor = actor
         if bundle.obs_mean is not None and len(bundle.obs_mean):
             self.mean = np.asarray(bundle.obs_mean, np.float32)
@@ -47,7 +65,6 @@ class Policy:
             return obs
         return np.clip((obs - self.mean) / self.std, -self.clip, self.clip).astype(np.float32)
 
-    @torch.no_grad()
     def act_batch(self, obs: np.ndarray, deterministic: bool = False):
         """act() for a batch (N, obs_dim) in one forward pass: (actions, log-probs, raw)."""
         obs = np.asarray(obs, np.float32).reshape(-1, self.obs_dim)
@@ -55,36 +72,47 @@ class Policy:
         if self.actor is None:
             a = self.rng.uniform(-1.0, 1.0, (n, self.act_dim)).astype(np.float32)
             return a, np.full(n, -self.act_dim * math.log(2.0)), a
-        x = torch.from_numpy(self.normalise(obs))
-        kind = self.actor.kind
-        if deterministic:
-            a = self.actor.deterministic(x).numpy()
-            return a, np.full(n, math.nan), a
-        if kind == 'squashed_gaussian':
-            a, logp = self.actor.sample(x, self.generator)
-            return a.numpy(), logp.numpy(), a.numpy()
-        if kind == 'gaussian':
-            raw, logp = self.actor.sample(x, self.generator)
-            return np.clip(raw.numpy(), -1.0, 1.0), logp.numpy(), raw.numpy()
-        a = self.actor(x).numpy()
-        return a, np.full(n, math.nan), a
+        x = self.normalise(obs)
+        a, logp, raw = (self._torch_act if self.backend == 'torch' else self._numpy_act)(
+            x, deterministic)
+        return a, (np.full(n, math.nan) if logp is None else logp), raw
 
-    @torch.no_grad()
     def act(self, obs: np.ndarray, deterministic: bool = False):
         """(action in [-1, 1]^act_dim for the task, log-prob or NaN, raw action sample)."""
         if self.actor is None:
             a = self.rng.uniform(-1.0, 1.0, self.act_dim).astype(np.float32)
             return a, float(-self.act_dim * math.log(2.0)), a
-        x = torch.from_numpy(self.normalise(np.asarray(obs, np.float32)))[None]
+        x = self.normalise(np.asarray(obs, np.float32))[None]
+        a, logp, raw = (self._torch_act if self.backend == 'torch' else self._numpy_act)(
+            x, deterministic)
+        return a[0], (math.nan if logp is None else float(logp[0])), raw[0]
+
+    def _numpy_act(self, x: np.ndarray, deterministic: bool):
+        """(actions, log-probs or None, raw) of a batch with the NumPy actor."""
         kind = self.actor.kind
-        if deterministic:
-            a = self.actor.deterministic(x)[0].numpy()
-            return a, math.nan, a
-        if kind == 'squashed_gaussian':
-            a, logp = self.actor.sample(x, self.generator)
-            return a[0].numpy(), float(logp[0]), a[0].numpy()
+        if deterministic or kind == 'deterministic':   # TD3 / DDPG: the caller adds noise
+            a = self.actor.deterministic(x).astype(np.float32)
+            return a, None, a
+        sample, logp = self.actor.sample(x, self.generator)
+        sample = sample.astype(np.float32)
         if kind == 'gaussian':
-            raw, logp = self.actor.sample(x, self.generator)
-            return np.clip(raw[0].numpy(), -1.0, 1.0), float(logp[0]), raw[0].numpy()
-        a = self.actor(x)[0].numpy()       # deterministic actor: exploration noise is added
-        return a, math.nan, a              # by the caller (TD3 / DDPG)
+            return np.clip(sample, -1.0, 1.0), logp, sample
+        return sample, logp, sample
+
+    def _torch_act(self, x: np.ndarray, deterministic: bool):
+        """The same with the torch module."""
+        import torch
+        with torch.no_grad():
+            t = torch.from_numpy(x)
+            kind = self.actor.kind
+            if deterministic:
+                a = self.actor.deterministic(t).numpy()
+                return a, None, a
+            if kind == 'squashed_gaussian':
+                a, logp = self.actor.sample(t, self.generator)
+                return a.numpy(), logp.numpy(), a.numpy()
+            if kind == 'gaussian':
+                raw, logp = self.actor.sample(t, self.generator)
+                return np.clip(raw.numpy(), -1.0, 1.0), logp.numpy(), raw.numpy()
+            a = self.actor(t).numpy()      # deterministic actor: exploration noise is added
+            return a, None, a              # by the caller (TD3 / DDPG)

@@ -1,5 +1,6 @@
 """Policy weights as raw float32 arrays (the content of rl_nav_msgs/PolicyWeights), and
-their validation before an agent swaps them in. Never pickles."""
+their validation before an agent swaps them in. Never pickles; torch is imported only to
+turn weights into a torch module (import_actor)."""
 
 from __future__ import annotations
 
@@ -7,9 +8,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import torch
 
-from rl_nav_agent.algorithms.networks import build_actor
+from rl_nav_agent.core.network_spec import NetworkSpec, parse_network
 
 
 class WeightsError(ValueError):
@@ -32,7 +32,7 @@ class PolicyBundle:
     observation_layout: str = ''      # ObservationConfig.layout it was trained on ('' unknown)
 
 
-def export_actor(actor: torch.nn.Module, version: int, algorithm: str, network: str,
+def export_actor(actor, version: int, algorithm: str, network: str,
                  obs_dim: int, act_dim: int, **extra) -> PolicyBundle:
     tensors = {name: t.detach().cpu().numpy().astype(np.float32, copy=True)
                for name, t in actor.state_dict().items()}
@@ -43,10 +43,11 @@ ALGORITHMS = ('sac', 'td3', 'ddpg', 'ppo', 'a2c', 'reinforce', 'trpo',
               'qprop')                  # what trainers publish
 
 
-def import_actor(bundle: PolicyBundle, expected_obs_dim: int | None = None,
-                 expected_act_dim: int | None = None) -> torch.nn.Module:
-    """Build the actor a bundle describes and load its tensors; WeightsError if anything is
-    inconsistent (the caller keeps its current policy)."""
+def check_bundle(bundle: PolicyBundle, expected_obs_dim: int | None = None,
+                 expected_act_dim: int | None = None) -> NetworkSpec:
+    """The network spec of a bundle whose tensors fit it (names, shapes, finite values) and
+    whose normalisation statistics are valid; WeightsError naming what is not (the caller
+    keeps its current policy). Needs no torch."""
     if bundle.algorithm not in ALGORITHMS:
         raise WeightsError(f'unknown algorithm {bundle.algorithm!r} (known: '
                            f"{', '.join(ALGORITHMS)})")
@@ -57,25 +58,21 @@ def import_actor(bundle: PolicyBundle, expected_obs_dim: int | None = None,
         raise WeightsError(f'policy produces {bundle.act_dim} actions, expected '
                            f'{expected_act_dim}')
     try:
-        actor = build_actor(bundle.network)
+        spec = parse_network(bundle.network)
     except ValueError as exc:
         raise WeightsError(str(exc)) from exc
-    state = actor.state_dict()
-    names, given = set(state), set(bundle.tensors)
+    shapes = spec.tensor_shapes()
+    names, given = set(shapes), set(bundle.tensors)
     if names != given:
         raise WeightsError(f'tensor names differ from the network: missing '
                            f'{sorted(names - given)[:5]}, unexpected {sorted(given - names)[:5]}')
-    loaded = {}
-    for name, ref in state.items():
+    for name, shape in shapes.items():
         data = np.asarray(bundle.tensors[name], dtype=np.float32)
-        if tuple(data.shape) != tuple(ref.shape):
+        if tuple(data.shape) != shape:
             raise WeightsError(f"tensor '{name}' has shape {tuple(data.shape)}, the network "
-                               f'needs {tuple(ref.shape)}')
+                               f'needs {shape}')
         if not np.all(np.isfinite(data)):
             raise WeightsError(f"tensor '{name}' has non-finite values")
-        loaded[name] = torch.from_numpy(data.copy())
-    actor.load_state_dict(loaded)
-    actor.eval()
     for stats, label in ((bundle.obs_mean, 'observation_mean'),
                          (bundle.obs_var, 'observation_var')):
         if stats is not None and len(stats) not in (0, bundle.obs_dim):
@@ -83,6 +80,19 @@ def import_actor(bundle: PolicyBundle, expected_obs_dim: int | None = None,
     if bundle.obs_var is not None and len(bundle.obs_var) and (
             np.any(np.asarray(bundle.obs_var) < 0) or not math.isfinite(bundle.obs_clip)):
         raise WeightsError('observation normalisation statistics are invalid')
+    return spec
+
+
+def import_actor(bundle: PolicyBundle, expected_obs_dim: int | None = None,
+                 expected_act_dim: int | None = None):
+    """The torch actor a bundle describes, its tensors loaded (check_bundle first)."""
+    import torch
+    from rl_nav_agent.algorithms.networks import build_actor
+    check_bundle(bundle, expected_obs_dim, expected_act_dim)
+    actor = build_actor(bundle.network)
+    actor.load_state_dict({name: torch.from_numpy(np.array(data, dtype=np.float32))
+                           for name, data in bundle.tensors.items()})
+    actor.eval()
     return actor
 
 
