@@ -29,7 +29,8 @@ OBS, ACT = 25, 2
 VARIANTS = {'sac': {}, 'delay3': {'policy_delay': 3}, 'crossq': {'crossq': True},
             'crossq_delay3': {'crossq': True, 'policy_delay': 3},
             'tqc': {'quantiles': 25}, 'tqc10': {'quantiles': 10},
-            'tqc5': {'quantiles': 5, 'quantiles_dropped': 1}}          # SACConfig fields
+            'tqc5': {'quantiles': 5, 'quantiles_dropped': 1},
+            'layernorm': {'critic_layer_norm': True}}                 # SACConfig fields
 
 
 def filled_buffer(n=20_000):

@@ -70,6 +70,8 @@ def main():
                     help='also evaluate the sampled (not only the mean) policy')
     ap.add_argument('--crossq', action='store_true',
                     help='SAC with CrossQ critics (batch normalisation, no target network)')
+    ap.add_argument('--critic-layer-norm', action='store_true',
+                    help="SAC: layer normalisation in the critics' hidden layers")
     ap.add_argument('--quantiles', type=int, default=0,
                     help='SAC: TQC quantile critics with this many quantiles (0 = off)')
     ap.add_argument('--quantiles-dropped', type=int, default=2,
@@ -110,7 +112,8 @@ def main():
                         policy_averaging=args.policy_averaging, crossq=args.crossq,
                         lr_decay_updates=args.lr_decay_updates, lr_final=args.lr_final,
                         policy_delay=args.policy_delay, quantiles=args.quantiles,
-                        quantiles_dropped=args.quantiles_dropped)
+                        quantiles_dropped=args.quantiles_dropped,
+                        critic_layer_norm=args.critic_layer_norm)
     obs_cfg = ObservationConfig(sectors=args.sectors, fov=args.fov,
                                 time_feature=args.time_feature,
                                 scan_history=args.scan_history,

@@ -10,7 +10,7 @@ import torch
 
 from rl_nav_agent.training.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from rl_nav_agent.training.learner import LearnerConfig, OffPolicyLearner, SequenceTracker
-from rl_nav_agent.algorithms.networks import (BatchNormTwinQ, SquashedGaussianActor,
+from rl_nav_agent.algorithms.networks import (BatchNormTwinQ, SquashedGaussianActor, TwinQ,
                                               StackedBatchNorm, build_actor, describe,
                                               tanh_log_det)
 from rl_nav_agent.core.policy import Policy
@@ -161,6 +161,51 @@ def test_crossq_sac_learns_to_reach_a_goal_without_a_target_network():
 
 def test_tqc_sac_learns_to_reach_a_goal():
     learned = learned_return(train_point_goal('sac', quantiles=25))
+    assert learned > -6.0, learned
+
+
+def test_layer_norm_critics_ignore_the_scale_of_each_hidden_layer_and_checkpoint(tmp_path):
+    """critic_layer_norm: a hidden layer's pre-activations are normalised per row, so
+    scaling a layer's weights and bias by any c > 0 leaves Q as it was (and without the
+    normalisation it does not); the gains start at 1, one per network; a checkpoint of one
+    kind is refused by the other, naming the option."""
+    torch.manual_seed(0)
+    obs, act = torch.randn(64, 4), torch.rand(64, 2) * 2 - 1
+    for layer_norm in (True, False):
+        q = TwinQ(4, 2, (16, 16), layer_norm=layer_norm)
+        before = q(obs, act).detach().clone()
+        with torch.no_grad():
+            q.weights[1].mul_(7.0)
+            q.biases[1].mul_(7.0)
+        same = torch.allclose(q(obs, act), before, atol=1e-4)
+        assert same == layer_norm, layer_norm
+    assert q.norm_gains is None and TwinQ(4, 2, (16, 8), layer_norm=True).norm_gains[1].shape \
+        == (2, 1, 8)
+    sac = SAC(4, 2, SACConfig(hidden=(16, 16), critic_layer_norm=True), seed=0)
+    g = torch.Generator().manual_seed(1)
+    batch = {'obs': torch.rand(32, 4, generator=g), 'act': torch.rand(32, 2, generator=g),
+             'rew': torch.rand(32, generator=g), 'terminated': torch.zeros(32),
+             'next_obs': torch.rand(32, 4, generator=g)}
+    gains = sac.q.norm_gains[0].detach().clone()
+    assert math.isfinite(sac.update(batch)['critic_loss'])
+    assert not torch.equal(gains, sac.q.norm_gains[0])           # the gains learn
+    tau = sac.cfg.tau                                             # the target trails
+    assert torch.allclose(sac.q_target.norm_gains[0],
+                          (1 - tau) * gains + tau * sac.q.norm_gains[0].detach())
+    save_checkpoint(tmp_path / 'c.pt', {'format': 1, 'algo': sac.state_dict()})
+    again = SAC(4, 2, SACConfig(hidden=(16, 16), critic_layer_norm=True), seed=5)
+    again.load_state_dict(load_checkpoint(tmp_path / 'c.pt')['algo'])
+    assert torch.equal(again.q.norm_gains[1], sac.q.norm_gains[1])
+    with pytest.raises(ValueError, match='critic_layer_norm'):
+        SAC(4, 2, SACConfig(hidden=(16, 16))).load_state_dict(sac.state_dict())
+    with pytest.raises(ValueError, match='critic_layer_norm'):
+        again.load_state_dict(SAC(4, 2, SACConfig(hidden=(16, 16))).state_dict())
+    with pytest.raises(ValueError, match='crossq'):
+        SACConfig(crossq=True, critic_layer_norm=True)
+
+
+def test_layer_norm_sac_learns_to_reach_a_goal():
+    learned = learned_return(train_point_goal('sac', critic_layer_norm=True))
     assert learned > -6.0, learned
 
 

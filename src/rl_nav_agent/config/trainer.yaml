@@ -19,6 +19,7 @@
     crossq: false
     quantiles: 0
     quantiles_dropped: 2
+    critic_layer_norm: false
     n_steps: 2048
     epochs: 10
     minibatch_size: 64

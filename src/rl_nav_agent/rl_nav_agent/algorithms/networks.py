@@ -148,9 +148,12 @@ class QNetwork(nn.Module):
 
 class TwinQ(nn.Module):
     """Two Q networks evaluated as one batched network (stacked weights, torch.baddbmm):
-    the same functions as two QNetworks at about half the per-call overhead."""
+    the same functions as two QNetworks at about half the per-call overhead.
+    layer_norm: every hidden layer's pre-activations normalised over its features, with a
+    gain and bias per network (the critics of DroQ and RLPD)."""
 
-    def __init__(self, obs_dim, act_dim, hidden=(256, 256), activation='relu', n=2, out=1):
+    def __init__(self, obs_dim, act_dim, hidden=(256, 256), activation='relu', n=2, out=1,
+                 layer_norm: bool = False):
         super().__init__()
         sizes = [obs_dim + act_dim, *hidden, out]
         self.weights = nn.ParameterList()
@@ -160,6 +163,10 @@ class TwinQ(nn.Module):
             self.weights.append(nn.Parameter(torch.empty(n, fan_in, fan_out).uniform_(
                 -bound, bound)))
             self.biases.append(nn.Parameter(torch.empty(n, 1, fan_out).uniform_(-bound, bound)))
+        self.norm_gains = nn.ParameterList(
+            nn.Parameter(torch.ones(n, 1, width)) for width in hidden) if layer_norm else None
+        self.norm_biases = nn.ParameterList(
+            nn.Parameter(torch.zeros(n, 1, width)) for width in hidden) if layer_norm else None
         self.act = ACTIVATIONS[activation]()
         self.n, self.out = n, out
 
@@ -170,6 +177,9 @@ class TwinQ(nn.Module):
         for i, (w, b) in enumerate(zip(self.weights, self.biases)):
             x = torch.baddbmm(b, x, w)
             if i < last:
+                if self.norm_gains is not None:
+                    x = torch.addcmul(self.norm_biases[i], F.layer_norm(x, x.shape[-1:]),
+                                      self.norm_gains[i])
                 x = self.act(x)
         return x.squeeze(-1) if self.out == 1 else x
 

@@ -22,6 +22,10 @@
   `quantiles_dropped` per critic (the truncation that replaces clipped double Q), and the
   critics minimise the quantile Huber loss against every kept target atom; the actor
   maximises the mean over all quantiles of both critics.
+- critic_layer_norm: layer normalisation of every hidden layer of both critics (and their
+  targets), before the activation, as in DroQ (Hiraoka et al. 2022) and RLPD (Ball et al.
+  2023), which credit it with keeping Q from diverging at high update-to-data ratios and
+  on data far from the policy's own (the demonstrations).
 """
 
 from __future__ import annotations
@@ -54,6 +58,7 @@ class SACConfig:
     crossq: bool = False                   # batch-normalised critics, no target network
     quantiles: int = 0                     # > 0: TQC, quantiles per critic
     quantiles_dropped: int = 2             # TQC: largest target atoms dropped per critic
+    critic_layer_norm: bool = False        # layer normalisation in the critics' hidden layers
 
     def __post_init__(self):
         if self.policy_delay < 1:
@@ -65,6 +70,9 @@ class SACConfig:
                              f'{self.quantiles_dropped} with quantiles {self.quantiles}')
         if self.quantiles and self.crossq:
             raise ValueError('quantile critics (TQC) and crossq cannot be combined')
+        if self.critic_layer_norm and self.crossq:
+            raise ValueError('critic_layer_norm and crossq (batch normalisation) cannot be '
+                             'combined')
 
 
 def quantile_huber_loss(current: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
@@ -90,7 +98,8 @@ class SAC:
             if cfg.crossq:
                 self.q = BatchNormTwinQ(obs_dim, act_dim, cfg.hidden)   # Q1 and Q2, batched
             else:
-                self.q = TwinQ(obs_dim, act_dim, cfg.hidden, out=max(cfg.quantiles, 1))
+                self.q = TwinQ(obs_dim, act_dim, cfg.hidden, out=max(cfg.quantiles, 1),
+                               layer_norm=cfg.critic_layer_norm)
         seeded(self.generator, self.actor, self.q)
         self._q_params = list(self.q.parameters())
         self.q_target = None
@@ -204,6 +213,12 @@ class SAC:
             raise ValueError(f"checkpoint critics are {'CrossQ' if saved else 'plain'} ones "
                              f"(crossq {str(saved).lower()}), this SAC has crossq "
                              f'{str(self.cfg.crossq).lower()}')
+        normed = any(k.startswith('norm_gains.') for k in state['q'])
+        if normed != self.cfg.critic_layer_norm:
+            raise ValueError(f"checkpoint critics are {'' if normed else 'not '}layer-"
+                             f'normalised (critic_layer_norm {str(normed).lower()}), this '
+                             f'SAC has critic_layer_norm '
+                             f'{str(self.cfg.critic_layer_norm).lower()}')
         width = state['q']['weights.' + str(len(self.q.weights) - 1)].shape[-1]
         if width != self.q.out:
             raise ValueError(f'checkpoint critics give {width} value(s) per action (quantiles '

@@ -42,6 +42,8 @@ PARAMS = [
           'truncated target (0 = plain SAC critics)', low=0, high=200),
     Param('quantiles_dropped', 2, 'TQC: the largest target quantiles dropped per critic',
           low=0),
+    Param('critic_layer_norm', False, "SAC: layer normalisation of the critics' hidden "
+          'layers, before the activation (as DroQ and RLPD)'),
     Param('n_steps', 2048, 'On-policy: transitions per update (all robots together)', low=1),
     Param('epochs', 10, 'PPO: passes over each rollout', low=1),
     Param('minibatch_size', 64, 'PPO: minibatch size', low=1),
@@ -118,7 +120,7 @@ def learner_config(p: dict) -> LearnerConfig:
         max_kl=p['max_kl'], cg_damping=p['cg_damping'], qprop_eta=p['qprop_eta'],
         q_updates=p['q_updates'], q_lr=p['q_learning_rate'],
         policy_delay=p['policy_delay'], crossq=p['crossq'], quantiles=p['quantiles'],
-        quantiles_dropped=p['quantiles_dropped'],
+        quantiles_dropped=p['quantiles_dropped'], critic_layer_norm=p['critic_layer_norm'],
         her_k=p['her_k'] if p['her'] else 0, task=task_config(relabel_params(p)),
         observation=observation_config(relabel_params(p)))
 

@@ -73,6 +73,7 @@ class LearnerConfig:
     q_lr: float = 1e-3                 # Q-Prop critic learning rate
     policy_delay: int = 1              # SAC: critic updates per actor update
     crossq: bool = False               # SAC: batch-normalised critics, no target network
+    critic_layer_norm: bool = False    # SAC: layer normalisation in the critics
     quantiles: int = 0                 # SAC: > 0, TQC quantile critics with this many each
     quantiles_dropped: int = 2         # TQC: largest target atoms dropped per critic
     her_k: int = 0                     # off-policy: HER relabelled goals per transition
@@ -107,7 +108,8 @@ def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
                                                policy_delay=cfg.policy_delay,
                                                crossq=cfg.crossq,
                                                quantiles=cfg.quantiles,
-                                               quantiles_dropped=cfg.quantiles_dropped),
+                                               quantiles_dropped=cfg.quantiles_dropped,
+                                               critic_layer_norm=cfg.critic_layer_norm),
                    seed=cfg.seed)
     if cfg.algorithm == 'td3':
         from rl_nav_agent.algorithms.td3 import TD3, TD3Config
