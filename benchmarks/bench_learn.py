@@ -82,7 +82,7 @@ def sb3_sac_rate(seconds):
     return n / (time.perf_counter() - t0)
 
 
-def end_to_end(seconds, trainer_params=()):
+def end_to_end(seconds, trainer_params=(), agent_params=()):
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
@@ -103,7 +103,8 @@ def end_to_end(seconds, trainer_params=()):
         launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=[
             '-p', f'run_dir:={run}', '-p', 'hidden:=[256, 256]', '-p', 'stats_period:=1.0',
             '-p', 'learning_starts:=1000', *[a for kv in trainer_params for a in ('-p', kv)]])
-        launcher.start('agent', 'rl_nav_agent', 'agent_node')
+        launcher.start('agent', 'rl_nav_agent', 'agent_node',
+                       ros_args=[a for kv in agent_params for a in ('-p', kv)])
         deadline = time.monotonic() + seconds + 30
         while time.monotonic() < deadline:
             ex.spin_once(timeout_sec=0.1)
@@ -216,24 +217,31 @@ def main():
                     help="Pendulum: rl_nav's on-policy learners without their running "
                     'observation normalisation')
     ap.add_argument('--skip-e2e', action='store_true')
+    ap.add_argument('--skip-update-rate', action='store_true',
+                    help='skip part 1 (the update rate against stable-baselines3)')
     ap.add_argument('--trainer-param', action='append', default=[],
                     help="name:=value for the end-to-end trainer (repeatable)")
+    ap.add_argument('--agent-param', action='append', default=[],
+                    help="name:=value for the end-to-end agent (repeatable), e.g. "
+                    'inference:=torch')
     args = ap.parse_args()
     torch.set_num_threads(1)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     os.environ.setdefault('ROS_DOMAIN_ID', str(random.randint(101, 200)))
     out = {'machine': f'{os.cpu_count()} cpu, torch {torch.__version__}, 1 thread'}
-    ours = ours_sac_rate(args.seconds)
-    out['sac_updates_per_s'] = round(ours, 1)
-    try:
-        theirs = sb3_sac_rate(args.seconds)
-        out['sb3_sac_updates_per_s'] = round(theirs, 1)
-        out['sac_update_speedup_vs_sb3'] = round(ours / theirs, 2)
-    except ImportError:
-        out['sb3'] = 'not installed (pip install stable-baselines3)'
+    if not args.skip_update_rate:
+        ours = ours_sac_rate(args.seconds)
+        out['sac_updates_per_s'] = round(ours, 1)
+        try:
+            theirs = sb3_sac_rate(args.seconds)
+            out['sb3_sac_updates_per_s'] = round(theirs, 1)
+            out['sac_update_speedup_vs_sb3'] = round(ours / theirs, 2)
+        except ImportError:
+            out['sb3'] = 'not installed (pip install stable-baselines3)'
     if not args.skip_e2e:
-        out.update(end_to_end(args.seconds, args.trainer_param))
+        out.update(end_to_end(args.seconds, args.trainer_param, args.agent_param))
         out['e2e_trainer_params'] = args.trainer_param
+        out['e2e_agent_params'] = args.agent_param
     if not args.skip_pendulum:
         for algorithm in args.algorithms.split(','):
             mine = [ours_pendulum(algorithm, s, not args.no_obs_norm)

@@ -5,6 +5,7 @@
     robots: [""]
     mode: "train"
     seed: 0
+    inference: "numpy"
     publisher_id: ""
     episodes: 0
     episode_seeds: [0]

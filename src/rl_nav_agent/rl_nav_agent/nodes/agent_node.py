@@ -62,7 +62,8 @@ class AgentNode(Node):
         self.training = p['mode'] == 'train'
         self.obs_cfg = agent_params.observation_config(p)
         self.task_cfg = agent_params.task_config(p)
-        self.policy = policy or Policy(self.obs_cfg.dim, 2, seed=p['seed'], backend='numpy')
+        self.policy = policy or Policy(self.obs_cfg.dim, 2, seed=p['seed'],
+                                       backend=p['inference'])
         self.policy.layout = self.obs_cfg.layout
         if p['policy_file']:
             self._load_policy_file(p['policy_file'])

@@ -12,6 +12,9 @@ PARAMS = [
     Param('mode', 'train', "'train' (stochastic policy, transitions published) or "
           "'evaluate' (deterministic policy)", choices=('train', 'evaluate')),
     Param('seed', 0, 'Seed of action sampling and of training episode seeds'),
+    Param('inference', 'numpy', "The policy's forward pass: 'numpy' (core/numpy_actor.py; "
+          "the node never imports torch) or 'torch' (the actor as a torch module)",
+          choices=('numpy', 'torch')),
     Param('publisher_id', '', "This agent's name in its transitions (Transition.publisher_id): "
           "unique on the ROS domain and stable across restarts; '' = "
           "'<hostname><node name>', e.g. 'actor-1/agent'"),
