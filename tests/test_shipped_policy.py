@@ -39,7 +39,9 @@ def test_the_shipped_policy_is_as_good_as_its_model_card():
 
 
 @pytest.mark.ros
-def test_agent_node_drives_with_the_policy_file_alone(ros_processes, ros_probe, tmp_path):
+@pytest.mark.parametrize('inference', ['numpy', 'torch'])
+def test_agent_node_drives_with_the_policy_file_alone(ros_processes, ros_probe, tmp_path,
+                                                      inference):
     results = []
     ros_probe.node.create_subscription(
         EpisodeResult, 'episode_results', results.append,
@@ -48,9 +50,10 @@ def test_agent_node_drives_with_the_policy_file_alone(ros_processes, ros_probe, 
     seeds = eval_seeds(3)
     agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
         '-p', f'policy_file:={POLICY}', '-p', 'mode:=evaluate', '-p', 'episodes:=3',
-        '-p', f"episode_seeds:=[{','.join(map(str, seeds))}]"])
+        '-p', f"episode_seeds:=[{','.join(map(str, seeds))}]", '-p', f'inference:={inference}'])
     assert agent.wait(timeout=120) == 0, agent.output()       # finished its episodes
     assert f'policy from {POLICY}' in agent.output()
+    assert f'{inference} inference' in agent.output()
     wait_for(lambda: len(results) == 3, 10.0, message='three episode results')
     assert sorted(r.world_seed for r in results) == sorted(seeds)
     assert sum(r.outcome == EpisodeResult.OUTCOME_GOAL_REACHED for r in results) >= 2

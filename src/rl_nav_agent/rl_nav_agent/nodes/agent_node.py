@@ -276,7 +276,8 @@ class AgentNode(Node):
         except WeightsError as exc:
             raise ConfigError(f'parameter policy_file: {exc}') from None
         self.get_logger().info(
-            f'policy from {path}: {bundle.algorithm}, {bundle.gradient_steps} updates'
+            f'policy from {path}: {bundle.algorithm}, {bundle.gradient_steps} updates, '
+            f'{self.policy.backend} inference'
             + (f", trained by: {provenance['command']}" if 'command' in provenance else ''))
 
     def _on_weights(self, msg: PolicyWeights):
