@@ -1,5 +1,6 @@
-"""make demo's --agent-param: agent_node parameters for training, every evaluation, the
-demonstrations and the core's unseen-world evaluation (no ROS here: the parsing and the
+"""make demo's --agent-param and --trainer-param: agent_node parameters for training, every
+evaluation, the demonstrations and the core's unseen-world evaluation, trainer_node
+parameters for training (no ROS here: the parsing and the
 configurations derived from it)."""
 
 import math
@@ -7,7 +8,7 @@ import math
 import pytest
 
 from rl_nav_tools.demo import AGENT_DEFAULTS, agent_configs, agent_overrides, parse
-from rl_nav_tools.demo import ros_params, trained_overrides
+from rl_nav_tools.demo import ros_params, trained_overrides, trainer_overrides
 
 
 def test_agent_params_are_parsed_typed_and_passed_on():
@@ -53,6 +54,23 @@ def test_an_unknown_or_mistyped_agent_param_is_refused_with_the_reason():
         agent_overrides(['goal_tolerance:=-1'])
     with pytest.raises(SystemExit):
         parse(['--agent-param', 'nope:=1'])
+
+
+def test_trainer_params_are_parsed_typed_checked_and_passed_on():
+    args = parse(['--trainer-param', 'demo_fraction:=0.5',
+                  '--trainer-param', 'critic_layer_norm:=true'])
+    assert args.trainer_overrides == {'demo_fraction': 0.5, 'critic_layer_norm': True}
+    assert ros_params(args.trainer_overrides) == [
+        '-p', 'demo_fraction:=0.5', '-p', 'critic_layer_norm:=true']
+    assert parse([]).trainer_overrides == {}
+    with pytest.raises(ValueError, match='trainer_node parameter'):
+        trainer_overrides(['demo_fractio:=0.5'])
+    with pytest.raises(ValueError, match='maximum'):       # the trainer's own range
+        trainer_overrides(['demo_fraction:=1.5'])
+    with pytest.raises(ValueError, match='the demo sets it'):   # --hidden's
+        trainer_overrides(['hidden:=[64, 64]'])
+    with pytest.raises(SystemExit):
+        parse(['--trainer-param', 'seed:=3'])
 
 
 def test_a_stop_rule_of_no_windows_is_refused_before_anything_starts(capsys):

@@ -46,6 +46,10 @@ WORLDS = ('random_obstacles', 'maze', 'warehouse', 'moving_obstacles')
 # kinematic_sim with 270 degrees, against 89.0 / 5.0 and 83.0 / 5.7 with the full circle)
 AGENT_DEFAULTS = {'sector_fov': ObservationConfig.fov}
 THRESHOLDS = (0.8, 0.9, 0.95)     # rolling success marks whose first time summary.json gives
+# trainer_node parameters the demo sets from its own arguments (or must own: the run folder,
+# the clock, the demonstrations it made)
+DEMO_OWNED_TRAINER_PARAMS = frozenset({'run_dir', 'seed', 'hidden', 'learning_starts',
+                                       'use_sim_time', 'demonstration_bags'})
 
 
 def parse(argv):
@@ -87,6 +91,10 @@ def parse(argv):
                     'unseen-world evaluation use the same observation and task. The demo '
                     f'sets {AGENT_DEFAULTS} unless given here; --eval-only takes the '
                     "training run's (its summary.json) unless given here")
+    ap.add_argument('--trainer-param', action='append', default=[], metavar='NAME:=VALUE',
+                    help='a trainer_node parameter, e.g. demo_fraction:=0.5 (repeatable; '
+                    'recorded in summary.json); not those the demo sets: '
+                    f"{', '.join(sorted(DEMO_OWNED_TRAINER_PARAMS))}")
     ap.add_argument('--progress-every', type=float, default=5.0, help='seconds')
     ap.add_argument('--fresh', action='store_true', help='ignore an existing checkpoint')
     ap.add_argument('--eval-only', action='store_true', help='no training: evaluate the '
@@ -97,6 +105,7 @@ def parse(argv):
                  'at least 1')
     try:
         args.agent_overrides = {**AGENT_DEFAULTS, **agent_overrides(args.agent_param)}
+        args.trainer_overrides = trainer_overrides(args.trainer_param)
     except ValueError as exc:
         ap.error(str(exc))
     return args
@@ -117,27 +126,45 @@ def summary_overrides(summary: dict) -> dict:
     return dict(summary.get('demo_args', {}).get('agent_overrides', {}))
 
 
-def agent_overrides(items) -> dict:
-    """{name: value} of 'name:=value' agent parameters (values read as YAML, as ros2 run's
-    -p does); ValueError naming an unknown parameter or a malformed item."""
+def param_overrides(items, params, node: str) -> dict:
+    """{name: value} of 'name:=value' parameters of a node's table (values read as YAML, as
+    ros2 run's -p does); ValueError naming an unknown parameter or a malformed item."""
     import yaml
-    from rl_nav_agent.nodes.agent_params import PARAMS
     from rl_nav_common.param_table import check_value, defaults
-    known, entries = defaults(PARAMS), {q.name: q for q in PARAMS}
+    known, entries = defaults(params), {q.name: q for q in params}
+    flag = '--agent-param' if node == 'agent_node' else '--trainer-param'
     out = {}
     for item in items:
         name, sep, text = item.partition(':=')
         if not sep or name not in known:
-            raise ValueError(f'--agent-param {item!r}: expected NAME:=VALUE with an '
-                             f"agent_node parameter (known: {', '.join(sorted(known))})")
+            raise ValueError(f'{flag} {item!r}: expected NAME:=VALUE with a {node} '
+                             f"parameter (known: {', '.join(sorted(known))})")
         value = yaml.safe_load(text)
         if isinstance(known[name], float) and isinstance(value, int):
             value = float(value)
         if type(value) is not type(known[name]):
-            raise ValueError(f'--agent-param {item!r}: {name} takes a '
+            raise ValueError(f'{flag} {item!r}: {name} takes a '
                              f'{type(known[name]).__name__}, got {text!r}')
         check_value(entries[name], value)          # its range and choices, as the node does
         out[name] = value
+    return out
+
+
+def agent_overrides(items) -> dict:
+    """param_overrides of agent_node's parameters."""
+    from rl_nav_agent.nodes.agent_params import PARAMS
+    return param_overrides(items, PARAMS, 'agent_node')
+
+
+def trainer_overrides(items) -> dict:
+    """param_overrides of trainer_node's parameters, less those the demo sets itself."""
+    from rl_nav_agent.nodes.trainer_params import PARAMS
+    out = param_overrides(items, PARAMS, 'trainer_node')
+    owned = sorted(set(out) & DEMO_OWNED_TRAINER_PARAMS)
+    if owned:
+        raise ValueError(f"--trainer-param {', '.join(owned)}: the demo sets "
+                         f"{'it' if len(owned) == 1 else 'them'} (see --help: --seed, "
+                         '--hidden, --learning-starts, --demonstrations)')
     return out
 
 
@@ -268,7 +295,8 @@ def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
     launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=[
         '-p', f'run_dir:={run}', '-p', f'seed:={args.seed}', '-p', f'hidden:={hidden}',
         '-p', f'learning_starts:={args.learning_starts}', '-p', 'use_sim_time:=true',
-        '-p', 'demonstration_bags:=' + (f"[{','.join(demos)}]" if demos else "['']")])
+        '-p', 'demonstration_bags:=' + (f"[{','.join(demos)}]" if demos else "['']"),
+        *ros_params(args.trainer_overrides)])
     launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=[
         '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true',
         *ros_params(args.agent_overrides)], nice=args.nice)
