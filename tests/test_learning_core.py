@@ -51,7 +51,7 @@ def test_the_default_configuration_learns_and_demonstrations_lift_it():
     the trainer's demo_fraction), in two processes. Without them it must still reach held-out
     goals (42 % when written; one-step TD, the previous default, about 0 % at this budget:
     docs/LEARNING.md); with them it must reach a floor 10 points above (60 % when
-    written)."""
+    written, with demo_fraction 0.25, the default then; it passes with 0.5 too)."""
     with two_processes() as pool:
         with_demos, without = pool.map(demo_final_point, [200, 0])
     assert without['updates'] > 7_000

@@ -46,7 +46,7 @@
     max_updates_per_tick: 4
     warm_start_bags: [""]
     demonstration_bags: [""]
-    demo_fraction: 0.25
+    demo_fraction: 0.5
     bc_weight: 0.0
     bc_updates: 20000
     policy_averaging: 0.0

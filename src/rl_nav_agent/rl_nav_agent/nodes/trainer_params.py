@@ -79,7 +79,7 @@ PARAMS = [
     Param('demonstration_bags', [''], 'Recordings of expert demonstrations (rl_nav_tools '
           'demonstrations): an off-policy learner keeps them in a buffer of their own, draws '
           "demo_fraction of every minibatch from it and clones them ([''] = none)"),
-    Param('demo_fraction', 0.25, 'Share of each minibatch drawn from the demonstrations',
+    Param('demo_fraction', 0.5, 'Share of each minibatch drawn from the demonstrations',
           low=0.0, high=1.0),
     Param('bc_weight', 0.0, 'Behaviour-cloning weight on demonstration rows at the first '
           'update, times mean |Q| (scale-free, as TD3+BC); 0 = no cloning', low=0.0),
