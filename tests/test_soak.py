@@ -24,8 +24,11 @@ def test_45_seconds_of_training_hold_the_soak_criteria(tmp_path):
     assert code == 0, soak.output()[-3000:]
     assert len(report['samples']) >= 20
     assert report['transitions_sent'] > 3_000 and report['sequence_gaps'] == 0
-    # counted after the agent stopped and the trainer's statistics caught up: all of them
-    assert report['transitions_received'] >= report['transitions_sent']
+    # counted after the agent stopped and the trainer's statistics caught up: all of them,
+    # but the few the agent published before its writer and the trainer's reader matched
+    early = report['sent_before_the_trainer_matched']
+    assert report['transitions_received'] + early >= report['transitions_sent']
+    assert early < 0.05 * report['transitions_sent'], early
     assert report['checkpoint_writes'] >= 1 and report['gradient_steps'] > 500
     assert len(report['bag_splits']) >= 2                  # 4 MB splits: several
     assert all(s['messages'] > 0 for s in report['bag_splits'])

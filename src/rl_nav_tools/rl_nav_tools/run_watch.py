@@ -98,6 +98,17 @@ class Watch:
     def restarts(self) -> int:
         return self.sequences.restarts
 
+    def wait_for_trainer(self, timeout: float) -> bool:
+        """Spin until a subscriber besides this one listens to transition_batches (the
+        trainer): an agent started before that publishes transitions no one takes (the
+        topic is volatile), which the trainer cannot count as lost. False on timeout."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if self.node.count_subscribers('transition_batches') >= 2:
+                return True
+            self.spin(0.1)
+        return False
+
     def spin(self, seconds: float):
         deadline = time.monotonic() + seconds
         while time.monotonic() < deadline:

@@ -59,14 +59,26 @@ def received(stats) -> int:
     return stats.env_steps + stats.transitions_dropped if stats is not None else 0
 
 
+def before_match(monitor: Watch) -> int:
+    """Transitions seen here that the trainer could never take: those the agent published
+    before its writer and the trainer's reader had matched (the topic is volatile), which
+    the trainer's sequence counts cannot see either. The smallest shortfall of the
+    trainer's count against ours over its reports since its first transition: a shortfall
+    that never closes."""
+    shortfalls = [sent - got for _, sent, got, _ in monitor.stats_log if got > 0]
+    return max(min(shortfalls), 0) if shortfalls else 0
+
+
 def drain(monitor: Watch, timeout: float) -> dict:
     """Spin until the trainer's statistics account for every transition sent (the
-    publishers have stopped), or timeout seconds; what was counted then."""
+    publishers have stopped) but those sent before it matched, or timeout seconds; what was
+    counted then."""
     start = time.monotonic()
-    while (received(monitor.stats) < monitor.sent
+    while (received(monitor.stats) + before_match(monitor) < monitor.sent
            and time.monotonic() - start < timeout):
         monitor.spin(0.2)
     return {'transitions_sent': monitor.sent, 'transitions_received': received(monitor.stats),
+            'sent_before_the_trainer_matched': before_match(monitor),
             'sequence_gaps': monitor.gaps,
             'trainer_lost': monitor.stats.transitions_lost if monitor.stats else 0,
             'waited_s': round(time.monotonic() - start, 1)}
@@ -95,6 +107,10 @@ def run(args) -> dict:
             '-p', f"run_dir:={out / 'trainer'}", '-p', f'seed:={args.seed}',
             '-p', 'hidden:=[128,128]', '-p', 'use_sim_time:=true',
             '-p', f'checkpoint_every:={args.checkpoint_every}'])
+        # every transition the agent sends must reach the trainer: start it once the
+        # trainer listens (the agent, without torch to import, is up first otherwise)
+        if not monitor.wait_for_trainer(120.0):
+            raise RuntimeError(f"the trainer did not subscribe within 120 s; see {out / 'logs'}")
         robots = ("['" + "','".join(f'robot_{i}' for i in range(args.robots)) + "']"
                   if args.robots > 1 else "['']")
         launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=[
@@ -177,7 +193,8 @@ def run(args) -> dict:
             g < args.max_rss_growth for g in growth.values()),
         'no_transition_lost': bool(drained) and drained['sequence_gaps'] == 0
         and drained['trainer_lost'] == 0
-        and drained['transitions_received'] >= drained['transitions_sent'],
+        and drained['transitions_received'] + drained['sent_before_the_trainer_matched']
+        >= drained['transitions_sent'],
         'no_process_restarted': not events and all(c == 0 for c in codes.values()),
         'every_bag_split_readable': bool(splits) and all(s['readable'] for s in splits)}
     report = {'minutes': args.minutes, 'sample_s': args.sample, 'warmup_s': warmup,
@@ -191,6 +208,7 @@ def run(args) -> dict:
               # counted once the agent had stopped and the trainer had taken the rest
               'transitions_sent': drained.get('transitions_sent'),
               'transitions_received': drained.get('transitions_received'),
+              'sent_before_the_trainer_matched': drained.get('sent_before_the_trainer_matched'),
               'sequence_gaps': drained.get('sequence_gaps'),
               'trainer_lost': drained.get('trainer_lost'),
               'drain_waited_s': drained.get('waited_s'),
