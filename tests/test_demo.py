@@ -88,6 +88,9 @@ def test_demo_stops_early_only_once_the_target_holds_in_two_disjoint_windows(tmp
     summary = json.loads((tmp_path / 'early' / 'summary.json').read_text())
     assert summary['target_reached'] is True, summary
     assert summary['hold_windows'] == 2
-    assert summary['train_episodes'] >= 10, summary        # two disjoint windows of 5
+    # two disjoint windows of 5, counted from the first weights the trainer sent on: the
+    # agent's random actions before them do not count towards the target
+    assert summary['train_episodes_of_trained_policies'] >= 10, summary
+    assert summary['train_episodes'] >= summary['train_episodes_of_trained_policies']
     assert summary['train_wall_s'] < 300
     assert '(target reached)' in demo.output()

@@ -63,8 +63,8 @@ def parse(argv):
                     help="also evaluate in the other simulator ('none' to skip)")
     ap.add_argument('--budget', type=float, default=600.0, help='training wall seconds')
     ap.add_argument('--target-success', type=float, default=0.95,
-                    help='stop early when the success rate of the last --window episodes '
-                    'reaches this')
+                    help='stop early when the success rate of the last --window training '
+                    'episodes of a trained policy (version >= 1) reaches this')
     ap.add_argument('--target-collision', type=float, default=0.03,
                     help='... and its collision rate is at most this')
     ap.add_argument('--window', type=int, default=100)
@@ -96,6 +96,9 @@ def parse(argv):
                     'recorded in summary.json); not those the demo sets: '
                     f"{', '.join(sorted(DEMO_OWNED_TRAINER_PARAMS))}")
     ap.add_argument('--progress-every', type=float, default=5.0, help='seconds')
+    ap.add_argument('--trainer-start-timeout', type=float, default=120.0,
+                    help='seconds to wait for the trainer to subscribe to transitions '
+                    'before the agent starts')
     ap.add_argument('--fresh', action='store_true', help='ignore an existing checkpoint')
     ap.add_argument('--eval-only', action='store_true', help='no training: evaluate the '
                     "run folder's checkpoint (in --sim, then the other simulator)")
@@ -206,8 +209,9 @@ class Monitor:
         self.node = rclpy.create_node('demo_monitor', context=self.context)
         self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
-        self.results = collections.deque(maxlen=window)
-        self.episodes = 0
+        self.results = collections.deque(maxlen=window)   # of trained policies only
+        self.episodes = 0            # training (exploring) episodes, all policy versions
+        self.trained_episodes = 0    # of those, played by a policy the trainer sent (v >= 1)
         self.stats = None
         self.node.create_subscription(EpisodeResult, 'episode_results', self._on_result,
                                       STREAM)
@@ -215,8 +219,11 @@ class Monitor:
                                       lambda m: setattr(self, 'stats', m), STREAM)
 
     def _on_result(self, msg):
-        if not msg.deterministic:
-            self.episodes += 1
+        if msg.deterministic:
+            return
+        self.episodes += 1
+        if msg.policy_version >= 1:   # random actions before the first weights are no test
+            self.trained_episodes += 1
             self.results.append(msg.outcome)
 
     def rate(self, outcome) -> float:
@@ -297,6 +304,11 @@ def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
         '-p', f'learning_starts:={args.learning_starts}', '-p', 'use_sim_time:=true',
         '-p', 'demonstration_bags:=' + (f"[{','.join(demos)}]" if demos else "['']"),
         *ros_params(args.trainer_overrides)])
+    # The agent starts once the trainer listens: a transitions topic is volatile, so what
+    # an agent publishes before the trainer's reader exists never reaches it.
+    if not monitor.wait_for_subscriber('transitions', 1, timeout=args.trainer_start_timeout):
+        raise RuntimeError(f'the trainer did not subscribe to transitions within '
+                           f'{args.trainer_start_timeout:.0f} s; see {run}/logs/trainer.log')
     launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=[
         '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true',
         *ros_params(args.agent_overrides)], nice=args.nice)
@@ -325,7 +337,7 @@ def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
             for mark in THRESHOLDS:
                 if success >= mark and mark not in thresholds:
                     thresholds[mark] = round(now - start, 1)
-            if rule.update(monitor.episodes, success,
+            if rule.update(monitor.trained_episodes, success,
                            monitor.rate(EpisodeResult.OUTCOME_COLLISION)):
                 reached = True
                 break
@@ -334,19 +346,22 @@ def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
                     'rolling_success_reached_s': {f'{m:.0%}': thresholds.get(m)
                                                   for m in THRESHOLDS},
                     'train_episodes': monitor.episodes,
+                    'train_episodes_of_trained_policies': monitor.trained_episodes,
                     'train_success_last_window': monitor.rate(
                         EpisodeResult.OUTCOME_GOAL_REACHED),
                     'env_steps': monitor.stats.env_steps if monitor.stats else 0,
                     'gradient_steps': monitor.stats.gradient_steps if monitor.stats else 0})
     launcher.stop('agent')
     launcher.stop('trainer')          # writes checkpoint.pt and learning_curve.png
-    if (run / 'checkpoint.pt').exists():  # the evaluated policy's own step count
-        from rl_nav_agent.training.checkpoint import load_checkpoint
-        state = load_checkpoint(run / 'checkpoint.pt')
-        summary['env_steps'] = int(state['env_steps'])
-        summary['observation'] = observation_record(
-            agent_configs(args.agent_overrides)[0],
-            str(state.get('observation_layout', '')))
+    if not (run / 'checkpoint.pt').exists():
+        raise RuntimeError(f'the trainer wrote no {run}/checkpoint.pt ({summary["env_steps"]} '
+                           f'transitions, {summary["gradient_steps"]} updates); see '
+                           f'{run}/logs/trainer.log')
+    from rl_nav_agent.training.checkpoint import load_checkpoint
+    state = load_checkpoint(run / 'checkpoint.pt')
+    summary['env_steps'] = int(state['env_steps'])    # the evaluated policy's own count
+    summary['observation'] = observation_record(
+        agent_configs(args.agent_overrides)[0], str(state.get('observation_layout', '')))
     print(f"demo: training stopped after {summary['train_wall_s']:.0f} s "
           f"({'target reached' if reached else 'time budget'}); evaluating on "
           f'{args.eval_episodes} held-out seeds', flush=True)
