@@ -1,7 +1,9 @@
 """evaluate's summary (rates, SPL), the metrics CSV and curve, the process launcher."""
 
+import contextlib
 import os
 import sys
+import time
 
 import pytest
 
@@ -45,26 +47,47 @@ def test_metrics_append_across_restarts_and_plot(tmp_path):
     assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
 
 
-def test_launcher_escalates_to_sigkill_when_signals_are_ignored(tmp_path, monkeypatch):
-    pkg = tmp_path / 'prefix' / 'lib' / 'fake_pkg'
-    pkg.mkdir(parents=True)
-    exe = pkg / 'stubborn'
-    exe.write_text(f'#!{sys.executable}\nimport signal, time\n'
-                   'signal.signal(signal.SIGINT, signal.SIG_IGN)\n'
-                   'signal.signal(signal.SIGTERM, signal.SIG_IGN)\n'
-                   'print("ready", flush=True)\ntime.sleep(60)\n')
+def fake_executable(tmp_path, monkeypatch, name: str, body: str):
+    """An executable `name` of package fake_pkg on AMENT_PREFIX_PATH, running `body` (Python)
+    after it prints "ready"."""
+    exe = tmp_path / 'prefix' / 'lib' / 'fake_pkg' / name
+    exe.parent.mkdir(parents=True, exist_ok=True)
+    exe.write_text(f'#!{sys.executable}\nimport signal, sys, time\n'
+                   f'print("ready", flush=True)\n{body}')
     exe.chmod(0o755)
     monkeypatch.setenv('AMENT_PREFIX_PATH',
                        f"{tmp_path / 'prefix'}:{os.environ.get('AMENT_PREFIX_PATH', '')}")
-    assert find_executable('fake_pkg', 'stubborn') == exe
+    return exe
+
+
+@contextlib.contextmanager
+def launched(tmp_path, names, executable: str):
+    """A Launcher with `executable` started under each name, once each has printed
+    "ready"; whatever is still running is killed at the end, pass or fail."""
     launcher = Launcher(tmp_path / 'logs')
-    launcher.start('stubborn', 'fake_pkg', 'stubborn')
-    import time
-    deadline = time.monotonic() + 10
-    while b'ready' not in (tmp_path / 'logs' / 'stubborn.log').read_bytes():
-        assert time.monotonic() < deadline
-        time.sleep(0.05)
-    code = launcher.stop('stubborn', timeout=0.5)
+    try:
+        for name in names:
+            launcher.start(name, 'fake_pkg', executable)
+        deadline = time.monotonic() + 20
+        while not all(b'ready' in (tmp_path / 'logs' / f'{n}.log').read_bytes()
+                      for n in names):
+            assert time.monotonic() < deadline, 'the fake executables never printed ready'
+            time.sleep(0.05)
+        yield launcher
+    finally:
+        for proc in launcher.procs.values():
+            proc.kill()
+            proc.wait()
+
+
+def test_launcher_escalates_to_sigkill_when_signals_are_ignored(tmp_path, monkeypatch):
+    exe = fake_executable(tmp_path, monkeypatch, 'stubborn',
+                          'signal.signal(signal.SIGINT, signal.SIG_IGN)\n'
+                          'signal.signal(signal.SIGTERM, signal.SIG_IGN)\n'
+                          'time.sleep(60)\n')
+    assert find_executable('fake_pkg', 'stubborn') == exe
+    with launched(tmp_path, ['stubborn'], 'stubborn') as launcher:
+        code = launcher.stop('stubborn', timeout=0.5)
     assert code == -9                  # SIGINT and SIGTERM ignored, SIGKILL worked
     with pytest.raises(FileNotFoundError, match='no executable'):
         find_executable('fake_pkg', 'missing')
@@ -74,34 +97,19 @@ def test_launcher_stops_all_together_with_one_sigint_each(tmp_path, monkeypatch)
     """stop_all(together=True): every process gets its SIGINT before any has exited (their
     shutdowns overlap instead of adding up), and only one (a second one would interrupt a
     node's shutdown)."""
-    import time
-    pkg = tmp_path / 'prefix' / 'lib' / 'fake_pkg'
-    pkg.mkdir(parents=True)
-    exe = pkg / 'slow_exit'
     # prints when its first SIGINT came and when it exits, 0.5 s later; exit code 3 if a
     # second SIGINT arrived meanwhile
-    exe.write_text(f'#!{sys.executable}\nimport signal, sys, time\n'
-                   'hits = []\n'
-                   'signal.signal(signal.SIGINT, lambda *a: hits.append(time.time()))\n'
-                   'print("ready", flush=True)\n'
-                   'while not hits:\n    time.sleep(0.01)\n'
-                   'time.sleep(0.5)\n'
-                   'print("times", hits[0], time.time(), flush=True)\n'
-                   'sys.exit(0 if len(hits) == 1 else 3)\n')
-    exe.chmod(0o755)
-    monkeypatch.setenv('AMENT_PREFIX_PATH',
-                       f"{tmp_path / 'prefix'}:{os.environ.get('AMENT_PREFIX_PATH', '')}")
-    launcher = Launcher(tmp_path / 'logs')
+    fake_executable(tmp_path, monkeypatch, 'slow_exit',
+                    'hits = []\n'
+                    'signal.signal(signal.SIGINT, lambda *a: hits.append(time.time()))\n'
+                    'while not hits:\n    time.sleep(0.01)\n'
+                    'time.sleep(0.5)\n'
+                    'print("times", hits[0], time.time(), flush=True)\n'
+                    'sys.exit(0 if len(hits) == 1 else 3)\n')
     names = [f'p{i}' for i in range(4)]
-    for name in names:
-        launcher.start(name, 'fake_pkg', 'slow_exit')
-    logs = {n: tmp_path / 'logs' / f'{n}.log' for n in names}
-    deadline = time.monotonic() + 20
-    while not all(b'ready' in log.read_bytes() for log in logs.values()):
-        assert time.monotonic() < deadline
-        time.sleep(0.05)
-    assert launcher.stop_all(timeout=10.0, together=True) == {n: 0 for n in names}
-    times = [[float(x) for x in log.read_text().split('times')[1].split()]
-             for log in logs.values()]
+    with launched(tmp_path, names, 'slow_exit') as launcher:
+        assert launcher.stop_all(timeout=10.0, together=True) == {n: 0 for n in names}
+        assert not launcher.procs
+    times = [[float(x) for x in (tmp_path / 'logs' / f'{n}.log').read_text()
+              .split('times')[1].split()] for n in names]
     assert max(sigint for sigint, _ in times) < min(exit_ for _, exit_ in times), times
-    assert not launcher.procs

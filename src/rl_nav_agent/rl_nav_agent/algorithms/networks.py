@@ -10,9 +10,8 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
-from rl_nav_agent.core.network_spec import parse_network
+from rl_nav_agent.core.network_spec import LOG_STD_MAX, LOG_STD_MIN, parse_network
 
-LOG_STD_MIN, LOG_STD_MAX = -5.0, 2.0
 ACTIVATIONS = {'relu': nn.ReLU, 'tanh': nn.Tanh}
 
 

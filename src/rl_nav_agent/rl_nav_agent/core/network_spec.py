@@ -9,6 +9,8 @@ from dataclasses import dataclass
 
 KINDS = ('squashed_gaussian', 'deterministic', 'gaussian')
 ACTIVATION_NAMES = ('relu', 'tanh')
+# the squashed Gaussian actor's log-std is soft-clamped into this range (both backends)
+LOG_STD_MIN, LOG_STD_MAX = -5.0, 2.0
 
 
 @dataclass(frozen=True)

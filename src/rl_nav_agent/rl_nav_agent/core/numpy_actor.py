@@ -13,10 +13,9 @@ import math
 
 import numpy as np
 
-from rl_nav_agent.core.network_spec import NetworkSpec
+from rl_nav_agent.core.network_spec import LOG_STD_MAX, LOG_STD_MIN, NetworkSpec
 from rl_nav_agent.core.weights import PolicyBundle, check_bundle
 
-LOG_STD_MIN, LOG_STD_MAX = -5.0, 2.0        # as networks.SquashedGaussianActor
 HALF_LOG_2PI = 0.5 * math.log(2.0 * math.pi)
 
 
