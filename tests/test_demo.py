@@ -82,7 +82,7 @@ def test_demo_stops_early_only_once_the_target_holds_in_two_disjoint_windows(tmp
             '--target-success', '0', '--target-collision', '1', '--window', '5',
             '--hold-windows', '2', '--progress-every', '1', '--eval-episodes', '1',
             '--cross-eval', 'none', '--unseen-episodes', '0', '--demonstrations', '0',
-            '--learning-starts', '200', '--hidden', '32,32']
+            '--learning-starts', '200', '--hidden', '32,32', '--validate-episodes', '5']
     demo = RosProcess('rl_nav_tools', 'demo', args=args)
     assert demo.wait(timeout=400) == 0, demo.output()[-3000:]
     summary = json.loads((tmp_path / 'early' / 'summary.json').read_text())
@@ -92,5 +92,10 @@ def test_demo_stops_early_only_once_the_target_holds_in_two_disjoint_windows(tmp
     # agent's random actions before them do not count towards the target
     assert summary['train_episodes_of_trained_policies'] >= 10, summary
     assert summary['train_episodes'] >= summary['train_episodes_of_trained_policies']
+    # and the trainer's latest weights passed the validation check once, then it stopped
+    [check] = summary['validation']['checks']
+    assert summary['validation']['episodes'] == 5 and check['passed'], summary['validation']
+    assert check['policy_version'] >= 1
+    assert 'demo: validation of policy v' in demo.output()
     assert summary['train_wall_s'] < 300
     assert '(target reached)' in demo.output()

@@ -24,23 +24,27 @@ PUBLISH_EVERY = 200     # env steps between policy versions, as the trainer publ
 
 def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = ObservationConfig(),
              world: str = 'random_obstacles', task_cfg: TaskConfig = TaskConfig(),
-             deterministic: bool = True) -> dict:
+             deterministic: bool = True, seeds=None) -> dict:
     """Success and collision rates of the policy (its mean action, or with deterministic
-    False its sampled actions, seeded) on the first `episodes` held-out seeds."""
+    False its sampled actions, seeded) on the first `episodes` held-out seeds (or on
+    `seeds`, e.g. rl_nav_common.episodes.validation_seeds)."""
     env = NavTask(world, seed=12345, obs_cfg=obs_cfg, task_cfg=task_cfg)
     if not deterministic:     # its own sampler: evaluating leaves training's draws alone
         policy = copy.copy(policy)
         policy.generator = torch.Generator().manual_seed(12345)
     counts = {outcomes.GOAL: 0, outcomes.COLLISION: 0, outcomes.TIMEOUT: 0}
-    for seed in eval_seeds(episodes):
+    chosen = eval_seeds(episodes) if seeds is None else list(seeds)[:episodes]
+    if not chosen:
+        raise ValueError('evaluate: no episodes to run')
+    for seed in chosen:
         obs, done = env.reset(seed), False
         while not done:
             action = policy.act(obs, deterministic=deterministic)[0]
             obs, _, term, trunc, outcome = env.step(action)
             done = term or trunc
         counts[outcome] += 1
-    return {'success': counts[outcomes.GOAL] / episodes,
-            'collision': counts[outcomes.COLLISION] / episodes}
+    return {'success': counts[outcomes.GOAL] / len(chosen),
+            'collision': counts[outcomes.COLLISION] / len(chosen)}
 
 
 def _evaluation_point(policy: Policy, step: int, learner, t0: float, eval_episodes: int,

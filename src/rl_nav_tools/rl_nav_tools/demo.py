@@ -30,10 +30,12 @@ import rclpy
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from rl_nav_agent.core.observation import ObservationConfig
-from rl_nav_msgs.msg import EpisodeResult, TrainingStats
+from rl_nav_common.qos import LATCHED
+from rl_nav_msgs.msg import EpisodeResult, PolicyWeights, TrainingStats
 from rl_nav_tools.evaluate import render_examples, render_first, run_evaluation, table
 from rl_nav_tools.launcher import Launcher
 from rl_nav_tools.stop_rule import StopRule
+from rl_nav_tools.stop_validation import ValidationGate
 
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 SIMULATORS = ('sim_node', 'kinematic_sim')
@@ -71,6 +73,13 @@ def parse(argv):
     ap.add_argument('--hold-windows', type=int, default=2,
                     help='stop early only when the target holds in this many disjoint '
                     'windows in a row (1 = the first window that holds it)')
+    ap.add_argument('--validate-episodes', type=int, default=50,
+                    help='before stopping early, the latest weights must meet the target '
+                    'with their mean action on this many validation seeds (in the simulator '
+                    'core; 0 = stop on the training windows alone)')
+    ap.add_argument('--validate-wait', type=int, default=None,
+                    help='training episodes after a failed validation before the next '
+                    '(default: --window)')
     ap.add_argument('--eval-episodes', type=int, default=100)
     ap.add_argument('--unseen-episodes', type=int, default=100,
                     help='held-out episodes per world family not trained on, evaluated in '
@@ -106,6 +115,12 @@ def parse(argv):
     if args.window < 1 or args.hold_windows < 1:   # refused now, not after the demonstrations
         ap.error(f'--window ({args.window}) and --hold-windows ({args.hold_windows}) must be '
                  'at least 1')
+    from rl_nav_common.episodes import VALIDATION_EPISODES
+    if not 0 <= args.validate_episodes <= VALIDATION_EPISODES or (
+            args.validate_wait is not None and args.validate_wait < 0):
+        ap.error(f'--validate-episodes ({args.validate_episodes}) must be in '
+                 f'[0, {VALIDATION_EPISODES}] and --validate-wait ({args.validate_wait}) '
+                 'at least 0')
     try:
         args.agent_overrides = {**AGENT_DEFAULTS, **agent_overrides(args.agent_param)}
         args.trainer_overrides = trainer_overrides(args.trainer_param)
@@ -213,10 +228,13 @@ class Monitor:
         self.episodes = 0            # training (exploring) episodes, all policy versions
         self.trained_episodes = 0    # of those, played by a policy the trainer sent (v >= 1)
         self.stats = None
+        self.weights = None          # the last PolicyWeights the trainer sent
         self.node.create_subscription(EpisodeResult, 'episode_results', self._on_result,
                                       STREAM)
         self.node.create_subscription(TrainingStats, 'training_stats',
                                       lambda m: setattr(self, 'stats', m), STREAM)
+        self.node.create_subscription(PolicyWeights, 'policy_weights',
+                                      lambda m: setattr(self, 'weights', m), LATCHED)
 
     def _on_result(self, msg):
         if msg.deterministic:
@@ -292,6 +310,29 @@ def make_demonstrations(args, run: pathlib.Path, summary: dict) -> list[str]:
     return [str(bag)]
 
 
+def validated(gate: ValidationGate, monitor: Monitor) -> bool:
+    """The gate's check of the trainer's latest weights (True without validation)."""
+    if not gate.enabled:
+        return True
+    if monitor.weights is None:
+        return False
+    from rl_nav_agent.core.weights import WeightsError
+    from rl_nav_agent.nodes.messages import msg_to_bundle
+    t0 = time.monotonic()
+    try:
+        passed = gate.check(msg_to_bundle(monitor.weights), monitor.trained_episodes)
+    except WeightsError as e:       # the trainer's own weights: not expected
+        print(f'demo: validation skipped, the latest weights are refused: {e}', flush=True)
+        return False
+    c = gate.checks[-1]
+    print(f"demo: validation of policy v{c['policy_version']} on {len(gate.seeds)} seeds: "
+          f"success {c['success']:.0%}, collision {c['collision']:.0%} in "
+          f"{time.monotonic() - t0:.1f} s: " + (
+              'stopping' if passed else f'below the target, training on (next check after '
+              f'{gate.wait} more episodes)'), flush=True)
+    return passed
+
+
 def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
     """Trainer and agent against the running simulator until the success target or the
     budget (which includes making the demonstrations); the trainer writes checkpoint.pt as
@@ -316,6 +357,9 @@ def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
     reached = False
     rule = StopRule(args.target_success, args.target_collision, args.window,
                     args.hold_windows)
+    gate = ValidationGate(args.target_success, args.target_collision, args.validate_episodes,
+                          args.window if args.validate_wait is None else args.validate_wait,
+                          *agent_configs(args.agent_overrides), world=args.world)
     thresholds = {}         # rolling training success mark -> wall s since the start
     while time.monotonic() - start < args.budget:
         monitor.spin_for(args.progress_every)
@@ -338,7 +382,8 @@ def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
                 if success >= mark and mark not in thresholds:
                     thresholds[mark] = round(now - start, 1)
             if rule.update(monitor.trained_episodes, success,
-                           monitor.rate(EpisodeResult.OUTCOME_COLLISION)):
+                           monitor.rate(EpisodeResult.OUTCOME_COLLISION)) and \
+                    gate.due(monitor.trained_episodes) and validated(gate, monitor):
                 reached = True
                 break
     summary.update({'train_wall_s': round(time.monotonic() - start, 1),
@@ -350,7 +395,8 @@ def train(launcher, monitor, args, run: pathlib.Path, summary: dict):
                     'train_success_last_window': monitor.rate(
                         EpisodeResult.OUTCOME_GOAL_REACHED),
                     'env_steps': monitor.stats.env_steps if monitor.stats else 0,
-                    'gradient_steps': monitor.stats.gradient_steps if monitor.stats else 0})
+                    'gradient_steps': monitor.stats.gradient_steps if monitor.stats else 0,
+                    'validation': {'episodes': len(gate.seeds), 'checks': gate.checks}})
     launcher.stop('agent')
     launcher.stop('trainer')          # writes checkpoint.pt and learning_curve.png
     if not (run / 'checkpoint.pt').exists():
@@ -393,7 +439,8 @@ def main(argv=None):
         summary.update({'simulator': args.sim, 'seed': args.seed, 'budget_s': args.budget,
                         'target_success': args.target_success,
                         'target_collision': args.target_collision,
-                        'hold_windows': args.hold_windows})
+                        'hold_windows': args.hold_windows,
+                        'validate_episodes': args.validate_episodes})
     print(f'demo: run folder {run}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, ' + (
         'evaluation only' if args.eval_only else
         f'budget {args.budget:.0f} s, target {args.target_success:.0%} success and '
