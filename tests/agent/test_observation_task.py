@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from rl_nav_agent.core.observation import (ObservationConfig, build_observation,
-                                           goal_in_robot_frame, scan_sectors)
+                                           goal_in_robot_frame, layout_has_stall,
+                                           parse_layout, scan_sectors)
 from rl_nav_agent.core.task import (COLLISION, GOAL, TIMEOUT, TaskConfig, action_to_command,
                                     collided_from_scan, evaluate_step)
 
@@ -70,6 +71,27 @@ def test_goal_in_robot_frame_and_layout():
     obs = build_observation(np.full(8, 0.5), (0, 0, 0), (0, 5.0), [0.25, -1.0], CFG)
     assert obs.shape == (CFG.dim,) and obs.dtype == np.float32
     np.testing.assert_allclose(obs[8:], [0.5, 0.0, 1.0, 0.25, -1.0], atol=1e-6)
+
+
+@pytest.mark.parametrize('cfg', [
+    ObservationConfig(), CFG, ObservationConfig(time_feature=True, max_range=4.25),
+    ObservationConfig(scan_history=2, stall_feature=True, stall_margin=0.05),
+    ObservationConfig(stall_feature=True, sector_encoding='log', max_goal_distance=12.5),
+    ObservationConfig(sectors=40, scan_history=11, sector_encoding='log')])
+def test_a_layout_parses_back_to_its_configuration(cfg):
+    back = parse_layout(cfg.layout)
+    assert back.layout == cfg.layout and back.dim == cfg.dim
+    assert back.stall_feature == cfg.stall_feature == layout_has_stall(cfg.layout)
+    assert back.fov == pytest.approx(cfg.fov, abs=1e-4)
+
+
+def test_what_is_not_a_layout_is_refused_and_never_relabelled():
+    for bad in ('s20', 'hello', 's20r3.5g10f4.7124t2', 's0r3.5g10f4.7124t0', 's20r3.5g10f4.7.1t0',
+                ObservationConfig().layout + 'x'):
+        with pytest.raises(ValueError, match='not an observation layout'):
+            parse_layout(bad)
+        assert layout_has_stall(bad)        # unknown: HER does not relabel it
+    assert not layout_has_stall('')         # never stated: as before
 
 
 def test_reward_termination_and_truncation_are_kept_apart():

@@ -86,10 +86,44 @@ class ObservationConfig:
                 f'f{self.fov:.4f}t{int(self.time_feature)}{extra}')
 
 
+# ObservationConfig.layout's grammar, field by field
+LAYOUT = re.compile(r's(?P<sectors>[0-9]+)r(?P<max_range>[^rgf]+)g(?P<max_goal_distance>[^f]+)'
+                    r'f(?P<fov>[0-9.]+)t(?P<time_feature>[01])(h(?P<scan_history>[0-9]+))?'
+                    r'(p(?P<stall_margin>[^L]+))?(?P<log>L)?')
+
+
+def parse_layout(layout: str) -> ObservationConfig:
+    """The ObservationConfig a layout string describes (the inverse of .layout, with the
+    field of view to its 4 decimals); ValueError for a string that is not one."""
+    m = LAYOUT.fullmatch(layout)
+    if m is None:
+        raise ValueError(f'not an observation layout: {layout!r}')
+    try:
+        fov = float(m['fov'])
+        if abs(fov - 2 * math.pi) < 1e-4:       # the full circle, rounded up to 6.2832
+            fov = 2 * math.pi
+        return ObservationConfig(
+            sectors=int(m['sectors']), max_range=float(m['max_range']),
+            max_goal_distance=float(m['max_goal_distance']), fov=fov,
+            time_feature=m['time_feature'] == '1', scan_history=int(m['scan_history'] or 0),
+            stall_feature=m['stall_margin'] is not None,
+            stall_margin=float(m['stall_margin'] or ObservationConfig.stall_margin),
+            sector_encoding='log' if m['log'] else 'linear')
+    except ValueError as exc:
+        raise ValueError(f'not an observation layout: {layout!r} ({exc})') from None
+
+
 def layout_has_stall(layout: str) -> bool:
     """Whether observations of this layout carry the stall feature, which depends on the
-    episode's goal and history: hindsight relabelling cannot recompute it."""
-    return re.search(r't[01](h[0-9]+)?p', layout) is not None
+    episode's goal and history: hindsight relabelling cannot recompute it. No layout
+    ('' : never stated) does not; one that does not parse does (nothing unknown is
+    relabelled)."""
+    if not layout:
+        return False
+    try:
+        return parse_layout(layout).stall_feature
+    except ValueError:
+        return True
 
 
 def scan_sectors(ranges, angle_min: float, angle_increment: float, range_min: float,
