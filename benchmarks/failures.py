@@ -7,6 +7,10 @@ the nearest lidar sector (m, and its bearing), the goal's distance and bearing, 
 command (v m/s, w rad/s). One line per step; a summary line at the end.
 
     python benchmarks/failures.py --policy policies/sac_random_obstacles.npz --last 8
+    python benchmarks/failures.py --policy runs/demo/checkpoint.pt --render /tmp/failures
+
+--policy takes a policy file or a trainer checkpoint; --render DIR also draws each failed
+episode (world, path, goal) to DIR/<seed>.png.
 """
 
 import argparse
@@ -22,11 +26,11 @@ for package in ('rl_nav_tools', 'rl_nav_agent', 'rl_nav_sim', 'rl_nav_common'):
 
 from rl_nav_agent.core import outcomes  # noqa: E402
 from rl_nav_agent.core.observation import ObservationConfig  # noqa: E402
-from rl_nav_agent.core.policy import Policy  # noqa: E402
-from rl_nav_agent.core.policy_file import load_policy  # noqa: E402
 from rl_nav_agent.core.task import TaskConfig, action_to_command  # noqa: E402
 from rl_nav_common.episodes import eval_seeds  # noqa: E402
+from rl_nav_tools.evaluate import policy_from_checkpoint  # noqa: E402
 from rl_nav_tools.nav_task import NavTask  # noqa: E402
+from rl_nav_tools.rendering import render_record  # noqa: E402
 
 NAMES = {outcomes.GOAL: 'goal', outcomes.COLLISION: 'collision', outcomes.TIMEOUT: 'timeout'}
 
@@ -37,10 +41,10 @@ def main():
     ap.add_argument('--episodes', type=int, default=100)
     ap.add_argument('--last', type=int, default=8, help='steps shown before each failure')
     ap.add_argument('--world', default='random_obstacles')
+    ap.add_argument('--render', default='', help='a folder for a picture of each failure')
     args = ap.parse_args()
     obs_cfg, task_cfg = ObservationConfig(), TaskConfig()
-    policy = Policy(obs_cfg.dim, 2)
-    policy.load(load_policy(args.policy)[0])
+    policy = policy_from_checkpoint(args.policy, obs_cfg.dim)
     env = NavTask(args.world, seed=12345, obs_cfg=obs_cfg, task_cfg=task_cfg)
     width = obs_cfg.fov / obs_cfg.sectors
     counts = dict.fromkeys(NAMES.values(), 0)
@@ -55,6 +59,10 @@ def main():
         if outcome == outcomes.GOAL:
             continue
         print(f'seed {seed}: {NAMES[outcome]} after {len(steps)} steps')
+        if args.render:
+            pathlib.Path(args.render).mkdir(parents=True, exist_ok=True)
+            render_record(args.world, seed, env.poses, env.episodes[0].goal,
+                          pathlib.Path(args.render) / f'{seed}.png')
         for o, a in steps[-args.last:]:
             sectors = o[:obs_cfg.sectors] * obs_cfg.max_range
             i = int(np.argmin(sectors))

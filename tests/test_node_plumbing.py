@@ -181,3 +181,26 @@ def test_agent_warns_when_results_are_not_acknowledged(ros_probe):
         listener.proc.send_signal(signal.SIGCONT)
         codes = [agent.stop(), listener.stop()] + ([sim.stop()] if sim else [])
     assert codes == [0] * len(codes)
+
+
+def test_an_agent_started_before_its_trainer_holds_what_it_publishes(ros_probe,
+                                                                     ros_processes):
+    """The learning topics are volatile: an agent whose transitions and results find no
+    reader yet holds them and sends them, in order, once one matches. A subscriber that
+    appears seconds after the agent started still gets the first episode's transitions
+    (sequence 0 on) and its result."""
+    ros_processes('rl_nav_sim', 'sim_node', ros_args=['-p', 'world:=empty_room'])
+    agent = ros_processes('rl_nav_agent', 'agent_node', ros_args=['-p', 'max_steps:=20'])
+    node = ros_probe.node
+    wait_for(lambda: 'no subscriber on /transition_batches yet' in agent.output()
+             and 'no subscriber on /episode_results yet' in agent.output(), 60.0,
+             message='the agent holding its first messages')
+    batches, results = [], []
+    node.create_subscription(TransitionBatch, 'transition_batches', batches.append, STREAM)
+    node.create_subscription(EpisodeResult, 'episode_results', results.append, STREAM)
+    wait_for(lambda: batches and results, 60.0, message='the held messages')
+    first = batches[0].transitions
+    assert first[0].sequence == 0, [t.sequence for t in first]
+    assert [t.sequence for t in first] == list(range(len(first)))
+    assert results[0].episode_id == first[0].episode_id
+    assert 'a subscriber matched, sending the' in agent.output()

@@ -1,13 +1,67 @@
 """Publishing the agent's transitions and episode results: transitions batched into
-TransitionBatch messages (or single Transitions with batch size 1)."""
+TransitionBatch messages (or single Transitions with batch size 1).
+
+The topics are volatile: what is published while no reader has matched is gone, and a
+trainer started after the agent (or restarted) would never see the first transitions, with
+no gap to count them by. So each publisher holds its messages while it has no matched
+subscriber, up to `depth` of them (the oldest dropped beyond, counted and logged), and
+sends them, in order, with the first message after one matches. A subscriber that is not a
+trainer (a recorder) matching first releases them too: that case is not covered.
+"""
 
 from __future__ import annotations
+
+import collections
 
 from rclpy.duration import Duration
 from rclpy.qos import QoSProfile
 
 from rl_nav_common.qos import STREAM
 from rl_nav_msgs.msg import EpisodeResult, Transition, TransitionBatch
+
+
+class HeldPublisher:
+    """A publisher that holds its messages while no subscriber has matched it."""
+
+    def __init__(self, node, msg_type, topic: str, qos: QoSProfile):
+        self.node, self.pub = node, node.create_publisher(msg_type, topic, qos)
+        self.held = collections.deque(maxlen=qos.depth)
+        self.dropped = 0            # held messages pushed out by newer ones
+        self.topic_name = self.pub.topic_name
+
+    def publish(self, msg):
+        if self.pub.get_subscription_count() == 0:
+            if not self.held:
+                self.node.get_logger().info(
+                    f'no subscriber on {self.topic_name} yet: holding up to '
+                    f'{self.held.maxlen} messages until one matches')
+            if len(self.held) == self.held.maxlen:
+                self.dropped += 1
+                self.node.get_logger().warning(
+                    f'{self.topic_name}: still no subscriber, {self.dropped} held message(s) '
+                    'dropped, oldest first', throttle_duration_sec=5.0)
+            self.held.append(msg)
+            return
+        self.release()
+        self.pub.publish(msg)
+
+    def release(self):
+        """Send what is held, if a subscriber has matched."""
+        if self.held and self.pub.get_subscription_count() > 0:
+            self.node.get_logger().info(f'{self.topic_name}: a subscriber matched, sending '
+                                        f'the {len(self.held)} held message(s)')
+            while self.held:
+                self.pub.publish(self.held.popleft())
+
+    def wait_for_all_acked(self, timeout: Duration) -> bool:
+        """Whether every subscriber acknowledged what was sent; messages held for want of
+        a subscriber are not waited for (nobody is listening), only logged."""
+        self.release()
+        if self.held:
+            self.node.get_logger().info(f'{self.topic_name}: {len(self.held)} held '
+                                        'message(s) never sent: no subscriber matched')
+            return True
+        return self.pub.wait_for_all_acked(timeout)
 
 
 class TransitionSender:
@@ -17,9 +71,9 @@ class TransitionSender:
         trainer counts them from the gap in the sequence."""
         self.node, self.batch_size = node, batch_size
         qos = QoSProfile(depth=depth, reliability=STREAM.reliability)
-        self.transition_pub = node.create_publisher(Transition, 'transitions', qos)
-        self.batch_pub = node.create_publisher(TransitionBatch, 'transition_batches', qos)
-        self.result_pub = node.create_publisher(EpisodeResult, 'episode_results', qos)
+        self.transition_pub = HeldPublisher(node, Transition, 'transitions', qos)
+        self.batch_pub = HeldPublisher(node, TransitionBatch, 'transition_batches', qos)
+        self.result_pub = HeldPublisher(node, EpisodeResult, 'episode_results', qos)
         self.batch = []
 
     def send(self, msg: Transition):
