@@ -12,6 +12,7 @@ trainer (a recorder) matching first releases them too: that case is not covered.
 from __future__ import annotations
 
 import collections
+import time
 
 from rclpy.duration import Duration
 from rclpy.qos import QoSProfile
@@ -53,15 +54,22 @@ class HeldPublisher:
             while self.held:
                 self.pub.publish(self.held.popleft())
 
-    def wait_for_all_acked(self, timeout: Duration) -> bool:
-        """Whether every subscriber acknowledged what was sent; messages held for want of
-        a subscriber are not waited for (nobody is listening), only logged."""
+    def wait_for_all_acked(self, timeout: float) -> bool:
+        """Whether every subscriber acknowledged what was sent, within `timeout` s. Held
+        messages wait that long for a subscriber to match (a short evaluation can finish
+        before discovery has); with none by then they are logged as never sent, and this
+        is not counted as a failure: nobody was listening."""
+        deadline = time.monotonic() + timeout
+        while self.held and self.pub.get_subscription_count() == 0 and \
+                time.monotonic() < deadline:
+            time.sleep(0.05)
         self.release()
         if self.held:
             self.node.get_logger().info(f'{self.topic_name}: {len(self.held)} held '
                                         'message(s) never sent: no subscriber matched')
             return True
-        return self.pub.wait_for_all_acked(timeout)
+        return self.pub.wait_for_all_acked(
+            Duration(seconds=max(deadline - time.monotonic(), 0.1)))
 
 
 class TransitionSender:
@@ -100,8 +108,9 @@ class TransitionSender:
         process that exits right after publishing can lose it. False, with a warning, if
         some subscriber did not acknowledge in time."""
         self.flush()
+        deadline = time.monotonic() + timeout       # one bound for the three publishers
         late = [pub.topic_name for pub in (self.result_pub, self.batch_pub, self.transition_pub)
-                if not pub.wait_for_all_acked(Duration(seconds=timeout))]
+                if not pub.wait_for_all_acked(max(deadline - time.monotonic(), 0.1))]
         if late:
             self.node.get_logger().warning(
                 f'not acknowledged within {timeout} s on {late}: a subscriber may have '
