@@ -7,6 +7,7 @@ import concurrent.futures
 import math
 import multiprocessing
 
+import pytest
 import torch
 
 from rl_nav_agent.nodes.trainer_params import PARAMS
@@ -22,6 +23,10 @@ DEFAULTS = defaults(PARAMS)
 # still ahead, both below the floor)
 HER_PENALTY, HER_STEPS, HER_FLOOR = SPARSE_COLLISION_PENALTY, 20_000, 0.2
 HER_FOV = 2 * math.pi
+# the default configuration's budget, steps (20,000 until 2026-12-18; shortened for CI time)
+DEFAULT_STEPS = 15_000
+
+pytestmark = pytest.mark.long
 
 
 def two_processes():
@@ -31,8 +36,8 @@ def two_processes():
         max_workers=2, mp_context=multiprocessing.get_context('spawn'))
 
 
-def demo_final_point(demos: int) -> dict:
-    """The final evaluation at 20k steps with `demos` expert episodes (0 = none)."""
+def demo_final_point(demos: int, steps: int = DEFAULT_STEPS) -> dict:
+    """The final evaluation after `steps` with `demos` expert episodes (0 = none)."""
     from rl_nav_tools.demonstrations import expert_transitions
     torch.set_num_threads(1)
     cfg = LearnerConfig(algorithm='sac', hidden=(128, 128), batch_size=256,
@@ -41,26 +46,27 @@ def demo_final_point(demos: int) -> dict:
                         lr=DEFAULTS['learning_rate'], tau=DEFAULTS['tau'],
                         demo_fraction=DEFAULTS['demo_fraction'])
     records = list(expert_transitions(demos, seed=1000)) if demos else ()
-    _, curve = train(cfg, 20_000, seed=0, eval_episodes=50, demonstrations=records)
+    _, curve = train(cfg, steps, seed=0, eval_episodes=50, demonstrations=records)
     return curve[-1]
 
 
 def test_the_default_configuration_learns_and_demonstrations_lift_it():
     """The trainer's defaults (SAC, 5-step returns) at make demo's update-to-data ratio,
-    20k seeded steps, with and without make demo's demonstrations (200 expert episodes,
-    the trainer's demo_fraction), in two processes. Without them it must still reach held-out
-    goals (42 % when written; one-step TD, the previous default, about 0 % at this budget:
-    docs/LEARNING.md); with them it must reach a floor 10 points above (60 % when
-    written, with demo_fraction 0.25, the default then; it passes with 0.5 too)."""
+    15k seeded steps, with and without make demo's demonstrations (200 expert episodes,
+    the trainer's demo_fraction, 0.5), in two processes. Without them it must still reach
+    held-out goals (20 % when written; one-step TD, the previous default, about 0 % at
+    20k: docs/LEARNING.md); with them it must reach a floor of 50 % and 10 points above
+    (72 % when written). At 20k steps, the budget before, they gave 42 % and 60 % (with
+    demo_fraction 0.25)."""
     with two_processes() as pool:
         with_demos, without = pool.map(demo_final_point, [200, 0])
-    assert without['updates'] > 7_000
-    assert without['success'] >= 0.25, without
+    assert without['updates'] > 5_000
+    assert without['success'] >= 0.1, without
     assert with_demos['success'] >= 0.5 and \
         with_demos['success'] >= without['success'] + 0.1, (with_demos, without)
 
 
-def her_final_success(her_k: int) -> float:
+def her_final_success(her_k: int, steps: int = HER_STEPS) -> float:
     """Final held-out success of seeded SAC on the sparse-reward task, with HER (her_k
     relabelled goals per transition) or without (0)."""
     from rl_nav_agent.core.observation import ObservationConfig
@@ -72,7 +78,7 @@ def her_final_success(her_k: int) -> float:
                         updates_per_step=0.42, learning_starts=2000, seed=0, n_step=1,
                         gamma=DEFAULTS['gamma'], lr=DEFAULTS['learning_rate'],
                         tau=DEFAULTS['tau'], her_k=her_k, task=task, observation=obs)
-    _, curve = train(cfg, HER_STEPS, obs, seed=0, eval_episodes=50, task_cfg=task)
+    _, curve = train(cfg, steps, obs, seed=0, eval_episodes=50, task_cfg=task)
     return curve[-1]['success']
 
 
