@@ -7,7 +7,6 @@ import concurrent.futures
 import math
 import multiprocessing
 
-import pytest
 import torch
 
 from rl_nav_agent.nodes.trainer_params import PARAMS
@@ -25,8 +24,6 @@ HER_PENALTY, HER_STEPS, HER_FLOOR = SPARSE_COLLISION_PENALTY, 20_000, 0.2
 HER_FOV = 2 * math.pi
 # the default configuration's budget, steps (20,000 until 2026-12-18; shortened for CI time)
 DEFAULT_STEPS = 15_000
-
-pytestmark = pytest.mark.long
 
 
 def two_processes():
