@@ -20,15 +20,20 @@ def test_45_seconds_of_training_hold_the_soak_criteria(tmp_path):
     assert report['criteria'] == {'rss_growth_after_warmup_below': True,
                                   'no_transition_lost': True, 'no_process_restarted': True,
                                   'every_bag_split_readable': True}, (
-        report['criteria'], report['rss_growth_after_warmup'], report['events'])
+        report['criteria'], report['rss_growth_after_warmup'], report['events'],
+        {k: report[k] for k in ('transitions_sent', 'transitions_received',
+                                'sent_before_the_trainer_matched', 'sequence_gaps',
+                                'trainer_lost', 'drain_waited_s')})
     assert code == 0, soak.output()[-3000:]
     assert len(report['samples']) >= 20
     assert report['transitions_sent'] > 3_000 and report['sequence_gaps'] == 0
-    # counted after the agent stopped and the trainer's statistics caught up: all of them,
-    # but the few the agent published before its writer and the trainer's reader matched
+    # counted after the agent stopped and the trainer's statistics caught up, against the
+    # agent's own numbering: all of them. The agent starts once the trainer subscribes and
+    # holds what it sends until a reader matches; what it could still send before the
+    # trainer's reader matched it (its discovery of the recorder first) is a batch or two
     early = report['sent_before_the_trainer_matched']
     assert report['transitions_received'] + early >= report['transitions_sent']
-    assert early < 0.05 * report['transitions_sent'], early
+    assert early <= 2 * 16, early
     assert report['checkpoint_writes'] >= 1 and report['gradient_steps'] > 500
     assert len(report['bag_splits']) >= 2                  # 4 MB splits: several
     assert all(s['messages'] > 0 for s in report['bag_splits'])

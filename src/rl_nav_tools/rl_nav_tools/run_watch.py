@@ -50,16 +50,20 @@ class Watch:
         self.executor.add_node(self.node)
         self.stats = None
         self.stats_log = []             # (monotonic t, sent, trainer received, message)
+        self.numbered_at_stats = []     # self.numbered at each of those
         self.clock_msgs = self.episodes = self.sent = 0
         self.sequences = SequenceTracker()    # per stream, as the trainer counts them
         self.acting_version = None      # policy_version of the newest transition
         self.published = None           # (version, monotonic t) of the newest weights
         self.last_transition_t = None
         self.last_stamp_ns = None       # sim time of the newest transition
+        # batches first: the executor serves ready subscriptions in the order they were
+        # made, and a statistics message taken before batches that had already arrived
+        # would compare the trainer's count with too small a count of ours
+        self.node.create_subscription(TransitionBatch, 'transition_batches', self._on_batch,
+                                      STREAM)
         self.node.create_subscription(TrainingStats, 'training_stats', self._on_stats, STREAM)
         self.node.create_subscription(EpisodeResult, 'episode_results', self._on_result,
-                                      STREAM)
-        self.node.create_subscription(TransitionBatch, 'transition_batches', self._on_batch,
                                       STREAM)
         self.node.create_subscription(Clock, '/clock', self._on_clock, 10)
         if weights:
@@ -76,6 +80,7 @@ class Watch:
         self.stats = msg
         self.stats_log.append((time.monotonic(), self.sent,
                                msg.env_steps + msg.transitions_dropped, msg))
+        self.numbered_at_stats.append(self.numbered)
 
     def _on_weights(self, msg: PolicyWeights):
         self.published = (int(msg.version), time.monotonic())
@@ -91,6 +96,12 @@ class Watch:
             self.last_stamp_ns = stamp.sec * 1_000_000_000 + stamp.nanosec
 
     @property
+    def numbered(self) -> int:
+        """Transitions the publishers numbered (each stream counts from 0): every one they
+        sent, also those sent before this node matched them, as long as none restarted."""
+        return sum(last + 1 for last in self.sequences.last.values())
+
+    @property
     def gaps(self) -> int:
         return self.sequences.lost
 
@@ -98,13 +109,16 @@ class Watch:
     def restarts(self) -> int:
         return self.sequences.restarts
 
-    def wait_for_trainer(self, timeout: float) -> bool:
-        """Spin until a subscriber besides this one listens to transition_batches (the
-        trainer): an agent started before that publishes transitions no one takes (the
-        topic is volatile), which the trainer cannot count as lost. False on timeout."""
+    def wait_for_trainer(self, timeout: float, node_name: str = 'trainer') -> bool:
+        """Spin until the node `node_name` (the trainer) subscribes to transition_batches:
+        an agent started before that sends its first transitions to whoever matched first
+        (this monitor, a recorder) and the trainer never sees them, nor can count them as
+        lost. Counting subscribers is not enough: a recorder subscribes too. False on
+        timeout."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            if self.node.count_subscribers('transition_batches') >= 2:
+            if any(info.node_name == node_name for info in
+                   self.node.get_subscriptions_info_by_topic('transition_batches')):
                 return True
             self.spin(0.1)
         return False

@@ -60,24 +60,28 @@ def received(stats) -> int:
 
 
 def before_match(monitor: Watch) -> int:
-    """Transitions seen here that the trainer could never take: those the agent published
-    before its writer and the trainer's reader had matched (the topic is volatile), which
-    the trainer's sequence counts cannot see either. The smallest shortfall of the
-    trainer's count against ours over its reports since its first transition: a shortfall
-    that never closes."""
-    shortfalls = [sent - got for _, sent, got, _ in monitor.stats_log if got > 0]
+    """Transitions the agent numbered that the trainer could never take: those it published
+    before its writer and the trainer's reader had matched (the topic is volatile; the
+    agent holds what it sends only until some reader matches, and a recorder or this
+    monitor may match first), which the trainer's sequence counts cannot see either. The
+    smallest shortfall of the trainer's count against the agent's numbering over the
+    trainer's reports since its first transition: a shortfall that never closes."""
+    shortfalls = [numbered - got for numbered, (_, _, got, _)
+                  in zip(monitor.numbered_at_stats, monitor.stats_log) if got > 0]
     return max(min(shortfalls), 0) if shortfalls else 0
 
 
 def drain(monitor: Watch, timeout: float) -> dict:
-    """Spin until the trainer's statistics account for every transition sent (the
-    publishers have stopped) but those sent before it matched, or timeout seconds; what was
-    counted then."""
+    """Spin until the trainer's statistics account for every transition the agent
+    numbered (the publishers have stopped) but those sent before it matched, or timeout
+    seconds; what was counted then. Sent is the agent's numbering, not what this monitor
+    saw: it may have matched the agent after the trainer did."""
     start = time.monotonic()
-    while (received(monitor.stats) + before_match(monitor) < monitor.sent
+    while (received(monitor.stats) + before_match(monitor) < monitor.numbered
            and time.monotonic() - start < timeout):
         monitor.spin(0.2)
-    return {'transitions_sent': monitor.sent, 'transitions_received': received(monitor.stats),
+    return {'transitions_sent': monitor.numbered, 'transitions_seen_here': monitor.sent,
+            'transitions_received': received(monitor.stats),
             'sent_before_the_trainer_matched': before_match(monitor),
             'sequence_gaps': monitor.gaps,
             'trainer_lost': monitor.stats.transitions_lost if monitor.stats else 0,
@@ -108,7 +112,8 @@ def run(args) -> dict:
             '-p', 'hidden:=[128,128]', '-p', 'use_sim_time:=true',
             '-p', f'checkpoint_every:={args.checkpoint_every}'])
         # every transition the agent sends must reach the trainer: start it once the
-        # trainer listens (the agent, without torch to import, is up first otherwise)
+        # trainer listens (the agent, without torch to import, is up first otherwise, and
+        # would release what it holds to the recorder, which subscribes first)
         if not monitor.wait_for_trainer(120.0):
             raise RuntimeError(f"the trainer did not subscribe within 120 s; see {out / 'logs'}")
         robots = ("['" + "','".join(f'robot_{i}' for i in range(args.robots)) + "']"
@@ -148,7 +153,7 @@ def run(args) -> dict:
                 'sim_steps_per_s': round((monitor.clock_msgs - last['clock']) / dt, 1),
                 'episodes_per_s': round((monitor.episodes - last['episodes']) / dt, 2),
                 'env_steps_per_s': round((env_steps - last['env_steps']) / dt, 1),
-                'transitions_sent': monitor.sent, 'sequence_gaps': monitor.gaps,
+                'transitions_sent': monitor.numbered, 'sequence_gaps': monitor.gaps,
                 'transitions_received': received(stats),
                 'trainer_lost': stats.transitions_lost if stats else 0,
                 'buffer_size': stats.buffer_size if stats else 0,
@@ -166,7 +171,7 @@ def run(args) -> dict:
                 break
             if args.progress:
                 print(f"soak: [{t / 60:5.1f} min] rss {rss} cpu {cpu} steps/s "
-                      f"{sample['env_steps_per_s']} sent {monitor.sent} gaps {monitor.gaps} "
+                      f"{sample['env_steps_per_s']} sent {monitor.numbered} gaps {monitor.gaps} "
                       f"success {sample['success_rate']}", flush=True)
         # the agent stops first; then the trainer's statistics (every stats_period) are
         # waited for until they account for every transition seen on the topic, so that
@@ -207,6 +212,7 @@ def run(args) -> dict:
               else {},
               # counted once the agent had stopped and the trainer had taken the rest
               'transitions_sent': drained.get('transitions_sent'),
+              'transitions_seen_here': drained.get('transitions_seen_here'),
               'transitions_received': drained.get('transitions_received'),
               'sent_before_the_trainer_matched': drained.get('sent_before_the_trainer_matched'),
               'sequence_gaps': drained.get('sequence_gaps'),
