@@ -3,8 +3,11 @@
 #
 #   scripts/run_tests.sh                 the whole suite (make test): the tests that start no
 #                                        ROS process (not marked `ros`) on both cores with
-#                                        pytest-xdist, then the `ros` tests one at a time (they
-#                                        time real processes that share the two cores)
+#                                        pytest-xdist; then the `ros` tests that mostly wait
+#                                        on DDS, two at a time (a file per worker, each worker
+#                                        on a domain of its own: conftest.py); then the ones
+#                                        marked `alone` one at a time (they time CPU-bound
+#                                        training or run in real time on the two cores)
 #   scripts/run_tests.sh ARGS...         plain pytest with ARGS, one process
 set -o pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -18,7 +21,10 @@ if [ $# -gt 0 ]; then
 fi
 python -m pytest -m 'not ros' -n 2
 unit=$?
-python -m pytest -m ros
+python -m pytest -m 'ros and not alone' -n 2 --dist loadfile
 ros=$?
-echo "run_tests: tests without ROS processes exit $unit, ROS tests exit $ros"
-[ $unit -eq 0 ] && [ $ros -eq 0 ]
+python -m pytest -m 'ros and alone'
+alone=$?
+echo "run_tests: tests without ROS processes exit $unit, ROS tests exit $ros," \
+  "ROS tests run alone exit $alone"
+[ $unit -eq 0 ] && [ $ros -eq 0 ] && [ $alone -eq 0 ]

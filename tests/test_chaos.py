@@ -9,7 +9,7 @@ from rosharness import RosProcess
 
 from rl_nav_agent.training.checkpoint import load_checkpoint
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.alone]
 
 
 def test_one_round_of_kills_recovers_every_process(tmp_path):

@@ -9,7 +9,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.alone]
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 

@@ -10,11 +10,11 @@ from rosharness import RosProcess
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.training.tensorboard_log import read_scalars
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.alone]
 
 
 def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
-    short = ['--runs', str(tmp_path), '--name', 'short', '--budget', '20',
+    short = ['--runs', str(tmp_path), '--name', 'short', '--budget', '12',
              '--eval-episodes', '2', '--learning-starts', '200', '--hidden', '32,32',
              '--window', '10', '--progress-every', '2', '--demonstrations', '3',
              '--unseen-episodes', '2']

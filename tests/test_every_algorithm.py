@@ -17,7 +17,7 @@ from rl_nav_agent.core.policy import Policy
 from rl_nav_agent.nodes.messages import msg_to_bundle
 from rl_nav_agent.training.learner import ALGORITHMS, ON_POLICY
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.alone]
 
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,

@@ -13,7 +13,7 @@ from rosharness import RosProcess, wait_for
 
 from rl_nav_msgs.msg import TrainingStats, Transition, TransitionBatch
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.alone]
 
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 

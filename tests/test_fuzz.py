@@ -10,7 +10,7 @@ from rosharness import RosProcess
 
 from rl_nav_tools.fuzz.cases import CASES
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.alone]
 
 
 def test_every_node_survives_logs_and_goes_on_after_hostile_input(tmp_path):

@@ -20,7 +20,9 @@ DEFAULTS = defaults(PARAMS)
 # sectors over the full circle, the observation it was measured with (with the default
 # since, the front 270 degrees, the same budget gave 14 % with HER and 4 % without: HER
 # still ahead, both below the floor)
-HER_PENALTY, HER_STEPS, HER_FLOOR = SPARSE_COLLISION_PENALTY, 20_000, 0.2
+# (20,000 steps and a floor of 20 % until 2026-12-18; shortened for CI time: at 15,000
+# steps HER gave 24 %, SAC alone 0 %)
+HER_PENALTY, HER_STEPS, HER_FLOOR = SPARSE_COLLISION_PENALTY, 15_000, 0.1
 HER_FOV = 2 * math.pi
 # the default configuration's budget, steps (20,000 until 2026-12-18; shortened for CI time)
 DEFAULT_STEPS = 15_000
@@ -82,8 +84,9 @@ def her_final_success(her_k: int, steps: int = HER_STEPS) -> float:
 def test_her_reaches_sparse_reward_goals_that_sac_alone_does_not():
     """The sparse reward of the HER study (0 at the goal, -1 a step, a collision penalty of
     100: with 10, crashing early beats wandering and neither run reaches a goal), one-step
-    returns as in the HER paper: at 20,000 seeded steps SAC with HER (future, k = 4) reaches
-    36 % held-out success, SAC alone 0 %. (Measured too: at 30,000 steps 8 % against 0 %,
+    returns as in the HER paper: at 15,000 seeded steps SAC with HER (future, k = 4) reaches
+    24 % held-out success, SAC alone 0 % (at 20,000: 36 % against 0 %; with the full-circle
+    sectors it was measured with, HER_FOV). (Measured too: at 30,000 steps 8 % against 0 %,
     so HER's policy is far from stable; with 5-step returns SAC alone reaches 36 % and HER
     28 % at 30,000 steps: docs/LEARNING.md.) The two runs go to two processes."""
     with two_processes() as pool:

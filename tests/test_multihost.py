@@ -14,7 +14,7 @@ from rl_nav_tools.demonstrations import expert_transitions, write_bag
 from rl_nav_tools.multihost import Cluster, wait_until
 from rl_nav_tools.netns import root_counters, unavailable
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.alone]
 WHY = unavailable()
 GOAL = EpisodeResult.OUTCOME_GOAL_REACHED
 

@@ -122,6 +122,7 @@ def test_bad_commands_neither_crash_nor_move_the_robot(sim, ros_probe):
     assert 'rejected non-finite command' in proc.output()
 
 
+@pytest.mark.alone
 def test_realtime_mode_runs_without_commands_and_the_watchdog_stops_the_robot(sim, ros_probe):
     sim(*EMPTY, '-p', 'mode:=realtime', '-p', 'real_time_factor:=20.0',
         '-p', 'cmd_timeout:=0.5')

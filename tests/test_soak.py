@@ -7,7 +7,7 @@ import json
 import pytest
 from rosharness import RosProcess
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.alone]
 
 
 def test_45_seconds_of_training_hold_the_soak_criteria(tmp_path):

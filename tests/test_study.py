@@ -10,7 +10,7 @@ from rosharness import RosProcess, wait_for
 from rl_nav_agent.nodes.trainer_params import PARAMS
 from rl_nav_common.param_table import check_values, defaults
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.alone]
 
 
 def test_tiny_study_tunes_runs_every_variant_and_writes_loadable_parameters(tmp_path):

@@ -16,7 +16,7 @@ from test_agent_nodes import Listener, trainer
 
 from rl_nav_msgs.msg import EpisodeResult
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.alone]
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 

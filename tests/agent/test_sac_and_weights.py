@@ -160,7 +160,9 @@ def test_crossq_sac_learns_to_reach_a_goal_without_a_target_network():
 
 
 def test_tqc_sac_learns_to_reach_a_goal():
-    learned = learned_return(train_point_goal('sac', quantiles=25))
+    # 5 quantiles, the largest 1 dropped per critic: the cheaper TQC of docs/LEARNING.md
+    # (25 quantiles reach the same, -4.6 against -4.5, in 1.5x the time)
+    learned = learned_return(train_point_goal('sac', quantiles=5, quantiles_dropped=1))
     assert learned > -6.0, learned
 
 
