@@ -98,6 +98,10 @@ def main():
     ap.add_argument('--final-episodes', type=int, default=0,
                     help='also evaluate the final policy on this many held-out seeds '
                     '(deterministic; the first --eval-episodes of them are the curve\'s)')
+    ap.add_argument('--progress', default='straight', choices=('straight', 'path'),
+                    help="the reward's progress term: toward the goal in a straight line "
+                    "(the agent's), or along the shortest path on the world's map (training "
+                    'only; rl_nav_tools/nav_task.py), for the demonstrations too')
     ap.add_argument('--label', default='')
     args = ap.parse_args()
     if not 0 <= args.final_episodes <= EVAL_EPISODES:
@@ -126,12 +130,13 @@ def main():
                           shield_radius=args.shield_radius,
                           shield_penalty=args.shield_penalty)
     demos = list(expert_transitions(args.demos, 1000 + args.seed, args.demo_noise,
-                                    obs_cfg=obs_cfg, task_cfg=task_cfg)) if args.demos else []
+                                    obs_cfg=obs_cfg, task_cfg=task_cfg,
+                                    progress=args.progress)) if args.demos else []
     policy, curve = train(
         cfg, args.steps, obs_cfg, args.seed, demonstrations=demos, task_cfg=task_cfg,
         on_point=lambda p: print(json.dumps({'label': args.label, **p}), flush=True),
         eval_every=args.eval_every, eval_episodes=args.eval_episodes,
-        stochastic_eval=args.stochastic_eval)
+        stochastic_eval=args.stochastic_eval, progress=args.progress)
     final = dict(curve[-1])
     if args.final_episodes:
         final[f'held_out_{args.final_episodes}'] = evaluate(

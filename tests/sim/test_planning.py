@@ -62,3 +62,27 @@ def test_descent_from_inside_the_margin_starts_at_a_free_neighbour():
 def test_bad_resolution_is_refused():
     with pytest.raises(ValueError, match='resolution'):
         CostToGo(room(), (1, 1), RADIUS, resolution=0.0)
+
+
+def test_the_potential_is_the_cost_to_go_of_the_point_and_moves_smoothly():
+    field = CostToGo(room(), (4.55, 4.55), RADIUS)
+    # at a cell centre: that cell's cost (a neighbour's cost plus its distance is no less)
+    assert field.potential((1.55, 1.55)) == pytest.approx(field.cost((1.55, 1.55)))
+    # along a straight run toward the goal, 1 cm steps change it by about 1 cm each, with
+    # no jump of a cell's length where the cell changes
+    steps = [field.potential((1.5 + k * 0.01, 1.5 + k * 0.01)) for k in range(100)]
+    diffs = [a - b for a, b in zip(steps, steps[1:])]
+    assert all(0.0 <= d <= 0.02 * 1.01 for d in diffs), max(diffs)
+    assert steps[0] - steps[-1] == pytest.approx(math.hypot(0.99, 0.99), rel=0.1)
+
+
+def test_behind_a_wall_the_potential_counts_the_detour_and_is_inf_far_from_free_cells():
+    world = room([{'type': 'wall', 'start': [3, 0], 'end': [3, 5], 'thickness': 0.1}])
+    field = CostToGo(world, (5.0, 1.0), RADIUS)
+    # a step along the wall toward the gap takes the robot away from the goal in a straight
+    # line, and closer along the path
+    assert math.dist((2.5, 2.0), (5.0, 1.0)) > math.dist((2.5, 1.0), (5.0, 1.0))
+    assert field.potential((2.5, 2.0)) < field.potential((2.5, 1.0)) - 0.5
+    assert field.potential((1.0, 1.0)) >= math.hypot(2.0, 4.5) * 2 - 0.3
+    closed = room([{'type': 'wall', 'start': [3, 0], 'end': [3, 6], 'thickness': 0.1}])
+    assert math.isinf(CostToGo(closed, (5.0, 1.0), RADIUS).potential((1.0, 1.0)))

@@ -221,6 +221,7 @@ class Chaos:
         sent (counted here) minus received (reported)."""
         log = self.watch.stats_log
         slack = self.args.in_transit
+        starts = [c['_window'][0] for c in cycles]
         for k, record in enumerate(cycles):
             start_index, sent_at_kill = record.pop('_window')
             end_index = (cycles[k + 1]['_window'][0] if k + 1 < len(cycles) else len(log))
@@ -241,7 +242,15 @@ class Chaos:
                 after = max(got0 + (sent_at_kill - sent0) - ckpt['env_steps'], 0) \
                     if ckpt.get('loads') else 0
                 record['received_after_checkpoint'] = after
-                bound = after + (record['sent_before_first_report'] or 0) + slack
+                # and what the killed trainer had not yet taken from its queue at its last
+                # report (it takes transitions up to max_intake_lag behind): sent here less
+                # received there, above the smallest such shortfall since the cycle before
+                # (what it never took: sent before it matched, or missed here)
+                since = starts[k - 1] if k else 0
+                shortfalls = [s - g for _, s, g, _ in log[since:start_index]]
+                queued = max(sent0 - got0 - min(shortfalls), 0) if shortfalls else 0
+                record['queued_at_last_report'] = queued
+                bound = after + queued + (record['sent_before_first_report'] or 0) + slack
                 got0, sent0 = ckpt.get('env_steps', got0), sent_at_kill - after
             else:
                 bound = 0          # in flight at a simulator, agent or recorder kill: none

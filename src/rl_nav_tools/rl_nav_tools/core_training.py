@@ -61,17 +61,19 @@ def _evaluation_point(policy: Policy, step: int, learner, t0: float, eval_episod
 def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = ObservationConfig(),
           seed: int = 0, on_point=None, eval_every: int = 0, eval_episodes: int = 50,
           world: str = 'random_obstacles', noise: float = 0.1, demonstrations=(),
-          task_cfg: TaskConfig = TaskConfig(), stochastic_eval: bool = False):
+          task_cfg: TaskConfig = TaskConfig(), stochastic_eval: bool = False,
+          progress: str = 'straight'):
     """Train a learner for `steps` environment steps; returns (policy, curve), curve the
     evaluations every eval_every steps and at the end (on_point(point) each).
     demonstrations: Transition-like records given to an off-policy learner first
     (demo_fraction > 0: as demonstrations, else into the replay buffer). On-policy learners
     go through train_on_policy. stochastic_eval: each point also has the sampled policy's
-    rates (stochastic_success, stochastic_collision)."""
+    rates (stochastic_success, stochastic_collision). progress: the training reward's
+    progress term (NavTask; evaluations score outcomes only)."""
     if cfg.algorithm in ON_POLICY:
         return train_on_policy(cfg, steps, obs_cfg, seed, on_point, eval_every, eval_episodes,
                                world, task_cfg, stochastic_eval)
-    env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
+    env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg, progress=progress)
     learner = make_learner(cfg, env.obs_dim, 2)
     if demonstrations:
         learner.demonstrate(demonstrations, into_replay=cfg.demo_fraction <= 0)

@@ -60,11 +60,12 @@ class Summary:
 def expert_transitions(episodes: int, seed: int = 0, noise: float = 0.1,
                        world: str = 'random_obstacles',
                        obs_cfg: ObservationConfig = ObservationConfig(),
-                       summary: Summary | None = None, task_cfg: TaskConfig = TaskConfig()):
+                       summary: Summary | None = None, task_cfg: TaskConfig = TaskConfig(),
+                       progress: str = 'straight'):
     """Yield the expert's transitions (Record) over `episodes` training episodes; Gaussian
     noise of std `noise` is added to its actions (clipped to [-1, 1]), and the transition
-    records the action actually executed."""
-    env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
+    records the action actually executed. progress: the rewards' progress term (NavTask)."""
+    env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg, progress=progress)
     expert = Expert(env.task_cfg)
     rng = np.random.default_rng([seed, 17])
     summary = summary if summary is not None else Summary()

@@ -10,6 +10,14 @@ task the nodes learn over ROS, without the topics.
     env = NavTask(seed=0, n_robots=8)       # several robots in one simulator, one step
     obs = env.reset_robot(i, seed=None)     # each robot's episode starts on its own
     obs, rewards, terminated, truncated, outcomes = env.step_all(actions)   # (8, 2)
+
+progress='path' (a training-only experiment, benchmarks/sample_efficiency.py --progress):
+the reward's progress term measures progress along the shortest collision-free path on the
+world's map (CostToGo.potential, the expert's field) instead of the straight-line goal
+distance. It is potential-based shaping (Ng et al. 1999): the sum over an episode does not
+depend on the path, but a detour around an obstacle earns progress step by step instead
+of losing it. The policy's inputs stay mapless; only the reward uses the map, as the
+demonstrations do. The agent node cannot compute it (it has no map).
 """
 
 from __future__ import annotations
@@ -23,13 +31,21 @@ from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.core.shield import scan_points
 from rl_nav_agent.core.task import TaskConfig, shielded_command
 from rl_nav_common.episodes import EVAL_SEED_BASE
+from rl_nav_sim.environment.planning import CostToGo
 from rl_nav_sim.physics.simulator import Simulator
+
+PROGRESS = ('straight', 'path')
 
 
 class NavTask:
     def __init__(self, world: str = 'random_obstacles', seed: int = 0,
                  obs_cfg: ObservationConfig = ObservationConfig(),
-                 task_cfg: TaskConfig = TaskConfig(), n_robots: int = 1):
+                 task_cfg: TaskConfig = TaskConfig(), n_robots: int = 1,
+                 progress: str = 'straight'):
+        if progress not in PROGRESS:
+            raise ValueError(f'progress must be one of {PROGRESS}, got {progress!r}')
+        self.progress = progress
+        self.fields = [None] * n_robots        # progress 'path': each robot's CostToGo
         self.sim = Simulator(world, n_robots, seed=seed)
         self.n_robots = n_robots
         self.obs_cfg, self.task_cfg = obs_cfg, task_cfg
@@ -69,6 +85,9 @@ class NavTask:
         result = self.sim.reset(i, seed=seed)
         self.episodes[i].start(result.episode_id, result.goal, int(round(result.time * 1e9)))
         self.trajectories[i] = []
+        if self.progress == 'path':
+            self.fields[i] = CostToGo(self.sim.arenas[i].world, self.sim.goals[i],
+                                      self.sim.robot_cfg.radius)
         obs, distance, _ = self._observe(self.sim.observe(), i)
         self._last[i] = (obs, distance)
         return obs
@@ -89,13 +108,27 @@ class NavTask:
         out = ([], np.zeros(self.n_robots), np.zeros(self.n_robots, bool),
                np.zeros(self.n_robots, bool), [])
         for i in range(self.n_robots):
+            before = self._last[i][1]
             nxt, distance, contact = self._observe(o, i)
             self.transitions[i], step = self.episodes[i].close_step(nxt, distance, contact)
             self._last[i] = (nxt, distance)
             out[0].append(nxt)
-            out[1][i], out[2][i], out[3][i] = step.reward, step.terminated, step.truncated
+            reward = step.reward
+            if self.progress == 'path':       # the straight-line progress replaced
+                reward += self._path_progress(i) - self.task_cfg.progress_weight * (
+                    before - distance)
+            out[1][i], out[2][i], out[3][i] = reward, step.terminated, step.truncated
             out[4].append(step.outcome)
         return np.stack(out[0]), out[1], out[2], out[3], out[4]
+
+    def _path_progress(self, i: int) -> float:
+        """progress_weight times the fall of the path potential over the last step (0 where
+        the potential is not finite: the robot inside the field's margin)."""
+        field, poses = self.fields[i], self.trajectories[i]
+        before, after = field.potential(poses[-2][:2]), field.potential(poses[-1][:2])
+        if not (math.isfinite(before) and math.isfinite(after)):
+            return 0.0
+        return self.task_cfg.progress_weight * (before - after)
 
     def reset(self, seed: int | None = None) -> np.ndarray:
         return self.reset_robot(0, seed)

@@ -77,6 +77,20 @@ class CostToGo:
         """Cost to go from the cell containing xy (inf where no free path exists), m."""
         return float(self.field[self.cell(xy)])
 
+    def potential(self, xy, reach: int = 3) -> float:
+        """A continuous cost to go from the point xy (not its cell): the least, over the
+        free cells within `reach` cells, of a cell's cost plus the straight distance from xy
+        to its centre, m. Where the cell cost jumps by a cell's length, this moves smoothly,
+        so that its differences over a control step (a few cm) measure progress along the
+        path; inf where no free cell is that close."""
+        i0, j0 = self.cell(xy)
+        i1, i2 = max(i0 - reach, 0), min(i0 + reach + 1, self.shape[0])
+        j1, j2 = max(j0 - reach, 0), min(j0 + reach + 1, self.shape[1])
+        window = self.field[i1:i2, j1:j2]
+        cx = (np.arange(i1, i2) + 0.5) * self.resolution - float(xy[0])
+        cy = (np.arange(j1, j2) + 0.5) * self.resolution - float(xy[1])
+        return float(np.min(window + np.hypot(cx[:, None], cy[None, :])))
+
     def reachable(self, xy) -> bool:
         return math.isfinite(self.cost(xy))
 

@@ -1,0 +1,50 @@
+"""The core task's progress options (rl_nav_tools/nav_task.py): 'path' measures the reward's
+progress along the shortest path on the map, as potential-based shaping; the episode is
+otherwise the same."""
+
+import math
+
+import numpy as np
+import pytest
+
+from rl_nav_tools.nav_task import NavTask
+
+
+def run(progress: str, seed: int, steps: int = 120):
+    env = NavTask(seed=0, progress=progress)
+    env.reset(seed=seed)
+    rng = np.random.default_rng(5)
+    rewards, outcome = [], None
+    for _ in range(steps):
+        _, reward, terminated, truncated, outcome = env.step(
+            [rng.uniform(0.2, 1.0), rng.uniform(-0.6, 0.6)])
+        rewards.append(reward)
+        if terminated or truncated:
+            break
+    return env, rewards, outcome
+
+
+@pytest.mark.parametrize('seed', [1_000_000, 1_000_003])
+def test_path_progress_replaces_the_straight_line_and_telescopes(seed):
+    straight, r_straight, out_straight = run('straight', seed)
+    path, r_path, out_path = run('path', seed)
+    # the same episode: the reward does not move the robot
+    assert straight.poses == path.poses and out_straight == out_path
+    assert len(r_straight) == len(r_path) > 10
+    field, poses = path.fields[0], path.poses
+    goal = field.goal
+    potentials = [field.potential(p[:2]) for p in poses]
+    assert all(math.isfinite(v) for v in potentials)
+    # per step, the straight progress is swapped for the potential's fall; over the
+    # episode the difference is the potential's fall less the straight-line distance's
+    weight = path.task_cfg.progress_weight
+    gap = sum(r_path) - sum(r_straight)
+    distances = [math.dist(p[:2], goal) for p in poses]
+    expected = weight * ((potentials[0] - potentials[-1]) - (distances[0] - distances[-1]))
+    assert gap == pytest.approx(expected, abs=1e-6)
+    assert potentials[0] >= distances[0] - 0.15     # no shorter than the straight line
+
+
+def test_an_unknown_progress_is_refused():
+    with pytest.raises(ValueError, match='progress'):
+        NavTask(progress='geodesic')
