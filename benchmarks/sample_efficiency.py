@@ -98,10 +98,11 @@ def main():
     ap.add_argument('--final-episodes', type=int, default=0,
                     help='also evaluate the final policy on this many held-out seeds '
                     '(deterministic; the first --eval-episodes of them are the curve\'s)')
-    ap.add_argument('--progress', default='straight', choices=('straight', 'path'),
+    ap.add_argument('--progress', default='straight', choices=('straight', 'path', 'shortest'),
                     help="the reward's progress term: toward the goal in a straight line "
-                    "(the agent's), or along the shortest path on the world's map (training "
-                    'only; rl_nav_tools/nav_task.py), for the demonstrations too')
+                    "(the agent's), or along the path on the world's map, priced by clearance "
+                    "as the expert's (path) or by length alone (shortest); training only "
+                    '(rl_nav_tools/nav_task.py), for the demonstrations too')
     ap.add_argument('--label', default='')
     args = ap.parse_args()
     if not 0 <= args.final_episodes <= EVAL_EPISODES:

@@ -24,10 +24,11 @@ def run(progress: str, seed: int, steps: int = 120):
     return env, rewards, outcome
 
 
-@pytest.mark.parametrize('seed', [1_000_000, 1_000_003])
-def test_path_progress_replaces_the_straight_line_and_telescopes(seed):
+@pytest.mark.parametrize('seed,progress', [(1_000_000, 'path'), (1_000_003, 'path'),
+                                           (1_000_000, 'shortest')])
+def test_path_progress_replaces_the_straight_line_and_telescopes(seed, progress):
     straight, r_straight, out_straight = run('straight', seed)
-    path, r_path, out_path = run('path', seed)
+    path, r_path, out_path = run(progress, seed)
     # the same episode: the reward does not move the robot
     assert straight.poses == path.poses and out_straight == out_path
     assert len(r_straight) == len(r_path) > 10

@@ -17,7 +17,9 @@ world's map (CostToGo.potential, the expert's field) instead of the straight-lin
 distance. It is potential-based shaping (Ng et al. 1999): the sum over an episode does not
 depend on the path, but a detour around an obstacle earns progress step by step instead
 of losing it. The policy's inputs stay mapless; only the reward uses the map, as the
-demonstrations do. The agent node cannot compute it (it has no map).
+demonstrations do. The agent node cannot compute it (it has no map). The field prices
+clearance as the expert's does (a step near obstacles costs up to 4x its length);
+progress='shortest' is the same with the path's length alone.
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ from rl_nav_common.episodes import EVAL_SEED_BASE
 from rl_nav_sim.environment.planning import CostToGo
 from rl_nav_sim.physics.simulator import Simulator
 
-PROGRESS = ('straight', 'path')
+PROGRESS = ('straight', 'path', 'shortest')
 
 
 class NavTask:
@@ -85,9 +87,10 @@ class NavTask:
         result = self.sim.reset(i, seed=seed)
         self.episodes[i].start(result.episode_id, result.goal, int(round(result.time * 1e9)))
         self.trajectories[i] = []
-        if self.progress == 'path':
+        if self.progress != 'straight':
             self.fields[i] = CostToGo(self.sim.arenas[i].world, self.sim.goals[i],
-                                      self.sim.robot_cfg.radius)
+                                      self.sim.robot_cfg.radius,
+                                      clearance_weight=3.0 if self.progress == 'path' else 0.0)
         obs, distance, _ = self._observe(self.sim.observe(), i)
         self._last[i] = (obs, distance)
         return obs
@@ -114,7 +117,7 @@ class NavTask:
             self._last[i] = (nxt, distance)
             out[0].append(nxt)
             reward = step.reward
-            if self.progress == 'path':       # the straight-line progress replaced
+            if self.progress != 'straight':   # the straight-line progress replaced
                 reward += self._path_progress(i) - self.task_cfg.progress_weight * (
                     before - distance)
             out[1][i], out[2][i], out[3][i] = reward, step.terminated, step.truncated
