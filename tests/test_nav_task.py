@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from rl_nav_agent.core.task import TaskConfig
 from rl_nav_tools.nav_task import NavTask
 
 
@@ -46,6 +47,8 @@ def test_path_progress_replaces_the_straight_line_and_telescopes(seed, progress)
     assert potentials[0] >= distances[0] - 0.15     # no shorter than the straight line
 
 
-def test_an_unknown_progress_is_refused():
+def test_an_unknown_progress_or_one_without_a_progress_term_is_refused():
     with pytest.raises(ValueError, match='progress'):
         NavTask(progress='geodesic')
+    with pytest.raises(ValueError, match="'sparse' reward has none"):
+        NavTask(progress='path', task_cfg=TaskConfig(reward='sparse'))

@@ -46,8 +46,11 @@ class NavTask:
                  progress: str = 'straight'):
         if progress not in PROGRESS:
             raise ValueError(f'progress must be one of {PROGRESS}, got {progress!r}')
+        if progress != 'straight' and task_cfg.reward != 'dense':
+            raise ValueError(f"progress {progress!r} replaces the dense reward's progress "
+                             f"term; the {task_cfg.reward!r} reward has none")
         self.progress = progress
-        self.fields = [None] * n_robots        # progress 'path': each robot's CostToGo
+        self.fields = [None] * n_robots        # progress other than straight: CostToGo
         self.sim = Simulator(world, n_robots, seed=seed)
         self.n_robots = n_robots
         self.obs_cfg, self.task_cfg = obs_cfg, task_cfg
