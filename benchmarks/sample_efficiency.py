@@ -103,6 +103,15 @@ def main():
                     "(the agent's), or along the path on the world's map, priced by clearance "
                     "as the expert's (path) or by length alone (shortest); training only "
                     '(rl_nav_tools/nav_task.py), for the demonstrations too')
+    ap.add_argument('--expert-weight', type=float, default=0.0,
+                    help="SAC: cloning weight toward the map-aware expert's action in the "
+                    'states the policy visits (algorithms/expert_labels.py; 0 = off)')
+    ap.add_argument('--no-q-filter', action='store_true',
+                    help="expert labels: clone every labelled row, not only where the critic "
+                    "values the expert's action above the actor's")
+    ap.add_argument('--replay-failed', type=float, default=0.0,
+                    help='probability that a training episode replays a seed whose episode '
+                    'failed (core/seed_replay.py; agent replay_failed; 0 = off)')
     ap.add_argument('--label', default='')
     args = ap.parse_args()
     if not 0 <= args.final_episodes <= EVAL_EPISODES:
@@ -118,7 +127,9 @@ def main():
                         lr_decay_updates=args.lr_decay_updates, lr_final=args.lr_final,
                         policy_delay=args.policy_delay, quantiles=args.quantiles,
                         quantiles_dropped=args.quantiles_dropped,
-                        critic_layer_norm=args.critic_layer_norm)
+                        critic_layer_norm=args.critic_layer_norm,
+                        expert_weight=args.expert_weight,
+                        expert_q_filter=not args.no_q_filter)
     obs_cfg = ObservationConfig(sectors=args.sectors, fov=args.fov,
                                 time_feature=args.time_feature,
                                 scan_history=args.scan_history,
@@ -137,7 +148,8 @@ def main():
         cfg, args.steps, obs_cfg, args.seed, demonstrations=demos, task_cfg=task_cfg,
         on_point=lambda p: print(json.dumps({'label': args.label, **p}), flush=True),
         eval_every=args.eval_every, eval_episodes=args.eval_episodes,
-        stochastic_eval=args.stochastic_eval, progress=args.progress)
+        stochastic_eval=args.stochastic_eval, progress=args.progress,
+        replay_failed=args.replay_failed)
     final = dict(curve[-1])
     if args.final_episodes:
         final[f'held_out_{args.final_episodes}'] = evaluate(

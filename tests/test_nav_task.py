@@ -7,7 +7,9 @@ import math
 import numpy as np
 import pytest
 
+from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.task import TaskConfig
+from rl_nav_common.episodes import EVAL_SEED_BASE
 from rl_nav_tools.nav_task import NavTask
 
 
@@ -52,3 +54,17 @@ def test_an_unknown_progress_or_one_without_a_progress_term_is_refused():
         NavTask(progress='geodesic')
     with pytest.raises(ValueError, match="'sparse' reward has none"):
         NavTask(progress='path', task_cfg=TaskConfig(reward='sparse'))
+
+
+def test_the_expert_labels_are_actions_toward_the_goal_and_need_labels_on():
+    env = NavTask(seed=0, labels=True)
+    env.reset(seed=EVAL_SEED_BASE + 3)
+    action = env.expert_action(0)
+    assert action.shape == (2,) and np.all(np.abs(action) <= 1.0)
+    for _ in range(400):      # the expert's own labels drive it to the goal
+        _, _, term, trunc, outcome = env.step(env.expert_action(0))
+        if term or trunc:
+            break
+    assert outcome == outcomes.GOAL
+    with pytest.raises(RuntimeError, match='labels=True'):
+        NavTask(seed=0).expert_action(0)

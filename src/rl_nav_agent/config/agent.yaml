@@ -9,6 +9,9 @@
     publisher_id: ""
     episodes: 0
     episode_seeds: [0]
+    replay_failed: 0.0
+    replay_pool: 100
+    replay_max: 4
     use_reset: true
     goal_source: "auto"
     fixed_goal: [0.0, 0.0]

@@ -14,9 +14,10 @@ import torch
 from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.core.policy import Policy
+from rl_nav_agent.core.seed_replay import FailedSeedReplay
 from rl_nav_agent.core.task import TaskConfig
 from rl_nav_agent.training.learner import ON_POLICY, LearnerConfig, make_learner
-from rl_nav_common.episodes import eval_seeds
+from rl_nav_common.episodes import EVAL_SEED_BASE, eval_seeds
 from rl_nav_tools.nav_task import NavTask
 
 PUBLISH_EVERY = 200     # env steps between policy versions, as the trainer publishes
@@ -62,33 +63,53 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
           seed: int = 0, on_point=None, eval_every: int = 0, eval_episodes: int = 50,
           world: str = 'random_obstacles', noise: float = 0.1, demonstrations=(),
           task_cfg: TaskConfig = TaskConfig(), stochastic_eval: bool = False,
-          progress: str = 'straight'):
+          progress: str = 'straight', replay_failed: float = 0.0):
     """Train a learner for `steps` environment steps; returns (policy, curve), curve the
     evaluations every eval_every steps and at the end (on_point(point) each).
     demonstrations: Transition-like records given to an off-policy learner first
     (demo_fraction > 0: as demonstrations, else into the replay buffer). On-policy learners
     go through train_on_policy. stochastic_eval: each point also has the sampled policy's
     rates (stochastic_success, stochastic_collision). progress: the training reward's
-    progress term (NavTask; evaluations score outcomes only)."""
+    progress term (NavTask; evaluations score outcomes only). cfg.expert_weight > 0: every
+    transition carries the map-aware expert's action at its first state (NavTask labels).
+    replay_failed: the probability that an episode replays a failed training seed
+    (core/seed_replay.py, as the agent's `replay_failed`)."""
     if cfg.algorithm in ON_POLICY:
         return train_on_policy(cfg, steps, obs_cfg, seed, on_point, eval_every, eval_episodes,
                                world, task_cfg, stochastic_eval)
-    env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg, progress=progress)
+    labels = cfg.expert_weight > 0
+    env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg, progress=progress,
+                  labels=labels)
     learner = make_learner(cfg, env.obs_dim, 2)
     if demonstrations:
         learner.demonstrate(demonstrations, into_replay=cfg.demo_fraction <= 0)
     policy = Policy(env.obs_dim, 2, seed=seed)
     rng = np.random.default_rng([seed, 3])
-    obs, t0, curve = env.reset(), time.monotonic(), []
+    replay = FailedSeedReplay(replay_failed, np.random.default_rng([seed, 13]))
+
+    def start() -> tuple[np.ndarray, int | None]:
+        if replay_failed <= 0:
+            return env.reset(), None        # the task's own draw, as before replays
+        episode_seed = replay.draw(lambda: int(env.rng.integers(0, EVAL_SEED_BASE)))
+        return env.reset(episode_seed), episode_seed
+
+    (obs, episode_seed), t0, curve = start(), time.monotonic(), []
     for step in range(1, steps + 1):
         _, logp, raw = policy.act(obs)
         if policy.actor is not None and policy.actor.kind == 'deterministic':
             raw = np.clip(raw + rng.normal(0, noise, 2), -1, 1).astype(np.float32)
-        nxt, reward, term, trunc, _ = env.step(raw)
+        label = env.expert_action(0) if labels else None
+        nxt, reward, term, trunc, outcome = env.step(raw)
         tr = env.transitions[0]
         learner.add('robot', step, obs, raw, reward, nxt, term, trunc, policy.version, logp,
-                    (tr.episode_id, tr.pose, tr.next_pose, tr.goal) if cfg.her_k else None)
-        obs = env.reset() if (term or trunc) else nxt
+                    (tr.episode_id, tr.pose, tr.next_pose, tr.goal) if cfg.her_k else None,
+                    expert_action=label)
+        if term or trunc:
+            if episode_seed is not None:
+                replay.record(episode_seed, outcome)
+            obs, episode_seed = start()
+        else:
+            obs = nxt
         learner.update(learner.updates_due())
         if step % PUBLISH_EVERY == 0 and learner.updates:
             policy.load(learner.new_policy_version())

@@ -20,6 +20,10 @@ of losing it. The policy's inputs stay mapless; only the reward uses the map, as
 demonstrations do. The agent node cannot compute it (it has no map). The field prices
 clearance as the expert's does (a step near obstacles costs up to 4x its length);
 progress='shortest' is the same with the path's length alone.
+
+labels=True: each robot also has the map-aware expert (expert.py) planned for its episode,
+and `expert_action(i)` gives the expert's action at robot i's present pose: the labels of
+the learner's expert-label loss (algorithms/expert_labels.py); training only.
 """
 
 from __future__ import annotations
@@ -43,7 +47,7 @@ class NavTask:
     def __init__(self, world: str = 'random_obstacles', seed: int = 0,
                  obs_cfg: ObservationConfig = ObservationConfig(),
                  task_cfg: TaskConfig = TaskConfig(), n_robots: int = 1,
-                 progress: str = 'straight'):
+                 progress: str = 'straight', labels: bool = False):
         if progress not in PROGRESS:
             raise ValueError(f'progress must be one of {PROGRESS}, got {progress!r}')
         if progress != 'straight' and task_cfg.reward != 'dense':
@@ -51,6 +55,10 @@ class NavTask:
                              f"term; the {task_cfg.reward!r} reward has none")
         self.progress = progress
         self.fields = [None] * n_robots        # progress other than straight: CostToGo
+        self.experts = None
+        if labels:
+            from rl_nav_tools.expert import Expert   # expert.py imports this package's peers
+            self.experts = [Expert(task_cfg) for _ in range(n_robots)]
         self.sim = Simulator(world, n_robots, seed=seed)
         self.n_robots = n_robots
         self.obs_cfg, self.task_cfg = obs_cfg, task_cfg
@@ -90,6 +98,9 @@ class NavTask:
         result = self.sim.reset(i, seed=seed)
         self.episodes[i].start(result.episode_id, result.goal, int(round(result.time * 1e9)))
         self.trajectories[i] = []
+        if self.experts is not None:
+            self.experts[i].plan(self.sim.arenas[i].world, self.sim.goals[i],
+                                 self.sim.robot_cfg.radius)
         if self.progress != 'straight':
             self.fields[i] = CostToGo(self.sim.arenas[i].world, self.sim.goals[i],
                                       self.sim.robot_cfg.radius,
@@ -97,6 +108,12 @@ class NavTask:
         obs, distance, _ = self._observe(self.sim.observe(), i)
         self._last[i] = (obs, distance)
         return obs
+
+    def expert_action(self, i: int = 0) -> np.ndarray:
+        """The expert's action for robot i at its present pose (labels=True)."""
+        if self.experts is None:
+            raise RuntimeError('expert_action needs NavTask(labels=True)')
+        return self.experts[i].act(self.trajectories[i][-1])
 
     def step_all(self, actions):
         """One simulator step for every robot: (obs (n, dim), rewards (n,), terminated (n,),

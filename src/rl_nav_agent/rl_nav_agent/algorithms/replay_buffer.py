@@ -1,7 +1,9 @@
 """Replay buffer for off-policy learners: a fixed-size ring of transitions in numpy.
 
 Each transition carries the discount of its bootstrap, gamma^m for a transition that sums
-m rewards (n-step returns, nstep.py; m = 1 otherwise), so one buffer holds both.
+m rewards (n-step returns, nstep.py; m = 1 otherwise), so one buffer holds both. With
+`labels`, each also carries an expert's action for its first state (`expert_act`; NaN where
+none was given), for the learner's expert-label loss (algorithms/expert_labels.py).
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ def _committed(shape) -> np.ndarray:
 
 class ReplayBuffer:
     def __init__(self, obs_dim: int, act_dim: int, capacity: int, seed: int = 0,
-                 gamma: float = 0.99):
+                 gamma: float = 0.99, labels: bool = False):
         if capacity < 1:
             raise ValueError(f'replay capacity must be >= 1, got {capacity}')
         self.capacity = capacity
@@ -38,6 +40,9 @@ class ReplayBuffer:
         self.terminated = _committed(capacity)
         self.discount = np.full(capacity, gamma, np.float32)
         self.gamma = gamma
+        self.expert_act = None
+        if labels:
+            self.expert_act = np.full((capacity, act_dim), np.nan, np.float32)
         self.size = 0
         self.pos = 0
         self.rng = np.random.default_rng(seed)
@@ -45,10 +50,16 @@ class ReplayBuffer:
     def __len__(self):
         return self.size
 
-    def add(self, obs, act, reward, next_obs, terminated: bool, discount: float | None = None):
+    @property
+    def labelled(self) -> bool:
+        return self.expert_act is not None
+
+    def add(self, obs, act, reward, next_obs, terminated: bool, discount: float | None = None,
+            label=None):
         """Store one transition. Only `terminated` stops bootstrapping: a truncated step's
         next_obs is a real state whose value the target still uses. discount: of the
-        bootstrap, gamma^m (None = gamma)."""
+        bootstrap, gamma^m (None = gamma). label: the expert's action at obs (a labelled
+        buffer only; None = none, stored as NaN)."""
         i = self.pos
         self.obs[i] = obs
         self.act[i] = act
@@ -56,6 +67,8 @@ class ReplayBuffer:
         self.next_obs[i] = next_obs
         self.terminated[i] = float(terminated)
         self.discount[i] = self.gamma if discount is None else discount
+        if self.expert_act is not None:
+            self.expert_act[i] = np.nan if label is None else label
         self.pos = (i + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
 
@@ -63,5 +76,6 @@ class ReplayBuffer:
         if self.size == 0:
             raise ValueError('cannot sample from an empty replay buffer')
         idx = self.rng.integers(0, self.size, size=batch_size)
-        return {k: torch.from_numpy(getattr(self, k)[idx])
-                for k in ('obs', 'act', 'rew', 'next_obs', 'terminated', 'discount')}
+        keys = ('obs', 'act', 'rew', 'next_obs', 'terminated', 'discount') + (
+            ('expert_act',) if self.expert_act is not None else ())
+        return {k: torch.from_numpy(getattr(self, k)[idx]) for k in keys}

@@ -37,6 +37,7 @@ import torch
 from torch.nn import functional as F
 
 from rl_nav_agent.algorithms.bc import bc_loss
+from rl_nav_agent.algorithms.expert_labels import expert_label_loss
 from rl_nav_agent.algorithms.networks import (BatchNormTwinQ, SquashedGaussianActor, TwinQ,
                                               adam, seeded)
 from rl_nav_agent.algorithms.replay_buffer import discount_of
@@ -116,7 +117,8 @@ class SAC:
                                       requires_grad=True)
         self.alpha_opt = adam([self.log_alpha], cfg.alpha_lr, betas=betas)
         self.updates = 0
-        self._actor_stats = {'actor_loss': 0.0, 'alpha_loss': 0.0, 'entropy': 0.0}
+        self._actor_stats = {'actor_loss': 0.0, 'alpha_loss': 0.0, 'entropy': 0.0,
+                             'expert_kept': 0.0}
 
     @property
     def alpha(self) -> float:
@@ -181,7 +183,9 @@ class SAC:
         q_pi = (q_all.mean(dim=(0, 2)) if self.cfg.quantiles      # TQC: the mean atom
                 else q_all.min(dim=0).values)
         alpha = self.log_alpha.exp().detach()
-        actor_loss = (alpha * logp - q_pi).mean() + bc_loss(self.actor, batch, q_pi)
+        label_loss, label_kept = expert_label_loss(self.actor, self.q, batch, q_pi)
+        actor_loss = (alpha * logp - q_pi).mean() + bc_loss(self.actor, batch, q_pi) + \
+            label_loss
         self.actor_opt.zero_grad(set_to_none=True)
         actor_loss.backward()
         self.actor_opt.step()
@@ -195,7 +199,7 @@ class SAC:
             alpha_loss.backward()
             self.alpha_opt.step()
         return {'actor_loss': actor_loss.item(), 'alpha_loss': alpha_loss.item(),
-                'entropy': -logp.mean().item()}
+                'entropy': -logp.mean().item(), 'expert_kept': label_kept}
 
     # ---- checkpoints ----------------------------------------------------------------
     def state_dict(self) -> dict:

@@ -21,6 +21,7 @@ import numpy as np
 from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.episode import Episode, EpisodeSummary, Transition
 from rl_nav_agent.core.observation import ObservationConfig
+from rl_nav_agent.core.seed_replay import FailedSeedReplay
 from rl_nav_agent.core.task import TaskConfig
 
 START_TOLERANCE = 0.05        # m: the first observation of an episode is at its start
@@ -183,11 +184,14 @@ class RobotSession:
 
 class EpisodeSchedule:
     """Which seed the next reset asks for: the given ones in order (evaluation), or training
-    seeds drawn below the held-out range; and when the agent has run enough episodes."""
+    seeds drawn below the held-out range (some of them failed ones again, with a
+    seed_replay.FailedSeedReplay); and when the agent has run enough episodes."""
 
-    def __init__(self, seeds, limit: int, rng: np.random.Generator, seed_base: int):
+    def __init__(self, seeds, limit: int, rng: np.random.Generator, seed_base: int,
+                 replay: FailedSeedReplay | None = None):
         self.seeds = list(seeds) or None
         self.limit, self.rng, self.seed_base = limit, rng, seed_base
+        self.replay = replay if self.seeds is None else None
         self.started = 0
         self.done = 0
 
@@ -202,10 +206,18 @@ class EpisodeSchedule:
             if self.started >= len(self.seeds):
                 return None
             seed = self.seeds[self.started]
+        elif self.replay is not None:
+            seed = self.replay.draw(lambda: int(self.rng.integers(0, self.seed_base)))
         else:
             seed = int(self.rng.integers(0, self.seed_base))
         self.started += 1
         return seed
+
+    def finished(self, seed: int | None, outcome: int):
+        """An episode started with `seed` (None: without a reset) ended with `outcome`."""
+        self.done += 1
+        if self.replay is not None and seed is not None:
+            self.replay.record(seed, outcome)
 
     def start_unseeded(self) -> bool:
         """An episode without a reset (no seed); False when none is left."""

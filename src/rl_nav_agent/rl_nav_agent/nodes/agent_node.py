@@ -35,6 +35,7 @@ from rl_nav_msgs.msg import PolicyWeights
 from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.policy import Policy
 from rl_nav_agent.core.policy_file import load_policy
+from rl_nav_agent.core.seed_replay import FailedSeedReplay
 from rl_nav_agent.core.session import EpisodeSchedule, Phase, RobotSession
 from rl_nav_agent.core.shield import scan_points
 from rl_nav_agent.core.task import shielded_command
@@ -68,8 +69,11 @@ class AgentNode(Node):
         if p['policy_file']:
             self._load_policy_file(p['policy_file'])
         self.rng = np.random.default_rng([p['seed'], 7])
+        replay = (FailedSeedReplay(p['replay_failed'], np.random.default_rng([p['seed'], 13]),
+                                   p['replay_pool'], p['replay_max'])
+                  if self.training and p['replay_failed'] > 0 else None)
         self.schedule = EpisodeSchedule([s for s in p['episode_seeds'] if s], p['episodes'],
-                                        self.rng, EVAL_SEED_BASE)
+                                        self.rng, EVAL_SEED_BASE, replay)
         # EpisodeResult messages: all of an evaluation (for `evaluate`), the last
         # KEEP_RESULTS when training (a day of training must not grow the agent)
         self.results = (collections.deque(maxlen=KEEP_RESULTS) if self.training else [])
@@ -237,7 +241,7 @@ class AgentNode(Node):
         self.sender.result(msg)
         self.results.append(msg)
         self.trajectories = (self.trajectories + [record])[-self.keep_records:]
-        self.schedule.done += 1
+        self.schedule.finished(r.seed if client is not None else None, outcome)
         # Without a reset service: stop the robot (with one, the reset does that, and a
         # command now would make a lockstep simulator step).
         if client is None:

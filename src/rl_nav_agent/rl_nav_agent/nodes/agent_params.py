@@ -22,6 +22,14 @@ PARAMS = [
           low=0),
     Param('episode_seeds', [0], 'Reset seeds used in order (evaluation); [0] = draw '
           'training seeds'),
+    Param('replay_failed', 0.0, 'Training: probability that an episode replays the seed '
+          'of a failed training episode (collision or timeout) instead of a fresh one, until '
+          'it is solved or replayed replay_max times (core/seed_replay.py); 0 = off',
+          low=0.0, high=1.0),
+    Param('replay_pool', 100, 'replay_failed: failed seeds kept (the oldest leave first)',
+          low=1),
+    Param('replay_max', 4, 'replay_failed: replays of one seed before it is given up on',
+          low=1),
     Param('use_reset', True, 'Start episodes through the simulator reset service; false: '
           'the next episode starts where the robot is (see docs/CONTRACT.md)'),
     Param('goal_source', 'auto', "Episode goals: 'auto' (the reset response, updated by "

@@ -64,6 +64,8 @@ class LearnerConfig:
     bc_weight: float = 0.0             # behaviour cloning on demonstration rows, at update 0
     bc_updates: int = 20_000           # ... annealed linearly to 0 over this many updates
     policy_averaging: float = 0.0      # off-policy: publish an EMA of the actor (rate/update)
+    expert_weight: float = 0.0         # SAC: cloning weight toward expert labels (0 = off)
+    expert_q_filter: bool = True       # ... only where Q(s, a_expert) > Q(s, mu(s))
     lr_decay_updates: int = 0          # off-policy: lr falls linearly over this many updates
     lr_final: float = 0.1              # ... to this fraction of lr, then stays there
     max_kl: float = 0.01               # TRPO / Q-Prop trust region
@@ -134,6 +136,7 @@ class LearnerBase:
         self.sequences = SequenceTracker()
         self.env_steps = 0
         self.rejected = 0               # malformed or non-finite: never stored
+        self.bad_labels = 0             # expert labels dropped (shape, non-finite)
         self.dropped = 0                # well-formed but unusable here (stale policy)
         self.version = 0
         self.observation_layout = ''    # of the transitions learned from ('' = unknown)
@@ -147,9 +150,12 @@ class LearnerBase:
     # ---- transitions in ---------------------------------------------------------------
     def add(self, publisher: str, sequence: int, obs, act, reward: float, next_obs,
             terminated: bool, truncated: bool = False, policy_version: int = 0,
-            log_prob: float = float('nan'), hindsight=None) -> bool:
+            log_prob: float = float('nan'), hindsight=None, expert_action=None) -> bool:
         """Store a transition; False (and counted in `rejected`) if its shape or values
-        are unusable. hindsight: (episode id, pose, next pose, goal) for HER."""
+        are unusable. hindsight: (episode id, pose, next pose, goal) for HER.
+        expert_action: a map-aware expert's action at obs (off-policy learners with
+        expert_weight > 0 keep it; a label of the wrong shape or not finite is dropped and
+        the transition kept)."""
         self.sequences.see(publisher, sequence)
         arrays = usable(self.obs_dim, self.act_dim, obs, act, reward, next_obs,
                         log_prob if self.on_policy else 0.0)
@@ -157,8 +163,14 @@ class LearnerBase:
             self.rejected += 1
             return False
         self.env_steps += 1
+        label = None
+        if expert_action is not None and len(expert_action):
+            label = np.asarray(expert_action, np.float32).reshape(-1)
+            if label.shape != (self.act_dim,) or not np.all(np.isfinite(label)):
+                self.bad_labels += 1
+                label = None
         self.store(*arrays, float(reward), bool(terminated), bool(truncated),
-                   int(policy_version), float(log_prob), publisher, sequence)
+                   int(policy_version), float(log_prob), publisher, sequence, label=label)
         if hindsight is not None:
             self.hindsight(publisher, arrays, float(reward), bool(terminated),
                            bool(truncated), *hindsight)
@@ -182,7 +194,7 @@ class LearnerBase:
         return rejected
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
-              publisher, sequence):
+              publisher, sequence, label=None):
         raise NotImplementedError
 
     # ---- updates ----------------------------------------------------------------------
@@ -256,8 +268,11 @@ class LearnerBase:
 class OffPolicyLearner(LearnerBase):
     def __init__(self, cfg: LearnerConfig, obs_dim: int, act_dim: int):
         super().__init__(cfg, obs_dim, act_dim)
+        if cfg.expert_weight > 0 and cfg.algorithm != 'sac':
+            raise ValueError(f'expert_weight: expert labels are a SAC actor loss, not '
+                             f'{cfg.algorithm!r}')
         self.buffer = ReplayBuffer(obs_dim, act_dim, cfg.buffer_size, seed=cfg.seed,
-                                   gamma=cfg.gamma)
+                                   gamma=cfg.gamma, labels=cfg.expert_weight > 0)
         self.nstep = {}                 # (buffer, publisher) -> NStep (n_step > 1)
         self.demos = None               # ReplayBuffer of demonstrations, once given some
         self._rate = (time.monotonic(), 0)
@@ -307,15 +322,28 @@ class OffPolicyLearner(LearnerBase):
             self.buffer.add(o, a, r, nxt, term)
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
-              publisher, sequence, buffer=None):
+              publisher, sequence, buffer=None, label=None):
         buffer = self.buffer if buffer is None else buffer
+        if not buffer.labelled:
+            label = None
         if self.cfg.n_step <= 1:
-            buffer.add(obs, act, reward, next_obs, terminated)
+            buffer.add(obs, act, reward, next_obs, terminated, label=label)
             return
+        if buffer.labelled:     # the label rides with its action through the n-step window
+            act = np.concatenate([act, np.full(self.act_dim, np.nan, np.float32)
+                                  if label is None else label])
         chain = self.nstep.setdefault((id(buffer), publisher),
                                       NStep(self.cfg.n_step, self.cfg.gamma))
         for o, a, ret, nxt, term, discount in chain.add(sequence, obs, act, reward,
                                                         next_obs, terminated, truncated):
+            self._add_chained(buffer, o, a, ret, nxt, term, discount)
+
+    def _add_chained(self, buffer, o, a, ret, nxt, term, discount):
+        if buffer.labelled:
+            a, label = a[:self.act_dim], a[self.act_dim:]
+            buffer.add(o, a, ret, nxt, term, discount,
+                       label=label if np.all(np.isfinite(label)) else None)
+        else:
             buffer.add(o, a, ret, nxt, term, discount)
 
     def demonstrate(self, transitions, into_replay: bool = False) -> tuple[int, int]:
@@ -342,7 +370,7 @@ class OffPolicyLearner(LearnerBase):
             stored += 1
         for key in [k for k in self.nstep if k[0] == id(buffer) and k[1].startswith('demo/')]:
             for o, a, ret, nxt, term, discount in self.nstep.pop(key).flush():
-                buffer.add(o, a, ret, nxt, term, discount)
+                self._add_chained(buffer, o, a, ret, nxt, term, discount)
         return stored, rejected
 
     def bc_weight(self) -> float:
@@ -359,12 +387,20 @@ class OffPolicyLearner(LearnerBase):
         if self.demos is not None and len(self.demos):
             k = int(round(size * self.cfg.demo_fraction))
         if k == 0:
-            return self.buffer.sample(size)
+            return self._labelled(self.buffer.sample(size))
         online, demos = self.buffer.sample(size - k), self.demos.sample(k)
+        if 'expert_act' in online:       # demonstrations carry no labels
+            demos['expert_act'] = torch.full_like(demos['act'], float('nan'))
         batch = {key: torch.cat([online[key], demos[key]]) for key in online}
         batch['demo'] = torch.cat([torch.zeros(size - k, dtype=torch.bool),
                                    torch.ones(k, dtype=torch.bool)])
         batch['bc_weight'] = self.bc_weight()
+        return self._labelled(batch)
+
+    def _labelled(self, batch: dict) -> dict:
+        if 'expert_act' in batch:
+            batch['expert_weight'] = self.cfg.expert_weight
+            batch['expert_q_filter'] = self.cfg.expert_q_filter
         return batch
 
     def updates_due(self) -> int:
@@ -416,7 +452,7 @@ class OnPolicyLearner(LearnerBase):
         self.buffer = RolloutBuffer(cfg.n_steps)
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
-              publisher, sequence):
+              publisher, sequence, label=None):
         if hasattr(self.algo, 'observe'):   # an off-policy critic (Q-Prop) takes them all
             self.algo.observe(obs, act, reward, next_obs, terminated)
         if version != self.version:     # another policy's data: not usable here
