@@ -143,6 +143,29 @@ def test_one_agent_serves_two_robots_with_batched_inference(ros_probe):
     assert codes == [0, 0]
 
 
+def test_a_training_agent_replays_the_seeds_of_failed_episodes(ros_probe):
+    """replay_failed 1: after a failed episode (an untrained policy times out in 30 steps)
+    the next resets ask for its seed again, replay_max times; fresh seeds are drawn from a
+    million, so a repeat without the replay is all but impossible."""
+    listen = Listener(ros_probe)
+    sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=['-p', 'world:=empty_room'])
+    agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+        '-p', 'max_steps:=30', '-p', 'replay_failed:=1.0', '-p', 'replay_max:=2'])
+    try:
+        wait_for(lambda: len(listen.results) >= 6, 60.0, message='six episode ends')
+        results = list(listen.results)[:6]
+    finally:
+        codes = [agent.stop(), sim.stop()]
+    assert codes == [0, 0]
+    failed = [r for r in results if r.outcome != EpisodeResult.OUTCOME_GOAL_REACHED]
+    assert failed, 'an untrained policy should fail some 30-step episodes'
+    first = failed[0]
+    later = [r.world_seed for r in results[results.index(first) + 1:]]
+    assert later.count(first.world_seed) >= 1, (first.world_seed, later)
+    seeds = [r.world_seed for r in results]
+    assert max(seeds.count(s) for s in seeds) <= 3      # 1 + replay_max, then given up
+
+
 def test_evaluate_executable_reports_held_out_episodes(tmp_path):
     import json
 
