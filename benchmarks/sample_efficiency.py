@@ -112,6 +112,8 @@ def main():
     ap.add_argument('--replay-failed', type=float, default=0.0,
                     help='probability that a training episode replays a seed whose episode '
                     'failed (core/seed_replay.py; agent replay_failed; 0 = off)')
+    ap.add_argument('--target-entropy', type=float, default=None,
+                    help="SAC: the temperature's entropy target (default -dim(A) = -2)")
     ap.add_argument('--label', default='')
     args = ap.parse_args()
     if not 0 <= args.final_episodes <= EVAL_EPISODES:
@@ -129,7 +131,8 @@ def main():
                         quantiles_dropped=args.quantiles_dropped,
                         critic_layer_norm=args.critic_layer_norm,
                         expert_weight=args.expert_weight,
-                        expert_q_filter=not args.no_q_filter)
+                        expert_q_filter=not args.no_q_filter,
+                        target_entropy=args.target_entropy)
     obs_cfg = ObservationConfig(sectors=args.sectors, fov=args.fov,
                                 time_feature=args.time_feature,
                                 scan_history=args.scan_history,

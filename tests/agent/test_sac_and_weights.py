@@ -80,6 +80,13 @@ def test_temperature_moves_toward_the_target_entropy():
     assert stats['alpha'] < 0.5
 
 
+def test_the_learner_passes_its_entropy_target_to_sac():
+    from rl_nav_agent.training.learner import LearnerConfig, make_learner
+    assert make_learner(LearnerConfig(hidden=(8,)), 3, 2).algo.target_entropy == -2.0
+    lr = make_learner(LearnerConfig(hidden=(8,), target_entropy=-4.0), 3, 2)
+    assert lr.algo.target_entropy == -4.0
+
+
 class PointGoal:
     """2D point, start at random, goal at the origin; action = velocity. Return ~ -sum dist."""
 

@@ -74,6 +74,7 @@ class LearnerConfig:
     q_updates: int = 500               # Q-Prop critic updates per rollout
     q_lr: float = 1e-3                 # Q-Prop critic learning rate
     policy_delay: int = 1              # SAC: critic updates per actor update
+    target_entropy: float | None = None   # SAC: the temperature's target (None: -dim(A))
     crossq: bool = False               # SAC: batch-normalised critics, no target network
     critic_layer_norm: bool = False    # SAC: layer normalisation in the critics
     quantiles: int = 0                 # SAC: > 0, TQC quantile critics with this many each
@@ -111,7 +112,8 @@ def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
                                                crossq=cfg.crossq,
                                                quantiles=cfg.quantiles,
                                                quantiles_dropped=cfg.quantiles_dropped,
-                                               critic_layer_norm=cfg.critic_layer_norm),
+                                               critic_layer_norm=cfg.critic_layer_norm,
+                                               target_entropy=cfg.target_entropy),
                    seed=cfg.seed)
     if cfg.algorithm == 'td3':
         from rl_nav_agent.algorithms.td3 import TD3, TD3Config
