@@ -27,7 +27,7 @@ from rl_nav_agent.core.observation import ObservationConfig  # noqa: E402
 from rl_nav_agent.core.task import TaskConfig  # noqa: E402
 from rl_nav_agent.training.learner import LearnerConfig  # noqa: E402
 from rl_nav_common.episodes import EVAL_EPISODES  # noqa: E402
-from rl_nav_tools.core_training import evaluate, train  # noqa: E402
+from rl_nav_tools.core_training import Ensemble, evaluate, train  # noqa: E402
 from rl_nav_tools.demonstrations import expert_transitions  # noqa: E402
 
 
@@ -114,6 +114,11 @@ def main():
                     'failed (core/seed_replay.py; agent replay_failed; 0 = off)')
     ap.add_argument('--target-entropy', type=float, default=None,
                     help="SAC: the temperature's entropy target (default -dim(A) = -2)")
+    ap.add_argument('--ensemble', default='',
+                    help='also evaluate the mean action of the last K policies, taken every '
+                    '--ensemble-every steps, on the --final-episodes seeds, for each K of '
+                    'this comma-separated list (e.g. 4,8)')
+    ap.add_argument('--ensemble-every', type=int, default=5000)
     ap.add_argument('--label', default='')
     args = ap.parse_args()
     if not 0 <= args.final_episodes <= EVAL_EPISODES:
@@ -147,16 +152,21 @@ def main():
     demos = list(expert_transitions(args.demos, 1000 + args.seed, args.demo_noise,
                                     obs_cfg=obs_cfg, task_cfg=task_cfg,
                                     progress=args.progress)) if args.demos else []
+    snapshots, sizes = [], [int(k) for k in args.ensemble.split(',') if k]
     policy, curve = train(
         cfg, args.steps, obs_cfg, args.seed, demonstrations=demos, task_cfg=task_cfg,
         on_point=lambda p: print(json.dumps({'label': args.label, **p}), flush=True),
         eval_every=args.eval_every, eval_episodes=args.eval_episodes,
         stochastic_eval=args.stochastic_eval, progress=args.progress,
-        replay_failed=args.replay_failed)
+        replay_failed=args.replay_failed,
+        snapshot_every=args.ensemble_every if sizes else 0, snapshots=snapshots)
     final = dict(curve[-1])
     if args.final_episodes:
         final[f'held_out_{args.final_episodes}'] = evaluate(
             policy, args.final_episodes, obs_cfg, task_cfg=task_cfg)
+        for k in sizes:
+            final[f'ensemble_{k}_held_out_{args.final_episodes}'] = evaluate(
+                Ensemble(snapshots[-k:]), args.final_episodes, obs_cfg, task_cfg=task_cfg)
     print(json.dumps({'label': args.label, 'final': final, 'config': vars(args)}),
           flush=True)
 

@@ -48,6 +48,22 @@ def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = Observa
             'collision': counts[outcomes.COLLISION] / len(chosen)}
 
 
+class Ensemble:
+    """Policies acting as one: the mean of their mean actions (evaluate() takes it as a
+    policy; deterministic only)."""
+
+    def __init__(self, policies):
+        self.policies = list(policies)
+        if not self.policies:
+            raise ValueError('an ensemble needs at least one policy')
+
+    def act(self, obs, deterministic: bool = True):
+        if not deterministic:
+            raise ValueError('an ensemble acts with its mean action only')
+        action = np.mean([p.act(obs, deterministic=True)[0] for p in self.policies], axis=0)
+        return action, float('nan'), action
+
+
 def _evaluation_point(policy: Policy, step: int, learner, t0: float, eval_episodes: int,
                       obs_cfg, world, task_cfg, stochastic_eval: bool) -> dict:
     point = {'steps': step, 'updates': learner.updates,
@@ -63,7 +79,8 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
           seed: int = 0, on_point=None, eval_every: int = 0, eval_episodes: int = 50,
           world: str = 'random_obstacles', noise: float = 0.1, demonstrations=(),
           task_cfg: TaskConfig = TaskConfig(), stochastic_eval: bool = False,
-          progress: str = 'straight', replay_failed: float = 0.0):
+          progress: str = 'straight', replay_failed: float = 0.0, snapshot_every: int = 0,
+          snapshots: list | None = None):
     """Train a learner for `steps` environment steps; returns (policy, curve), curve the
     evaluations every eval_every steps and at the end (on_point(point) each).
     demonstrations: Transition-like records given to an off-policy learner first
@@ -73,7 +90,8 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
     progress term (NavTask; evaluations score outcomes only). cfg.expert_weight > 0: every
     transition carries the map-aware expert's action at its first state (NavTask labels).
     replay_failed: the probability that an episode replays a failed training seed
-    (core/seed_replay.py, as the agent's `replay_failed`)."""
+    (core/seed_replay.py, as the agent's `replay_failed`). snapshot_every: a copy of the
+    acting policy is appended to `snapshots` every that many steps (ensembles: Ensemble)."""
     if cfg.algorithm in ON_POLICY:
         return train_on_policy(cfg, steps, obs_cfg, seed, on_point, eval_every, eval_episodes,
                                world, task_cfg, stochastic_eval)
@@ -113,6 +131,8 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
         learner.update(learner.updates_due())
         if step % PUBLISH_EVERY == 0 and learner.updates:
             policy.load(learner.new_policy_version())
+        if snapshot_every and step % snapshot_every == 0 and snapshots is not None:
+            snapshots.append(copy.deepcopy(policy))
         if (eval_every and step % eval_every == 0) or step == steps:
             policy.load(learner.new_policy_version())
             point = _evaluation_point(policy, step, learner, t0, eval_episodes, obs_cfg, world,
