@@ -66,6 +66,8 @@ def main():
     ap.add_argument('--min-linear-velocity', type=float,
                     default=TaskConfig().min_linear_velocity,
                     help='v at action -1, m/s (< 0: the robot can reverse)')
+    ap.add_argument('--max-linear-velocity', type=float,
+                    default=TaskConfig().max_linear_velocity, help='v at action +1, m/s')
     ap.add_argument('--stochastic-eval', action='store_true',
                     help='also evaluate the sampled (not only the mean) policy')
     ap.add_argument('--crossq', action='store_true',
@@ -147,6 +149,7 @@ def main():
                           proximity_penalty=args.proximity_penalty,
                           proximity_distance=args.proximity_distance,
                           min_linear_velocity=args.min_linear_velocity,
+                          max_linear_velocity=args.max_linear_velocity,
                           shield_radius=args.shield_radius,
                           shield_penalty=args.shield_penalty)
     demos = list(expert_transitions(args.demos, 1000 + args.seed, args.demo_noise,
