@@ -46,6 +46,9 @@ def main():
     ap.add_argument('--sectors', type=int, default=20, help='lidar sectors in the observation')
     ap.add_argument('--fov', type=float, default=ObservationConfig().fov,
                     help='arc the sectors cover, rad, centred ahead (agent sector_fov)')
+    ap.add_argument('--passage-radius', type=float, default=0.0,
+                    help="append each sector's passage for a disc of this radius, m "
+                         '(agent passage_radius; 0 = none)')
     ap.add_argument('--eval-every', type=int, default=20_000)
     ap.add_argument('--eval-episodes', type=int, default=50)
     ap.add_argument('--demos', type=int, default=0,
@@ -144,7 +147,8 @@ def main():
                                 time_feature=args.time_feature,
                                 scan_history=args.scan_history,
                                 stall_feature=args.stall_feature,
-                                sector_encoding=args.sector_encoding)
+                                sector_encoding=args.sector_encoding,
+                                passage_radius=args.passage_radius)
     task_cfg = TaskConfig(step_cost=args.step_cost, collision_penalty=args.collision_penalty,
                           proximity_penalty=args.proximity_penalty,
                           proximity_distance=args.proximity_distance,

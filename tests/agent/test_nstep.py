@@ -40,6 +40,15 @@ def test_nothing_is_chained_across_a_sequence_gap():
     assert [(o[0], o[3], o[5]) for o in out] == [('s0', 's2', 0.25), ('s1', 's2', 0.5)]
 
 
+def test_each_transition_keeps_the_label_of_its_first_step():
+    chain, out = NStep(3, 0.5), []
+    for k in range(4):
+        out += chain.add(k, f's{k}', f'a{k}', 1.0, f's{k + 1}', False, k == 3, f'l{k}')
+    assert [(o[0], o[6]) for o in out] == [('s0', 'l0'), ('s1', 'l1'), ('s2', 'l2'),
+                                           ('s3', 'l3')]
+    assert feed(NStep(2, 0.5), [1.0, 2.0])[0][6] is None      # no label given: None
+
+
 def test_the_learner_stores_n_step_transitions_per_publisher():
     learner = make_learner(LearnerConfig(algorithm='sac', hidden=(8,), n_step=3, gamma=0.5,
                                          learning_starts=1), 2, 2)

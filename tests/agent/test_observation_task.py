@@ -77,7 +77,10 @@ def test_goal_in_robot_frame_and_layout():
     ObservationConfig(), CFG, ObservationConfig(time_feature=True, max_range=4.25),
     ObservationConfig(scan_history=2, stall_feature=True, stall_margin=0.05),
     ObservationConfig(stall_feature=True, sector_encoding='log', max_goal_distance=12.5),
-    ObservationConfig(sectors=40, scan_history=11, sector_encoding='log')])
+    ObservationConfig(sectors=40, scan_history=11, sector_encoding='log'),
+    ObservationConfig(passage_radius=0.2), ObservationConfig(stall_feature=True,
+                                                             passage_radius=0.25),
+    ObservationConfig(scan_history=1, sector_encoding='log', passage_radius=0.19)])
 def test_a_layout_parses_back_to_its_configuration(cfg):
     back = parse_layout(cfg.layout)
     assert back.layout == cfg.layout and back.dim == cfg.dim

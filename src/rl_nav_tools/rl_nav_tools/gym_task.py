@@ -41,8 +41,9 @@ ENV_ID = 'RlNav-v0'
 
 
 def observation_space(cfg: ObservationConfig) -> spaces.Box:
-    """Sectors and goal distance in [0, 1]; bearing cos/sin and previous action in [-1, 1]."""
-    low = np.concatenate([np.zeros(cfg.sectors + 1), -np.ones(4)]).astype(np.float32)
+    """Bearing cos/sin and previous action in [-1, 1]; every other entry in [0, 1]."""
+    low = np.zeros(cfg.dim, np.float32)
+    low[cfg.sectors + 1:cfg.sectors + 5] = -1.0
     return spaces.Box(low, np.ones(cfg.dim, np.float32), dtype=np.float32)
 
 

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rl_nav_agent.core.observation import ObservationConfig, build_observation, scan_sectors
+from rl_nav_agent.core.passages import passage_sectors
 from rl_nav_agent.core.task import StepOutcome, TaskConfig, evaluate_step
 
 
@@ -86,8 +87,13 @@ class Episode:
         if h and not self.history:
             self.history = [sectors] * h    # before the episode's first scan: itself
         steps = max(self.task_cfg.max_steps, 1)
-        obs = build_observation(sectors, pose, self.goal, self.last_action, self.obs_cfg,
-                                taken / steps, self.stalled / steps, self.history)
+        c = self.obs_cfg
+        passages = passage_sectors(
+            scan['ranges'], scan['angle_min'], scan['angle_increment'], scan['range_min'],
+            scan['range_max'], c.sectors, c.fov, c.max_range, c.passage_radius,
+        ) if c.passage_radius > 0 else None
+        obs = build_observation(sectors, pose, self.goal, self.last_action, c,
+                                taken / steps, self.stalled / steps, self.history, passages)
         if h:
             self.history = [sectors] + self.history[:h - 1]
         if self.last_pose is not None:

@@ -1,7 +1,7 @@
 """Observation: any LaserScan + odometry + goal -> a fixed-size vector for the policy.
 
 Layout (ObservationConfig.dim = sectors x (1 + scan_history) + 3 + 2, + 1 for each of
-time_feature and stall_feature):
+time_feature and stall_feature, + sectors with passage_radius):
   [0, sectors)      lidar sectors: the scan's field of view cut into `sectors` equal arcs,
                     min-pooled, divided by max_range (1 = nothing within max_range); with
                     sector_encoding 'log', log(d / LOG_FLOOR) / log(max_range / LOG_FLOOR)
@@ -17,7 +17,10 @@ time_feature and stall_feature):
                     below its episode minimum by stall_margin, / max_steps, in [0, 1] (it
                     grows while the robot circles without getting closer);
   then              with scan_history h > 0: the sectors of the h previous steps, the
-                    newest first (the episode's first scan repeated before it has any).
+                    newest first (the episode's first scan repeated before it has any);
+  last              with passage_radius > 0: `sectors` more entries, the farthest a disc
+                    of that radius could drive straight along a heading inside each
+                    sector, / max_range (core/passages.py: gaps min-pooling closes).
 
 REP-117 readings: +inf (no return) counts as max_range, -inf (too close) as 0, NaN
 (invalid) is ignored; a sector with no valid reading counts as free (1). Ranges beyond
@@ -51,6 +54,7 @@ class ObservationConfig:
     stall_feature: bool = False       # append the steps since the last new closest approach
     stall_margin: float = 0.1         # m, a new closest approach must beat the old by this
     sector_encoding: str = 'linear'   # sector distances: 'linear' (d / max_range) or 'log'
+    passage_radius: float = 0.0       # m, > 0: append each sector's passage (0 = none)
 
     def __post_init__(self):
         if self.sectors < 1:
@@ -68,11 +72,14 @@ class ObservationConfig:
             raise ValueError(f'sector_encoding log needs max_range > {LOG_FLOOR} m')
         if self.stall_margin < 0:
             raise ValueError(f'stall_margin must be >= 0, got {self.stall_margin}')
+        if not (math.isfinite(self.passage_radius) and self.passage_radius >= 0):
+            raise ValueError(f'passage_radius must be a finite number >= 0, got '
+                             f'{self.passage_radius}')
 
     @property
     def dim(self) -> int:
-        return (self.sectors * (1 + self.scan_history) + 5 + int(self.time_feature)
-                + int(self.stall_feature))
+        return (self.sectors * (1 + self.scan_history + int(self.passage_radius > 0)) + 5
+                + int(self.time_feature) + int(self.stall_feature))
 
     @property
     def layout(self) -> str:
@@ -81,7 +88,8 @@ class ObservationConfig:
         same length can mean other things, e.g. 21 sectors against 20 plus the time)."""
         extra = (f'h{self.scan_history}' if self.scan_history else '') + (
             f'p{self.stall_margin:g}' if self.stall_feature else '') + (
-            'L' if self.sector_encoding == 'log' else '')
+            'L' if self.sector_encoding == 'log' else '') + (
+            f'w{self.passage_radius:g}' if self.passage_radius > 0 else '')
         return (f's{self.sectors}r{self.max_range:g}g{self.max_goal_distance:g}'
                 f'f{self.fov:.4f}t{int(self.time_feature)}{extra}')
 
@@ -89,7 +97,7 @@ class ObservationConfig:
 # ObservationConfig.layout's grammar, field by field
 LAYOUT = re.compile(r's(?P<sectors>[0-9]+)r(?P<max_range>[^rgf]+)g(?P<max_goal_distance>[^f]+)'
                     r'f(?P<fov>[0-9.]+)t(?P<time_feature>[01])(h(?P<scan_history>[0-9]+))?'
-                    r'(p(?P<stall_margin>[^L]+))?(?P<log>L)?')
+                    r'(p(?P<stall_margin>[^Lw]+))?(?P<log>L)?(w(?P<passage_radius>.+))?')
 
 
 def parse_layout(layout: str) -> ObservationConfig:
@@ -108,7 +116,8 @@ def parse_layout(layout: str) -> ObservationConfig:
             time_feature=m['time_feature'] == '1', scan_history=int(m['scan_history'] or 0),
             stall_feature=m['stall_margin'] is not None,
             stall_margin=float(m['stall_margin'] or ObservationConfig.stall_margin),
-            sector_encoding='log' if m['log'] else 'linear')
+            sector_encoding='log' if m['log'] else 'linear',
+            passage_radius=float(m['passage_radius'] or 0.0))
     except ValueError as exc:
         raise ValueError(f'not an observation layout: {layout!r} ({exc})') from None
 
@@ -186,19 +195,23 @@ def encode_sectors(sectors: np.ndarray, cfg: ObservationConfig) -> np.ndarray:
 
 def build_observation(sectors: np.ndarray, pose, goal, last_action,
                       cfg: ObservationConfig, elapsed: float = 0.0, stalled: float = 0.0,
-                      history=()) -> np.ndarray:
+                      history=(), passages=None) -> np.ndarray:
     """elapsed: the episode's steps so far / max_steps (used with cfg.time_feature);
     stalled: steps since the last new closest approach / max_steps (cfg.stall_feature);
-    history: the cfg.scan_history previous sector vectors, newest first."""
+    history: the cfg.scan_history previous sector vectors, newest first;
+    passages: the sectors' passages (core/passages.py), with cfg.passage_radius only."""
     if len(history) != cfg.scan_history:
         raise ValueError(f'{len(history)} previous scans given, the layout has '
                          f'{cfg.scan_history}')
+    if (passages is not None) != (cfg.passage_radius > 0):
+        raise ValueError('passages are given exactly when the layout has passage_radius')
     return np.concatenate([
         encode_sectors(sectors, cfg), goal_features(pose, goal, cfg),
         np.asarray(last_action, dtype=np.float64).reshape(2),
         [min(max(elapsed, 0.0), 1.0)] if cfg.time_feature else [],
         [min(max(stalled, 0.0), 1.0)] if cfg.stall_feature else [],
         *(encode_sectors(h, cfg) for h in history),
+        [] if passages is None else np.asarray(passages, np.float64).reshape(cfg.sectors),
     ]).astype(np.float32)
 
 

@@ -27,13 +27,13 @@ REACH = 1.0                                           # m: points farther never 
 
 
 def scan_points(ranges, angle_min: float, angle_increment: float, range_min: float,
-                range_max: float) -> np.ndarray:
-    """(n, 2) points (m, scan frame) of the scan's valid returns within REACH; a -inf
+                range_max: float, reach: float = REACH) -> np.ndarray:
+    """(n, 2) points (m, scan frame) of the scan's valid returns within reach (m); a -inf
     reading (REP-117: too close to measure) counts as a point at range_min."""
     r = np.asarray(ranges, dtype=np.float64)
     angles = angle_min + np.arange(r.size) * angle_increment
     r = np.where(np.isneginf(r), range_min, r)
-    limit = min(range_max, REACH) if range_max > 0 else REACH
+    limit = min(range_max, reach) if range_max > 0 else reach
     keep = np.isfinite(r) & (r >= range_min) & (r <= limit)
     r, angles = r[keep], angles[keep]
     return np.stack([r * np.cos(angles), r * np.sin(angles)], axis=1)

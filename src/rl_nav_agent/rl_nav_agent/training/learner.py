@@ -326,27 +326,14 @@ class OffPolicyLearner(LearnerBase):
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
               publisher, sequence, buffer=None, label=None):
         buffer = self.buffer if buffer is None else buffer
-        if not buffer.labelled:
-            label = None
         if self.cfg.n_step <= 1:
             buffer.add(obs, act, reward, next_obs, terminated, label=label)
             return
-        if buffer.labelled:     # the label rides with its action through the n-step window
-            act = np.concatenate([act, np.full(self.act_dim, np.nan, np.float32)
-                                  if label is None else label])
         chain = self.nstep.setdefault((id(buffer), publisher),
                                       NStep(self.cfg.n_step, self.cfg.gamma))
-        for o, a, ret, nxt, term, discount in chain.add(sequence, obs, act, reward,
-                                                        next_obs, terminated, truncated):
-            self._add_chained(buffer, o, a, ret, nxt, term, discount)
-
-    def _add_chained(self, buffer, o, a, ret, nxt, term, discount):
-        if buffer.labelled:
-            a, label = a[:self.act_dim], a[self.act_dim:]
-            buffer.add(o, a, ret, nxt, term, discount,
-                       label=label if np.all(np.isfinite(label)) else None)
-        else:
-            buffer.add(o, a, ret, nxt, term, discount)
+        for o, a, ret, nxt, term, discount, lab in chain.add(
+                sequence, obs, act, reward, next_obs, terminated, truncated, label):
+            buffer.add(o, a, ret, nxt, term, discount, label=lab)
 
     def demonstrate(self, transitions, into_replay: bool = False) -> tuple[int, int]:
         """Store recorded transitions (rl_nav_msgs/Transition-like) as demonstrations, with
@@ -371,8 +358,8 @@ class OffPolicyLearner(LearnerBase):
                        0.0, 'demo/' + t.robot_id, int(t.sequence), buffer)
             stored += 1
         for key in [k for k in self.nstep if k[0] == id(buffer) and k[1].startswith('demo/')]:
-            for o, a, ret, nxt, term, discount in self.nstep.pop(key).flush():
-                self._add_chained(buffer, o, a, ret, nxt, term, discount)
+            for o, a, ret, nxt, term, discount, lab in self.nstep.pop(key).flush():
+                buffer.add(o, a, ret, nxt, term, discount, label=lab)
         return stored, rejected
 
     def bc_weight(self) -> float:
