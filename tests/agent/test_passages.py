@@ -10,7 +10,8 @@ import pytest
 from rl_nav_agent.core.episode import Episode
 from rl_nav_agent.core.observation import (ObservationConfig, build_observation,
                                            parse_layout, scan_sectors)
-from rl_nav_agent.core.passages import free_travel, headings, passage_sectors
+from rl_nav_agent.core.passages import grid_travel, headings, passage_sectors
+from rl_nav_agent.core.shield import scan_points
 from rl_nav_agent.core.task import TaskConfig
 
 BEAMS = 720
@@ -45,17 +46,42 @@ def test_headings_split_each_sector_at_a_degree_or_finer():
     assert headings(4, 0.01).shape == (4, 1)
 
 
+def all_pairs(points, angles, radius, limit):
+    """The definition, every point against every heading: the reference grid_travel must
+    match."""
+    c, s = np.cos(angles)[:, None], np.sin(angles)[:, None]
+    along = points[None, :, 0] * c + points[None, :, 1] * s
+    across = points[None, :, 1] * c - points[None, :, 0] * s
+    reach = radius * radius - across * across
+    at = np.where((reach > 0) & (along > 0), along - np.sqrt(np.maximum(reach, 0)), np.inf)
+    return np.clip(at.min(axis=1, initial=np.inf), 0.0, limit)
+
+
 def test_free_travel_is_the_distance_to_first_contact_of_the_disc():
     points = np.array([[2.0, 0.1], [-0.1, 0.0], [0.1, 0.5]])
     # straight ahead the disc (r 0.2) meets (2, 0.1) at 2 - sqrt(0.04 - 0.01), and to the
-    # left it meets (0.1, 0.5) as soon; the point just behind the centre blocks neither,
-    # nor the heading straight back (the disc starts clear of it and the others)
-    got = free_travel(points, np.array([0.0, math.pi / 2, math.pi]), 0.2, 3.5)
+    # left it meets (0.1, 0.5) as soon; (-0.1, 0), inside the disc, blocks the heading
+    # straight back at once and the others not at all (the disc moves away from it)
+    got = grid_travel(points, 0.0, math.pi / 2, 3, 0.2, 3.5)
     assert got[0] == pytest.approx(2.0 - math.sqrt(0.03))
     assert got[1] == pytest.approx(0.5 - math.sqrt(0.03))
-    assert got[2] == pytest.approx(0.0)            # (-0.1, 0) is ahead of it, inside the disc
-    assert free_travel(points[:1], np.array([math.pi]), 0.2, 3.5) == pytest.approx(3.5)
-    assert np.all(free_travel(np.empty((0, 2)), np.zeros((3, 2)), 0.2, 3.5) == 3.5)
+    assert got[2] == pytest.approx(0.0)
+    assert grid_travel(points[:1], math.pi, 1.0, 1, 0.2, 3.5) == pytest.approx(3.5)
+    assert np.all(grid_travel(np.empty((0, 2)), 0.0, 0.1, 5, 0.2, 3.5) == 3.5)
+
+
+@pytest.mark.parametrize('fov,sectors', [(1.5 * math.pi, 20), (2 * math.pi, 7), (math.pi, 40)])
+def test_point_by_point_matches_every_pair(fov, sectors):
+    rng = np.random.default_rng(sectors)
+    angles = headings(sectors, fov).reshape(-1)
+    for _ in range(100):
+        n = int(rng.integers(1, 400))
+        ranges = rng.uniform(0.05, 5.0, n)
+        ranges[rng.random(n) < 0.2] = math.inf
+        points = scan_points(ranges, -math.pi + rng.uniform(-0.1, 0.1), 2 * math.pi / n,
+                             0.05, 20.0, reach=3.7)
+        fast = grid_travel(points, float(angles[0]), fov / angles.size, angles.size, 0.2, 3.5)
+        np.testing.assert_allclose(fast, all_pairs(points, angles, 0.2, 3.5), atol=1e-9)
 
 
 def test_a_gap_the_disc_fits_reads_open_where_min_pooling_closes_it():

@@ -35,22 +35,43 @@ def headings(sectors: int, fov: float) -> np.ndarray:
     return -fov / 2 + (np.arange(sectors)[:, None] + offsets[None, :]) * width
 
 
-def free_travel(points: np.ndarray, angles: np.ndarray, radius: float,
+def grid_travel(points: np.ndarray, first: float, step: float, count: int, radius: float,
                 limit: float) -> np.ndarray:
-    """For each heading in angles (any shape), the distance, m, in [0, limit], that a disc
-    of radius centred at the origin can move along it before it touches one of points
-    ((n, 2), m)."""
-    flat = angles.reshape(-1)
-    out = np.full(flat.shape, float(limit))
-    if points.size:
-        c, s = np.cos(flat)[:, None], np.sin(flat)[:, None]
-        along = points[None, :, 0] * c + points[None, :, 1] * s       # (h, n)
-        across = points[None, :, 1] * c - points[None, :, 0] * s
-        reach = radius * radius - across * across
-        blocks = (reach > 0) & (along > 0)
-        at = np.where(blocks, along - np.sqrt(np.maximum(reach, 0.0)), np.inf)
-        out = np.clip(np.min(at, axis=1), 0.0, limit)
-    return out.reshape(angles.shape)
+    """For each heading first + k step (k < count), the distance, m, in [0, limit], that
+    a disc of radius centred at the origin can move along it before it touches one of
+    points ((n, 2), m): the least, over the points ahead of the centre (along > 0) and
+    nearer the heading's line than radius (|across| < radius), of along - sqrt(radius^2 -
+    across^2). Computed point by point: a point at range r blocks only the headings
+    within asin(radius / r) of its bearing (all those ahead of it when r <= radius), so
+    only those pairs are formed (a tenth of the work of all pairs for a 360-beam scan)."""
+    out = np.full(count, float(limit))
+    if points.size == 0:
+        return out
+    r = np.hypot(points[:, 0], points[:, 1])
+    bearing = np.arctan2(points[:, 1], points[:, 0])
+    half = np.where(r > radius, np.arcsin(np.minimum(radius / np.maximum(r, 1e-12), 1.0)),
+                    math.pi / 2)
+    # each point's window of headings, (bearing - half, bearing + half), also a turn
+    # either way round (a window across +-pi), as grid indices
+    r, half = np.tile(r, 3), np.tile(half, 3)
+    bearing = np.concatenate([bearing, bearing - 2 * math.pi, bearing + 2 * math.pi])
+    lo = np.floor((bearing - half - first) / step).astype(np.int64) + 1
+    hi = np.ceil((bearing + half - first) / step).astype(np.int64) - 1
+    lo, hi = np.maximum(lo, 0), np.minimum(hi, count - 1)
+    n = np.maximum(hi - lo + 1, 0)
+    if not n.sum():
+        return out
+    owner = np.repeat(np.arange(n.size), n)
+    k = lo[owner] + np.arange(owner.size) - np.repeat(np.cumsum(n) - n, n)
+    delta = first + k * step - bearing[owner]
+    rr = r[owner]
+    across = rr * np.sin(delta)
+    along = rr * np.cos(delta)
+    reach = radius * radius - across * across
+    keep = (reach > 0) & (along > 0)
+    at = np.clip(along[keep] - np.sqrt(reach[keep]), 0.0, limit)
+    np.minimum.at(out, k[keep], at)
+    return out
 
 
 def passage_sectors(ranges, angle_min: float, angle_increment: float, range_min: float,
@@ -61,4 +82,6 @@ def passage_sectors(ranges, angle_min: float, angle_increment: float, range_min:
     points = scan_points(ranges, angle_min, angle_increment, range_min, range_max,
                          reach=max_range + radius)
     angles = headings(sectors, fov)
-    return free_travel(points, angles, radius, max_range).max(axis=1) / max_range
+    step = fov / angles.size
+    travel = grid_travel(points, float(angles[0, 0]), step, angles.size, radius, max_range)
+    return travel.reshape(angles.shape).max(axis=1) / max_range
