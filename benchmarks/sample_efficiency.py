@@ -46,7 +46,8 @@ def main():
     ap.add_argument('--sectors', type=int, default=20, help='lidar sectors in the observation')
     ap.add_argument('--fov', type=float, default=ObservationConfig().fov,
                     help='arc the sectors cover, rad, centred ahead (agent sector_fov)')
-    ap.add_argument('--passage-radius', type=float, default=0.0,
+    ap.add_argument('--passage-radius', type=float,
+                    default=ObservationConfig().passage_radius,
                     help="append each sector's passage for a disc of this radius, m "
                          '(agent passage_radius; 0 = none)')
     ap.add_argument('--eval-every', type=int, default=20_000)

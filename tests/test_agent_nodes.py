@@ -7,6 +7,7 @@ import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosharness import RosProcess, wait_for
 
+from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_msgs.msg import EpisodeResult, PolicyWeights, Tensor, TransitionBatch
 
 pytestmark = pytest.mark.ros
@@ -51,7 +52,7 @@ def test_learning_loop_restarts_and_bad_weights(ros_probe, tmp_path):
         wait_for(lambda: listen.version_seen() >= 2, 120.0,
                  message='transitions produced by policy v2 or later')
         t = listen.transitions[-1]
-        assert len(t.observation) == 25 and len(t.action) == 2
+        assert len(t.observation) == ObservationConfig().dim == 45 and len(t.action) == 2
         # results of the first episodes can predate our subscription's discovery
         wait_for(lambda: any(r.steps > 0 for r in listen.results), 30.0,
                  message='an episode result with steps')
@@ -85,7 +86,7 @@ def test_learning_loop_restarts_and_bad_weights(ros_probe, tmp_path):
 
         # corrupt weights: rejected with a log line, the old policy keeps acting
         bad = PolicyWeights(version=10_000, algorithm='sac', network=listen.weights[-1].network,
-                            observation_dim=25, action_dim=2,
+                            observation_dim=ObservationConfig().dim, action_dim=2,
                             tensors=[Tensor(name='net.0.weight', shape=[3, 3],
                                             data=np.zeros(9, np.float32).tolist())])
         listen.pub.publish(bad)
@@ -171,7 +172,7 @@ def test_evaluate_executable_reports_held_out_episodes(tmp_path):
 
     from rl_nav_agent.training.checkpoint import save_checkpoint
     from rl_nav_agent.training.learner import LearnerConfig, OffPolicyLearner
-    learner = OffPolicyLearner(LearnerConfig(hidden=(16, 16)), 25, 2)
+    learner = OffPolicyLearner(LearnerConfig(hidden=(16, 16)), ObservationConfig().dim, 2)
     learner.new_policy_version()
     save_checkpoint(tmp_path / 'checkpoint.pt', learner.state())
     sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=['-p', 'world:=empty_room'])

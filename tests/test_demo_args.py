@@ -18,12 +18,15 @@ def test_agent_params_are_parsed_typed_and_passed_on():
     assert args.agent_overrides == {**AGENT_DEFAULTS, 'time_feature': True,
                                     'min_linear_velocity': -0.25, 'max_steps': 300}
     obs_cfg, task_cfg = agent_configs(args.agent_overrides)
-    assert obs_cfg.time_feature and obs_cfg.dim == 26
+    assert obs_cfg.time_feature and obs_cfg.dim == 46         # 20 sectors, 5, 1, 20 passages
     assert task_cfg.min_linear_velocity == -0.25 and task_cfg.max_steps == 300
     assert ros_params(args.agent_overrides) == [
         '-p', f'sector_fov:={1.5 * math.pi!r}', '-p', 'time_feature:=true',
         '-p', 'min_linear_velocity:=-0.25', '-p', 'max_steps:=300']
-    assert agent_configs({})[0].dim == 25 and parse([]).agent_overrides == AGENT_DEFAULTS
+    assert agent_configs({})[0].dim == 45 and parse([]).agent_overrides == AGENT_DEFAULTS
+    off = parse(['--agent-param', 'passage_radius:=0'])               # the layout before
+    assert agent_configs(off.agent_overrides)[0].dim == 25
+    assert agent_configs({})[0].passage_radius == 0.2
 
 
 def test_the_demo_sees_the_front_270_degrees_unless_told_otherwise():
@@ -85,6 +88,6 @@ def test_the_memory_options_reach_the_observation_the_demo_builds():
                   '--agent-param', 'stall_margin:=0.2'])
     obs_cfg, _ = agent_configs(args.agent_overrides)
     assert (obs_cfg.scan_history, obs_cfg.stall_feature, obs_cfg.stall_margin) == (2, True, 0.2)
-    assert obs_cfg.dim == 20 * 3 + 5 + 1 and obs_cfg.layout.endswith('h2p0.2')
+    assert obs_cfg.dim == 20 * 3 + 5 + 1 + 20 and obs_cfg.layout.endswith('h2p0.2w0.2')
     with pytest.raises(ValueError, match='minimum'):
         agent_overrides(['scan_history:=-1'])

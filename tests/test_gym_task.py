@@ -8,9 +8,12 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import rl_nav_tools.gym_task  # noqa: F401  (registers RlNav-v0)
+from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_common.episodes import eval_seeds
 from rl_nav_tools.gym_task import NavTaskEnv, NavTaskVectorEnv
 from rl_nav_tools.nav_task import NavTask
+
+SECTORS = ObservationConfig().sectors
 
 
 def test_gymnasium_checker_accepts_the_registered_id():
@@ -39,7 +42,7 @@ def test_same_episode_as_the_task_for_a_seed_and_outcome_at_the_end():
             break
     assert term or trunc
     assert info['outcome'] in ('goal', 'collision', 'timeout')
-    assert env.observation_space.shape == (25,)
+    assert env.observation_space.shape == (45,)          # 20 sectors, 5, 20 passages
 
 
 def test_vector_env_steps_robots_of_one_simulator_and_resets_them_in_the_same_step():
@@ -47,7 +50,7 @@ def test_vector_env_steps_robots_of_one_simulator_and_resets_them_in_the_same_st
     assert isinstance(envs, NavTaskVectorEnv) and envs.task.n_robots == 3
     seeds = eval_seeds(3)
     obs, _ = envs.reset(seed=seeds)
-    assert obs.shape == (3, 25) and envs.observation_space.contains(obs)
+    assert obs.shape == (3, 45) and envs.observation_space.contains(obs)
     single = NavTask(seed=5)           # robot 0: the same episode as on its own, whatever
     assert np.allclose(obs[0], single.reset(seeds[0]))          # the other robots do
     rng = np.random.default_rng(0)
@@ -65,7 +68,8 @@ def test_vector_env_steps_robots_of_one_simulator_and_resets_them_in_the_same_st
         for i in np.flatnonzero(term | trunc):
             assert infos['_final_obs'][i]
             finished.append(infos['final_info']['outcome'][i])
-            assert np.isclose(obs[i][-2:], 0).all()              # a fresh episode: no
+            act = slice(SECTORS + 3, SECTORS + 5)                # the previous action
+            assert np.isclose(obs[i][act], 0).all()              # a fresh episode: no
     assert len(finished) >= 3                                    # previous action yet
     assert set(finished) <= {'goal', 'collision', 'timeout'}
 

@@ -9,6 +9,7 @@ import pytest
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosharness import RosProcess, wait_for
 
+from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.core.policy import Policy
 from rl_nav_agent.core.policy_file import load_policy
 from rl_nav_common.episodes import eval_seeds
@@ -25,7 +26,7 @@ def test_the_file_is_small_and_says_how_it_was_made():
     bundle, provenance = load_policy(POLICY)
     assert provenance['command'] and provenance['seed'] is not None
     assert provenance['eval']['episodes'] == 100
-    assert bundle.algorithm == 'sac' and bundle.obs_dim == 25
+    assert bundle.algorithm == 'sac' and bundle.obs_dim == ObservationConfig().dim == 45
 
 
 def test_the_shipped_policy_is_as_good_as_its_model_card():

@@ -14,6 +14,7 @@ from rosharness import RosProcess, wait_for
 from simclient import RELIABLE, SimClient, stamp_ns
 from test_agent_nodes import Listener, trainer
 
+from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_msgs.msg import EpisodeResult
 
 pytestmark = [pytest.mark.ros, pytest.mark.alone]
@@ -37,7 +38,8 @@ def test_agent_and_trainer_train_in_the_kinematic_simulator_unchanged(ros_probe,
         assert EpisodeResult.OUTCOME_COLLISION in outcomes, outcomes
         assert ros_probe.node.count_publishers('/contact') == 0
         t = listen.transitions[-1]
-        assert len(t.observation) == 25        # 216 beams over 270 deg -> 20 sectors
+        # 216 beams over 270 deg -> 20 sectors (and their 20 passages)
+        assert len(t.observation) == ObservationConfig().dim == 45
         rear = [tr.observation[k] for tr in listen.transitions for k in (0, 19)]
         assert all(v == 1.0 for v in rear), 'the rear sectors the lidar cannot see read free'
     finally:

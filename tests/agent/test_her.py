@@ -19,8 +19,9 @@ SPARSE = TaskConfig(reward='sparse')
 
 def step_toward(goal, pose, next_pose, task=TaskConfig(), terminated=False, reward=None):
     sectors = np.full(OBS.sectors, 0.8, np.float32)
-    obs = build_observation(sectors, pose, goal, [0.1, -0.2], OBS)
-    nxt = build_observation(sectors, next_pose, goal, [0.3, 0.4], OBS)
+    passages = np.full(OBS.sectors, 0.9, np.float32)       # the default layout has them
+    obs = build_observation(sectors, pose, goal, [0.1, -0.2], OBS, passages=passages)
+    nxt = build_observation(sectors, next_pose, goal, [0.3, 0.4], OBS, passages=passages)
     if reward is None:
         d0 = math.dist(pose[:2], goal)
         d1 = math.dist(next_pose[:2], goal)

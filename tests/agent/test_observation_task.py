@@ -11,7 +11,8 @@ from rl_nav_agent.core.observation import (ObservationConfig, build_observation,
 from rl_nav_agent.core.task import (COLLISION, GOAL, TIMEOUT, TaskConfig, action_to_command,
                                     collided_from_scan, evaluate_step)
 
-CFG = ObservationConfig(sectors=8, max_range=3.5, fov=2 * math.pi)   # the full circle
+CFG = ObservationConfig(sectors=8, max_range=3.5, fov=2 * math.pi,   # the full circle,
+                        passage_radius=0.0)                       # no passages
 
 
 def room_scan(beams, fov, x=2.0, y=3.0, size=(4.0, 5.0), range_max=10.0):
@@ -138,8 +139,8 @@ def test_episode_takes_the_clearance_from_the_closest_sector():
 
 def test_time_feature_counts_the_steps_taken_and_is_off_by_default():
     from rl_nav_agent.core.episode import Episode
-    assert ObservationConfig().dim == 25
-    obs_cfg = ObservationConfig(sectors=4, time_feature=True)
+    assert ObservationConfig().dim == 45 and ObservationConfig(passage_radius=0).dim == 25
+    obs_cfg = ObservationConfig(sectors=4, time_feature=True, passage_radius=0)
     assert obs_cfg.dim == 10
     episode = Episode(obs_cfg, TaskConfig(max_steps=4))
     episode.start(1, (5.0, 0.0), 0)
@@ -165,7 +166,7 @@ def _step(episode, scan, pose, t):
 
 def test_scan_history_appends_the_previous_steps_sectors_newest_first():
     from rl_nav_agent.core.episode import Episode
-    obs_cfg = ObservationConfig(sectors=4, scan_history=2, fov=2 * math.pi)
+    obs_cfg = ObservationConfig(sectors=4, scan_history=2, fov=2 * math.pi, passage_radius=0)
     assert obs_cfg.dim == 4 * 3 + 5
     assert obs_cfg.layout.endswith('h2') and not ObservationConfig().layout.endswith('h0')
     episode = Episode(obs_cfg, TaskConfig())
@@ -189,7 +190,8 @@ def test_scan_history_appends_the_previous_steps_sectors_newest_first():
 
 def test_stall_feature_counts_the_steps_since_the_last_closer_approach():
     from rl_nav_agent.core.episode import Episode
-    obs_cfg = ObservationConfig(sectors=4, stall_feature=True, stall_margin=0.1)
+    obs_cfg = ObservationConfig(sectors=4, stall_feature=True, stall_margin=0.1,
+                                passage_radius=0)
     assert obs_cfg.dim == 10 and obs_cfg.layout.endswith('p0.1')
     episode = Episode(obs_cfg, TaskConfig(max_steps=10))
     episode.start(1, (5.0, 0.0), 0)
@@ -205,18 +207,21 @@ def test_stall_feature_counts_the_steps_since_the_last_closer_approach():
 def test_log_sector_encoding_spreads_the_close_range_and_keeps_the_ends():
     from rl_nav_agent.core.episode import Episode
     from rl_nav_agent.core.observation import encode_sectors
-    log = ObservationConfig(sectors=4, max_range=3.5, fov=2 * math.pi, sector_encoding='log')
+    log = ObservationConfig(sectors=4, max_range=3.5, fov=2 * math.pi, sector_encoding='log',
+                            passage_radius=0)
     d = np.array([0.0, 0.05, 0.18, 0.25, 3.5, 5.0])
     enc = encode_sectors(np.minimum(d, 3.5) / 3.5, log)
     np.testing.assert_allclose(enc[[0, 1, 4, 5]], [0.0, 0.0, 1.0, 1.0], atol=1e-12)
     assert enc[3] - enc[2] > 3 * (0.25 - 0.18) / 3.5       # a contact's margin, spread out
     assert np.all(np.diff(enc[1:5]) > 0)
-    assert log.layout.endswith('L') and log.dim == ObservationConfig(sectors=4).dim
+    assert log.layout.endswith('L') and log.dim == ObservationConfig(sectors=4,
+                                                                     passage_radius=0).dim
     with pytest.raises(ValueError, match='sector_encoding'):
         ObservationConfig(sector_encoding='sqrt')
     # the proximity penalty still sees metres: the same reward with either encoding
     rewards = []
-    for cfg in (log, ObservationConfig(sectors=4, max_range=3.5, fov=2 * math.pi)):
+    for cfg in (log, ObservationConfig(sectors=4, max_range=3.5, fov=2 * math.pi,
+                                       passage_radius=0)):
         episode = Episode(cfg, TaskConfig(proximity_penalty=1.0, proximity_distance=0.5))
         episode.start(1, (5.0, 0.0), 0)
         scan = {'ranges': [0.25, 3.0, 3.0, 3.0], 'angle_min': -np.pi,

@@ -114,7 +114,7 @@ def test_rep117_readings_and_an_empty_scan():
 
 def test_the_observation_appends_passages_only_with_the_layout():
     cfg = ObservationConfig(sectors=20, passage_radius=0.2)
-    assert cfg.dim == ObservationConfig().dim + 20
+    assert cfg.dim == ObservationConfig(passage_radius=0).dim + 20
     assert cfg.layout.endswith('w0.2') and parse_layout(cfg.layout).passage_radius == 0.2
     episode = Episode(cfg, TaskConfig())
     episode.start(1, (5.0, 0.0), 0)
@@ -127,7 +127,8 @@ def test_the_observation_appends_passages_only_with_the_layout():
     with pytest.raises(ValueError, match='passage'):
         build_observation(sectors, (0, 0, 0), (1, 0), (0, 0), cfg)          # missing
     with pytest.raises(ValueError, match='passage'):
-        build_observation(sectors, (0, 0, 0), (1, 0), (0, 0), ObservationConfig(),
+        build_observation(sectors, (0, 0, 0), (1, 0), (0, 0),
+                          ObservationConfig(passage_radius=0),
                           passages=np.ones(20))                               # unasked
     for bad in (-0.1, math.nan, math.inf):
         with pytest.raises(ValueError, match='passage_radius'):

@@ -30,7 +30,7 @@
     stall_feature: false
     stall_margin: 0.1
     sector_encoding: linear
-    passage_radius: 0.0
+    passage_radius: 0.2
     goal_tolerance: 0.3
     progress_weight: 1.0
     goal_reward: 10.0

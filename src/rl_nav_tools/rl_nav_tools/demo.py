@@ -30,6 +30,7 @@ import rclpy
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from rl_nav_agent.core.observation import ObservationConfig
+from rl_nav_common.episodes import VALIDATION_EPISODES
 from rl_nav_common.qos import LATCHED
 from rl_nav_msgs.msg import EpisodeResult, PolicyWeights, TrainingStats
 from rl_nav_tools.evaluate import render_examples, render_first, run_evaluation, table
@@ -73,10 +74,11 @@ def parse(argv):
     ap.add_argument('--hold-windows', type=int, default=2,
                     help='stop early only when the target holds in this many disjoint '
                     'windows in a row (1 = the first window that holds it)')
-    ap.add_argument('--validate-episodes', type=int, default=50,
+    ap.add_argument('--validate-episodes', type=int, default=VALIDATION_EPISODES,
                     help='before stopping early, the latest weights must meet the target '
                     'with their mean action on this many validation seeds (in the simulator '
-                    'core; 0 = stop on the training windows alone)')
+                    'core; as many as the held-out evaluation by default; 0 = stop on the '
+                    'training windows alone)')
     ap.add_argument('--validate-wait', type=int, default=None,
                     help='training episodes after a failed validation before the next '
                     '(default: --window)')
@@ -115,7 +117,6 @@ def parse(argv):
     if args.window < 1 or args.hold_windows < 1:   # refused now, not after the demonstrations
         ap.error(f'--window ({args.window}) and --hold-windows ({args.hold_windows}) must be '
                  'at least 1')
-    from rl_nav_common.episodes import VALIDATION_EPISODES
     if not 0 <= args.validate_episodes <= VALIDATION_EPISODES or (
             args.validate_wait is not None and args.validate_wait < 0):
         ap.error(f'--validate-episodes ({args.validate_episodes}) must be in '

@@ -54,7 +54,9 @@ class ObservationConfig:
     stall_feature: bool = False       # append the steps since the last new closest approach
     stall_margin: float = 0.1         # m, a new closest approach must beat the old by this
     sector_encoding: str = 'linear'   # sector distances: 'linear' (d / max_range) or 'log'
-    passage_radius: float = 0.0       # m, > 0: append each sector's passage (0 = none)
+    # m, > 0: append each sector's passage for a disc of this radius (the robot's 0.18 m
+    # plus 2 cm; core/passages.py, docs/LEARNING.md has why); 0 = none
+    passage_radius: float = 0.2
 
     def __post_init__(self):
         if self.sectors < 1:

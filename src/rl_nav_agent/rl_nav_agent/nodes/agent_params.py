@@ -69,10 +69,10 @@ PARAMS = [
     Param('sector_encoding', 'linear', "Sector distances as the policy reads them: 'linear' "
           "(d / max_range) or 'log' (log(d / 0.05 m) / log(max_range / 0.05 m): more "
           'resolution close to obstacles)', choices=('linear', 'log')),
-    Param('passage_radius', 0.0, 'Append, for each sector, the farthest a disc of this '
-          'radius (the footprint plus a margin, m) could drive straight along a heading '
-          'inside it, / max_range: gaps that min-pooling closes (sectors more inputs; '
-          '0 = none)', low=0.0),
+    Param('passage_radius', ObservationConfig.passage_radius, 'Append, for each sector, '
+          'the farthest a disc of this radius (the footprint plus a margin, m) could drive '
+          'straight along a heading inside it, / max_range: gaps that min-pooling closes '
+          '(sectors more inputs; 0 = none)', low=0.0),
     Param('stall_margin', 0.1, 'stall_feature: a new closest approach to the goal must beat '
           'the previous one by this, m', low=0.0),
     Param('goal_tolerance', 0.3, 'Goal reached within this distance, m', low=0.0),
