@@ -129,10 +129,10 @@ def test_actor_hosts_train_one_learner_host_through_link_faults(tmp_path, ros_pr
         # training improved, with transitions from every actor host
         per = cluster.per_publisher()
         assert set(per) == {'actor1', 'actor2', 'actor3'} and all(n > 0 for n, _ in per.values())
-        # the late window: 40 episodes all acted with weights at least as new as those
-        # the hosts hold now (none from before or during the cuts above)
-        newest = min(cluster.records(h, 'policy_weights')[-1]['version']
-                     for h in cluster.actors)
+        # the late window: 40 episodes all acted with the first trainer's weights at least
+        # as new as those the hosts hold now (none from before or during the cuts above)
+        newest = min(max(r['version'] for r in cluster.records(h, 'policy_weights')
+                         if r['trainer_id'] == first) for h in cluster.actors)
         wait_until(lambda: sum(r['policy_version'] >= newest for r in cluster.records(
             'learner', 'episode_results')) >= 40, 120.0, '40 episodes with the newest weights')
         rows = cluster.records('learner', 'episode_results')

@@ -143,7 +143,7 @@ def test_a_her_trainer_refuses_observations_with_the_stall_feature(ros_probe, tm
     """The stall feature depends on the episode's goal and history: relabelled toward
     another goal it would be wrong, so a HER trainer learns none of those transitions."""
     stall = ObservationConfig(stall_feature=True)
-    assert stall.dim == 26 and stall.layout != LAYOUT
+    assert stall.dim == ObservationConfig().dim + 1 == 46 and stall.layout != LAYOUT
     node = ros_probe.node
     stats = []
     node.create_subscription(TrainingStats, 'training_stats', stats.append, STREAM)

@@ -10,6 +10,7 @@ from mcap.reader import make_reader
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosharness import RosProcess, wait_for
 
+from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_msgs.msg import EpisodeResult, TransitionBatch
 
 pytestmark = pytest.mark.ros
@@ -88,7 +89,7 @@ def test_recording_matches_what_was_published(world, ros_probe, tmp_path):
     assert recorded_transitions
     assert {t.sequence for t in recorded_transitions
             if t.sequence >= min(published_seqs)} <= published_seqs
-    buf = ReplayBuffer(25, 2, 100_000)
+    buf = ReplayBuffer(ObservationConfig().dim, 2, 100_000)      # the agent's layout
     assert fill_replay_buffer(buf, [out]) == len(recorded_transitions) == len(buf)
     first = recorded_transitions[0]
     assert buf.obs[0].tolist() == list(first.observation)
