@@ -13,8 +13,9 @@ for rl_nav through ROS and for stable-baselines3 SAC in one process, on the same
   batch 256, learning_starts 2000, both cores (torch threads 2), SB3's other defaults
   (one update per step); its actor is copied every `--every` seconds of training time.
 - Afterwards (not on the clock), each kept policy is evaluated, deterministic, on the
-  first `--eval-episodes` held-out seeds in the simulator core. The first time at which
-  success reaches a mark is the time to that mark.
+  first `--eval-episodes` held-out seeds in the simulator core (`--eval-workers`
+  processes at once). The first time at which success reaches a mark is the time to that
+  mark.
 
 The two runs go one after the other, alone on the machine. Prints one JSON line per
 evaluated policy and a final summary line (also written to --out).
@@ -64,6 +65,43 @@ def evaluate_actor(act, episodes: int, configs) -> dict:
             'collision': counts[outcomes.COLLISION] / episodes}
 
 
+SB3_KWARGS = {'policy_kwargs': {'net_arch': [128, 128]}, 'batch_size': 256,
+              'learning_starts': 2000, 'device': 'cpu'}
+
+
+def _evaluate_kept(job) -> dict:
+    """One kept policy's evaluation (run in a worker process): ('rl_nav', PolicyBundle)
+    or ('sb3_sac', the actor's state as numpy arrays)."""
+    system, payload, episodes, demo_args = job
+    torch.set_num_threads(1)
+    configs = demo_configs(argparse.Namespace(demo_args=demo_args))
+    if system == 'rl_nav':
+        from rl_nav_agent.core.policy import Policy
+        policy = Policy(payload.observation_dim, payload.action_dim)
+        policy.load(payload)
+        return evaluate_actor(lambda o: policy.act(o, deterministic=True)[0], episodes,
+                              configs)
+    from stable_baselines3 import SAC
+    from rl_nav_tools.gym_task import NavTaskEnv
+    model = SAC('MlpPolicy', NavTaskEnv(obs_cfg=configs[0], task_cfg=configs[1]),
+                **SB3_KWARGS)
+    model.policy.actor.load_state_dict({k: torch.from_numpy(v) for k, v in payload.items()})
+    return evaluate_actor(lambda o: model.predict(o, deterministic=True)[0], episodes,
+                          configs)
+
+
+def evaluate_kept(system: str, payloads: list, args) -> list[dict]:
+    """_evaluate_kept of each payload, in order, on --eval-workers processes."""
+    jobs = [(system, p, args.eval_episodes, args.demo_args) for p in payloads]
+    if args.eval_workers <= 1:
+        return [_evaluate_kept(j) for j in jobs]
+    import concurrent.futures
+    import multiprocessing
+    with concurrent.futures.ProcessPoolExecutor(
+            args.eval_workers, mp_context=multiprocessing.get_context('spawn')) as pool:
+        return list(pool.map(_evaluate_kept, jobs))
+
+
 def time_to_marks(points) -> dict:
     return {f'{m:.0%}': next((p['wall_s'] for p in points if p['success'] >= m), None)
             for m in MARKS}
@@ -72,7 +110,6 @@ def time_to_marks(points) -> dict:
 # ---- rl_nav through ROS ---------------------------------------------------------------
 def run_rl_nav(args) -> list:
     import rclpy
-    from rl_nav_agent.core.policy import Policy
     from rl_nav_agent.nodes.messages import msg_to_bundle
     from rl_nav_common.qos import LATCHED
     from rl_nav_msgs.msg import PolicyWeights
@@ -110,14 +147,11 @@ def run_rl_nav(args) -> list:
     log.close()
     node.destroy_node()
     rclpy.shutdown(context=context)
-    points, configs = [], demo_configs(args)
-    for wall, msg in kept:
-        policy = Policy(msg.observation_dim, msg.action_dim)
-        policy.load(msg_to_bundle(msg))
+    points = []
+    results = evaluate_kept('rl_nav', [msg_to_bundle(msg) for _, msg in kept], args)
+    for (wall, msg), result in zip(kept, results):
         point = {'system': 'rl_nav', 'wall_s': wall, 'policy_version': msg.version,
-                 'updates': msg.gradient_steps, 'env_steps': msg.env_steps,
-                 **evaluate_actor(lambda o: policy.act(o, deterministic=True)[0],
-                                  args.eval_episodes, configs)}
+                 'updates': msg.gradient_steps, 'env_steps': msg.env_steps, **result}
         print(json.dumps(point), flush=True)
         points.append(point)
     return points
@@ -153,19 +187,17 @@ def run_sb3(args) -> list:
 
     configs = demo_configs(args)                    # the demo's observation and task
     env = NavTaskEnv(seed=args.seed, obs_cfg=configs[0], task_cfg=configs[1])
-    model = SAC('MlpPolicy', env, policy_kwargs={'net_arch': [128, 128]}, batch_size=256,
-                learning_starts=2000, seed=args.seed, device='cpu', verbose=0)
+    model = SAC('MlpPolicy', env, seed=args.seed, verbose=0, **SB3_KWARGS)
     snaps = Snapshots()
     model.learn(total_timesteps=10 ** 8, callback=snaps)
     if not snaps.kept or snaps.kept[-1][1] != model.num_timesteps:     # the final policy
         snaps.kept.append((round(snaps.clock(), 1), model.num_timesteps,
                            copy.deepcopy(model.policy.actor.state_dict())))
     points = []
-    for wall, steps, state in snaps.kept:
-        model.policy.actor.load_state_dict(state)
-        point = {'system': 'sb3_sac', 'wall_s': wall, 'env_steps': steps,
-                 **evaluate_actor(lambda o: model.predict(o, deterministic=True)[0],
-                                  args.eval_episodes, configs)}
+    states = [{k: v.detach().cpu().numpy().copy() for k, v in state.items()}
+              for _, _, state in snaps.kept]
+    for (wall, steps, _), result in zip(snaps.kept, evaluate_kept('sb3_sac', states, args)):
+        point = {'system': 'sb3_sac', 'wall_s': wall, 'env_steps': steps, **result}
         print(json.dumps(point), flush=True)
         points.append(point)
     return points
@@ -175,8 +207,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--budget', type=float, default=600.0, help="rl_nav's demo budget, s")
     ap.add_argument('--sb3-budget', type=float, default=1200.0, help='SB3 training, s')
-    ap.add_argument('--every', type=float, default=60.0, help='seconds between policies kept')
+    ap.add_argument('--every', type=float, default=15.0, help='seconds between policies kept')
     ap.add_argument('--eval-episodes', type=int, default=50)
+    ap.add_argument('--eval-workers', type=int, default=2, help='processes evaluating the '
+                    'kept policies (after both runs, off the clock)')
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--only', choices=('rl_nav', 'sb3'), default=None)
     ap.add_argument('--name', default='time_to_skill', help="rl_nav's run folder name")

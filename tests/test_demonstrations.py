@@ -41,6 +41,19 @@ def test_noise_changes_the_actions_but_not_their_range():
     assert np.all(np.abs(noisy) <= 1.0)
 
 
+def test_the_records_do_not_depend_on_the_number_of_workers():
+    one = list(expert_transitions(5, seed=3, noise=0.2))
+    two = list(expert_transitions(5, seed=3, noise=0.2, workers=2))
+    assert len(one) == len(two) and [r.sequence for r in two] == list(range(len(two)))
+    for a, b in zip(one, two):
+        assert (a.episode_id, a.step, a.stamp_ns) == (b.episode_id, b.step, b.stamp_ns)
+        np.testing.assert_array_equal(a.observation, b.observation)
+        np.testing.assert_array_equal(a.action, b.action)
+    assert sorted({r.episode_id for r in two}) == list(range(5))
+    with pytest.raises(ValueError, match='workers'):
+        next(expert_transitions(1, workers=0))
+
+
 @pytest.mark.ros
 def test_the_tool_writes_a_bag_that_the_trainer_keeps_as_demonstrations(tmp_path):
     bag = tmp_path / 'demos'

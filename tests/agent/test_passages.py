@@ -10,7 +10,7 @@ import pytest
 from rl_nav_agent.core.episode import Episode
 from rl_nav_agent.core.observation import (ObservationConfig, build_observation,
                                            parse_layout, scan_sectors)
-from rl_nav_agent.core.passages import grid_travel, headings, passage_sectors
+from rl_nav_agent.core.passages import grid_travel, headings, passage_sectors, passage_travel
 from rl_nav_agent.core.shield import scan_points
 from rl_nav_agent.core.task import TaskConfig
 
@@ -82,6 +82,32 @@ def test_point_by_point_matches_every_pair(fov, sectors):
                              0.05, 20.0, reach=3.7)
         fast = grid_travel(points, float(angles[0]), fov / angles.size, angles.size, 0.2, 3.5)
         np.testing.assert_allclose(fast, all_pairs(points, angles, 0.2, 3.5), atol=1e-9)
+
+
+@pytest.mark.parametrize('full_circle', [True, False])
+def test_the_scan_path_matches_every_pair_near_and_far(full_circle):
+    """passage_travel (the far points through the cached band, the near ones against
+    every heading) against the definition on the scan's points, REP-117 readings and
+    points inside the disc included."""
+    rng = np.random.default_rng(7 + full_circle)
+    for trial in range(300):
+        n = int(rng.integers(0, 500))
+        inc = (2 * math.pi if full_circle else rng.uniform(1.0, 5.0)) / max(n, 1)
+        amin = (-math.pi + rng.uniform(-0.2, 0.2)) if full_circle else -inc * n / 2
+        ranges = rng.uniform(0.0, 5.0, n) * (0.15 if rng.random() < 0.3 else 1.0)
+        if trial % 2:                   # a few returns, each one deciding its headings
+            ranges[rng.random(n) < 0.97] = math.inf
+            ranges = np.where(rng.random(n) < 0.5, ranges * 0.15, ranges)
+        for bad, share in ((math.inf, 0.1), (math.nan, 0.05), (-math.inf, 0.02)):
+            ranges[rng.random(n) < share] = bad
+        range_max, radius = float(rng.choice([20.0, 3.5, 2.0, 0.0])), float(rng.uniform(0.1, 0.3))
+        sectors, fov = int(rng.integers(1, 40)), float(rng.uniform(0.5, 2 * math.pi))
+        angles = headings(sectors, fov).reshape(-1)
+        step = fov / angles.size
+        got = passage_travel(ranges, amin, inc, 0.05, range_max, float(angles[0]), step,
+                             angles.size, radius, 3.5)
+        points = scan_points(ranges, amin, inc, 0.05, range_max, reach=3.5 + radius)
+        np.testing.assert_allclose(got, all_pairs(points, angles, radius, 3.5), atol=1e-9)
 
 
 def test_a_gap_the_disc_fits_reads_open_where_min_pooling_closes_it():

@@ -96,6 +96,9 @@ def parse(argv):
                     'given to the trainer as demonstration_bags; 0 = none')
     ap.add_argument('--demo-noise', type=float, default=0.1,
                     help='action noise std of the demonstrations')
+    ap.add_argument('--demo-workers', type=int, default=2,
+                    help='processes that make the demonstrations (nothing else runs yet; '
+                    'the bag is the same for any number)')
     ap.add_argument('--agent-param', action='append', default=[], metavar='NAME:=VALUE',
                     help="an agent_node parameter for training and every evaluation, e.g. "
                     "time_feature:=true (repeatable); the demonstrations and the core's "
@@ -117,6 +120,8 @@ def parse(argv):
     if args.window < 1 or args.hold_windows < 1:   # refused now, not after the demonstrations
         ap.error(f'--window ({args.window}) and --hold-windows ({args.hold_windows}) must be '
                  'at least 1')
+    if args.demo_workers < 1:
+        ap.error(f'--demo-workers must be at least 1, got {args.demo_workers}')
     if not 0 <= args.validate_episodes <= VALIDATION_EPISODES or (
             args.validate_wait is not None and args.validate_wait < 0):
         ap.error(f'--validate-episodes ({args.validate_episodes}) must be in '
@@ -300,7 +305,8 @@ def make_demonstrations(args, run: pathlib.Path, summary: dict) -> list[str]:
     t0, made = time.monotonic(), Summary()
     obs_cfg, task_cfg = agent_configs(args.agent_overrides)
     write_bag(bag, expert_transitions(args.demonstrations, 1000 + args.seed, args.demo_noise,
-                                      args.world, obs_cfg, made, task_cfg),
+                                      args.world, obs_cfg, made, task_cfg,
+                                      workers=args.demo_workers),
               layout=obs_cfg.layout)
     summary['demonstrations'] = {'episodes': made.episodes, 'transitions': made.transitions,
                                  'expert_success': round(made.success, 3),

@@ -17,11 +17,11 @@ the way out.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 
-from rl_nav_agent.core.shield import scan_points
 
 PASSAGE_STEP = math.radians(1.0)   # rad: headings this close or closer within a sector
 
@@ -74,14 +74,72 @@ def grid_travel(points: np.ndarray, first: float, step: float, count: int, radiu
     return out
 
 
+# Points at least radius / sin(BAND) away block only headings within BAND of their bearing;
+# passage_sectors handles them with a fixed, cached gather of the beams around each heading
+# (no per-scan index work), and the few nearer points against every heading. On real scans
+# this is 1.6x as fast as grid_travel (benchmarks/bench_observation.py), and the same.
+BAND = math.radians(30.0)
+
+
+@functools.lru_cache(maxsize=32)
+def band_plan(beams: int, angle_min: float, angle_increment: float, first: float,
+              step: float, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For each heading first + k step, the beams (of a scan of `beams` at angle_min + j
+    angle_increment) whose bearing lies within BAND of it, either way round, padded to a
+    common width with beam index `beams` (a reading past every limit): (index (count, w),
+    sin^2 and cos of heading - bearing (count, w))."""
+    k = first + np.arange(count) * step
+    bearing = angle_min + np.arange(beams) * angle_increment
+    delta = np.angle(np.exp(1j * (k[:, None] - bearing[None, :])))     # wrapped to +-pi
+    near = np.abs(delta) < BAND
+    width = max(int(near.sum(axis=1).max(initial=0)), 1)
+    index = np.full((count, width), beams, np.int64)
+    offset = np.zeros((count, width))
+    for row in range(count):
+        cols = np.flatnonzero(near[row])
+        index[row, :cols.size] = cols
+        offset[row, :cols.size] = delta[row, cols]
+    return index, np.sin(offset) ** 2, np.cos(offset)
+
+
+def passage_travel(ranges, angle_min: float, angle_increment: float, range_min: float,
+                   range_max: float, first: float, step: float, count: int, radius: float,
+                   limit: float) -> np.ndarray:
+    """grid_travel of the scan's points (shield.scan_points within limit + radius), from
+    the ranges directly: the far points through band_plan, the near ones (closer than
+    radius / sin(BAND)) against every heading."""
+    r = np.asarray(ranges, dtype=np.float64).reshape(-1)
+    r = np.where(np.isneginf(r), range_min, r)
+    reach = limit + radius
+    top = min(range_max, reach) if range_max > 0 else reach
+    valid = np.isfinite(r) & (r >= range_min) & (r <= top)
+    near = valid & (r < radius / math.sin(BAND))
+    index, sin2, cos = band_plan(r.size, float(angle_min), float(angle_increment),
+                                 float(first), float(step), int(count))
+    far = np.append(np.where(valid & ~near, r, 1e6), 1e6)[index]    # 1e6: ends past limit
+    room = radius * radius - far * far * sin2
+    open_ = room > 0
+    at = np.where(open_, far * cos - np.sqrt(np.where(open_, room, 0.0)), limit)
+    out = np.clip(at.min(axis=1), 0.0, limit)
+    if near.any():                   # few: every heading against every near point
+        delta = (first + np.arange(count) * step)[:, None] - (
+            angle_min + np.flatnonzero(near) * angle_increment)[None, :]
+        rn = r[near][None, :]
+        room = radius * radius - (rn * np.sin(delta)) ** 2
+        along = rn * np.cos(delta)
+        open_ = (room > 0) & (along > 0)
+        at = np.where(open_, along - np.sqrt(np.where(open_, room, 0.0)), limit)
+        out = np.minimum(out, np.clip(at.min(axis=1), 0.0, limit))
+    return out
+
+
 def passage_sectors(ranges, angle_min: float, angle_increment: float, range_min: float,
                     range_max: float, sectors: int, fov: float, max_range: float,
                     radius: float) -> np.ndarray:
     """(sectors,) the farthest straight run of the disc over each sector's headings,
     / max_range, in [0, 1]."""
-    points = scan_points(ranges, angle_min, angle_increment, range_min, range_max,
-                         reach=max_range + radius)
     angles = headings(sectors, fov)
-    step = fov / angles.size
-    travel = grid_travel(points, float(angles[0, 0]), step, angles.size, radius, max_range)
+    travel = passage_travel(ranges, angle_min, angle_increment, range_min, range_max,
+                            float(angles[0, 0]), fov / angles.size, angles.size, radius,
+                            max_range)
     return travel.reshape(angles.shape).max(axis=1) / max_range
