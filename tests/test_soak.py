@@ -29,11 +29,11 @@ def test_45_seconds_of_training_hold_the_soak_criteria(tmp_path):
     assert report['transitions_sent'] > 3_000 and report['sequence_gaps'] == 0
     # counted after the agent stopped and the trainer's statistics caught up, against the
     # agent's own numbering: all of them. The agent starts once the trainer subscribes and
-    # holds what it sends until a reader matches; what it could still send before the
-    # trainer's reader matched it (its discovery of the recorder first) is a batch or two
+    # holds what it sends until its three readers (monitor, recorder, trainer) match, so
+    # none was sent before the trainer's reader matched
     early = report['sent_before_the_trainer_matched']
-    assert report['transitions_received'] + early >= report['transitions_sent']
-    assert early <= 2 * 16, early
+    assert report['transitions_received'] >= report['transitions_sent']
+    assert early == 0, early
     assert report['checkpoint_writes'] >= 1 and report['gradient_steps'] > 500
     assert len(report['bag_splits']) >= 2                  # 4 MB splits: several
     assert all(s['messages'] > 0 for s in report['bag_splits'])

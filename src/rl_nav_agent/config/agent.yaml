@@ -50,5 +50,6 @@
     shield_penalty: 0.0
     transition_batch: 16
     transition_queue_depth: 1000
+    transition_readers: 1
     exploration_noise: 0.1
     policy_file: ""

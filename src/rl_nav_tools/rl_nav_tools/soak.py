@@ -118,9 +118,11 @@ def run(args) -> dict:
             raise RuntimeError(f"the trainer did not subscribe within 120 s; see {out / 'logs'}")
         robots = ("['" + "','".join(f'robot_{i}' for i in range(args.robots)) + "']"
                   if args.robots > 1 else "['']")
+        # ...and hold what it sends until all three readers (this monitor, the recorder
+        # and the trainer) have matched it: discovery may match the trainer last
         launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=[
-            '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true', '-p', f'robots:={robots}'],
-            nice=5)
+            '-p', f'seed:={args.seed}', '-p', 'use_sim_time:=true', '-p', f'robots:={robots}',
+            '-p', 'transition_readers:=3'], nice=5)
         names = list(launcher.procs)
         pids = {n: p.pid for n, p in launcher.procs.items()}
         start = time.monotonic()

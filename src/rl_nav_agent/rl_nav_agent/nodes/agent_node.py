@@ -84,7 +84,9 @@ class AgentNode(Node):
         self.refused_trainer = 0
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)   # housekeeping: wall time
         group = ReentrantCallbackGroup()
-        self.sender = TransitionSender(self, p['transition_batch'], p['transition_queue_depth'])
+        self.sender = TransitionSender(self, p['transition_batch'],
+                                       p['transition_queue_depth'],
+                                       readers=p['transition_readers'])
         self.publisher_id = p['publisher_id'] or (socket.gethostname()
                                                   + self.get_fully_qualified_name())
         if not p['policy_file']:

@@ -108,6 +108,10 @@ PARAMS = [
     Param('transition_queue_depth', 1000, 'Messages each transition and result publisher '
           'keeps for a trainer that has not acknowledged them (a slow or broken link); older '
           'ones are dropped and the trainer counts them as lost', low=1),
+    Param('transition_readers', 1, 'Subscribers that must have matched a transition or '
+          'result topic before what the agent holds for it is sent (the topics are '
+          'volatile): 2 when a trainer and a recorder must both get every transition, '
+          'whichever matches first', low=1),
     Param('exploration_noise', 0.1, 'Gaussian action noise std for deterministic actors '
           '(TD3, DDPG) when training', low=0.0),
     Param('policy_file', '', "A trained policy (.npz, e.g. the shipped policies/*.npz) to "

@@ -6,7 +6,9 @@ trainer started after the agent (or restarted) would never see the first transit
 no gap to count them by. So each publisher holds its messages while it has no matched
 subscriber, up to `depth` of them (the oldest dropped beyond, counted and logged), and
 sends them, in order, with the first message after one matches. A subscriber that is not a
-trainer (a recorder) matching first releases them too: that case is not covered.
+trainer (a recorder) matching first would release them too: where several readers must
+each get everything, `readers` (agent parameter transition_readers) says how many must have
+matched before anything held is sent.
 """
 
 from __future__ import annotations
@@ -22,24 +24,33 @@ from rl_nav_msgs.msg import EpisodeResult, Transition, TransitionBatch
 
 
 class HeldPublisher:
-    """A publisher that holds its messages while no subscriber has matched it."""
+    """A publisher that holds its messages while fewer than `readers` subscribers have
+    matched it."""
 
-    def __init__(self, node, msg_type, topic: str, qos: QoSProfile):
+    def __init__(self, node, msg_type, topic: str, qos: QoSProfile, readers: int = 1):
+        if readers < 1:
+            raise ValueError(f'readers must be >= 1, got {readers}')
+        self.readers = readers
         self.node, self.pub = node, node.create_publisher(msg_type, topic, qos)
         self.held = collections.deque(maxlen=qos.depth)
         self.dropped = 0            # held messages pushed out by newer ones
         self.topic_name = self.pub.topic_name
 
+    def matched(self) -> bool:
+        return self.pub.get_subscription_count() >= self.readers
+
     def publish(self, msg):
-        if self.pub.get_subscription_count() == 0:
+        if not self.matched():
             if not self.held:
                 self.node.get_logger().info(
-                    f'no subscriber on {self.topic_name} yet: holding up to '
-                    f'{self.held.maxlen} messages until one matches')
+                    f'{self.pub.get_subscription_count()} of {self.readers} subscriber(s) on '
+                    f'{self.topic_name} yet: holding up to {self.held.maxlen} messages until '
+                    'they match')
             if len(self.held) == self.held.maxlen:
                 self.dropped += 1
                 self.node.get_logger().warning(
-                    f'{self.topic_name}: still no subscriber, {self.dropped} held message(s) '
+                    f'{self.topic_name}: still too few subscribers, {self.dropped} held '
+                    'message(s) '
                     'dropped, oldest first', throttle_duration_sec=5.0)
             self.held.append(msg)
             return
@@ -47,10 +58,11 @@ class HeldPublisher:
         self.pub.publish(msg)
 
     def release(self):
-        """Send what is held, if a subscriber has matched."""
-        if self.held and self.pub.get_subscription_count() > 0:
-            self.node.get_logger().info(f'{self.topic_name}: a subscriber matched, sending '
-                                        f'the {len(self.held)} held message(s)')
+        """Send what is held, if enough subscribers have matched."""
+        if self.held and self.matched():
+            self.node.get_logger().info(f'{self.topic_name}: {self.readers} subscriber(s) '
+                                        f'matched, sending the {len(self.held)} held '
+                                        'message(s)')
             while self.held:
                 self.pub.publish(self.held.popleft())
 
@@ -60,10 +72,17 @@ class HeldPublisher:
         before discovery has); with none by then they are logged as never sent, and this
         is not counted as a failure: nobody was listening."""
         deadline = time.monotonic() + timeout
-        while self.held and self.pub.get_subscription_count() == 0 and \
-                time.monotonic() < deadline:
+        while self.held and not self.matched() and time.monotonic() < deadline:
             time.sleep(0.05)
         self.release()
+        if self.held and self.pub.get_subscription_count() > 0:
+            # fewer readers than asked for matched in time: those present get it all
+            self.node.get_logger().warning(
+                f'{self.topic_name}: only {self.pub.get_subscription_count()} of '
+                f'{self.readers} subscriber(s) matched; sending the {len(self.held)} held '
+                'message(s) to them')
+            while self.held:
+                self.pub.publish(self.held.popleft())
         if self.held:
             self.node.get_logger().info(f'{self.topic_name}: {len(self.held)} held '
                                         'message(s) never sent: no subscriber matched')
@@ -73,15 +92,16 @@ class HeldPublisher:
 
 
 class TransitionSender:
-    def __init__(self, node, batch_size: int, depth: int = STREAM.depth):
+    def __init__(self, node, batch_size: int, depth: int = STREAM.depth, readers: int = 1):
         """depth: messages kept per publisher for a subscriber that has not acknowledged
         them yet (a trainer behind a slow or broken link); older ones are dropped, and the
-        trainer counts them from the gap in the sequence."""
+        trainer counts them from the gap in the sequence. readers: HeldPublisher's."""
         self.node, self.batch_size = node, batch_size
         qos = QoSProfile(depth=depth, reliability=STREAM.reliability)
-        self.transition_pub = HeldPublisher(node, Transition, 'transitions', qos)
-        self.batch_pub = HeldPublisher(node, TransitionBatch, 'transition_batches', qos)
-        self.result_pub = HeldPublisher(node, EpisodeResult, 'episode_results', qos)
+        self.transition_pub = HeldPublisher(node, Transition, 'transitions', qos, readers)
+        self.batch_pub = HeldPublisher(node, TransitionBatch, 'transition_batches', qos,
+                                       readers)
+        self.result_pub = HeldPublisher(node, EpisodeResult, 'episode_results', qos, readers)
         self.batch = []
 
     def send(self, msg: Transition):
