@@ -77,7 +77,7 @@ def _evaluate_kept(job) -> dict:
     configs = demo_configs(argparse.Namespace(demo_args=demo_args))
     if system == 'rl_nav':
         from rl_nav_agent.core.policy import Policy
-        policy = Policy(payload.observation_dim, payload.action_dim)
+        policy = Policy(payload.obs_dim, payload.act_dim)
         policy.load(payload)
         return evaluate_actor(lambda o: policy.act(o, deterministic=True)[0], episodes,
                               configs)

@@ -39,6 +39,19 @@ def test_a_policy_scores_the_same_in_a_worker_process_as_here():
     assert time_to_skill.evaluate_kept('sb3_sac', [state, state], args) == [here, here]
 
 
+def test_a_shipped_rl_nav_policy_scores_the_same_in_a_worker_process():
+    from rl_nav_agent.core.policy import Policy
+    from rl_nav_agent.core.policy_file import load_policy
+    bundle, _ = load_policy(ROOT / 'policies' / 'sac_random_obstacles.npz')
+    args = argparse.Namespace(eval_episodes=4, demo_args='', eval_workers=2)
+    policy = Policy(bundle.obs_dim, bundle.act_dim)
+    policy.load(bundle)
+    here = time_to_skill.evaluate_actor(lambda o: policy.act(o, deterministic=True)[0], 4,
+                                        time_to_skill.demo_configs(args))
+    assert here['success'] >= 0.75                  # the shipped policy drives (98 / 0 %)
+    assert time_to_skill.evaluate_kept('rl_nav', [bundle], args) == [here]
+
+
 def test_the_sb3_half_keeps_policies_on_its_clock_and_reports_the_marks(tmp_path):
     out = tmp_path / 'tts.json'
     done = subprocess.run(
