@@ -5,7 +5,9 @@
 Collects --scans scans of sim_node's lidar (360 beams) from robots standing at the start
 of held-out episodes and turned every 30 degrees (random_obstacles), then times
 scan_sectors and passage_sectors over them, --repeat passes, and prints one JSON line:
-microseconds per scan, the median pass.
+microseconds per scan, the median pass. passage_grid_us is the same passages through
+grid_travel on the scan's points alone (the implementation before 2026-12-20), for
+comparison; both give the same values (tests/agent/test_passages.py).
 
     python benchmarks/bench_observation.py --scans 200 --repeat 5
 """
@@ -23,7 +25,8 @@ for package in ('rl_nav_tools', 'rl_nav_agent', 'rl_nav_sim', 'rl_nav_common'):
     sys.path.insert(0, str(ROOT / 'src' / package))
 
 from rl_nav_agent.core.observation import ObservationConfig, scan_sectors  # noqa: E402
-from rl_nav_agent.core.passages import passage_sectors  # noqa: E402
+from rl_nav_agent.core.passages import grid_travel, headings, passage_sectors  # noqa: E402
+from rl_nav_agent.core.shield import scan_points  # noqa: E402
 from rl_nav_common.episodes import eval_seeds  # noqa: E402
 from rl_nav_sim.physics.simulator import Simulator  # noqa: E402
 
@@ -64,10 +67,20 @@ def main():
     passages = per_scan_us(lambda r: passage_sectors(
         r, *geometry, cfg.sectors, cfg.fov, cfg.max_range, cfg.passage_radius),
         batch, args.repeat)
+    angles = headings(cfg.sectors, cfg.fov)
+
+    def by_grid(r):
+        points = scan_points(r, *geometry, reach=cfg.max_range + cfg.passage_radius)
+        travel = grid_travel(points, float(angles[0, 0]), cfg.fov / angles.size, angles.size,
+                             cfg.passage_radius, cfg.max_range)
+        return travel.reshape(angles.shape).max(axis=1) / cfg.max_range
+
+    grid = per_scan_us(by_grid, batch, args.repeat)
     print(json.dumps({'scans': len(batch), 'beams': len(batch[0]), 'sectors': cfg.sectors,
                       'passage_radius': cfg.passage_radius,
                       'scan_sectors_us': round(sectors, 1),
-                      'passage_sectors_us': round(passages, 1)}))
+                      'passage_sectors_us': round(passages, 1),
+                      'passage_grid_us': round(grid, 1)}))
 
 
 if __name__ == '__main__':

@@ -113,7 +113,8 @@ def parse(argv):
     ap.add_argument('--trainer-start-timeout', type=float, default=120.0,
                     help='seconds to wait for the trainer to subscribe to transitions '
                     'before the agent starts')
-    ap.add_argument('--fresh', action='store_true', help='ignore an existing checkpoint')
+    ap.add_argument('--fresh', action='store_true', help="ignore an existing checkpoint "
+                    "(and remake the run folder's demonstrations)")
     ap.add_argument('--eval-only', action='store_true', help='no training: evaluate the '
                     "run folder's checkpoint (in --sim, then the other simulator)")
     args = ap.parse_args(argv)
@@ -427,9 +428,11 @@ def main(argv=None):
     os.environ.setdefault('ROS_DOMAIN_ID', str(random.SystemRandom().randint(1, 100)))
     run = pathlib.Path(args.runs) / args.name
     run.mkdir(parents=True, exist_ok=True)
-    if args.fresh:
+    if args.fresh:          # a fresh run also makes its own demonstrations, on its clock
+        import shutil
         for name in ('checkpoint.pt', 'metrics.csv'):
             (run / name).unlink(missing_ok=True)
+        shutil.rmtree(run / 'demonstrations', ignore_errors=True)
     launcher = Launcher(run / 'logs')
     launcher.forward_signals()
     monitor = Monitor(args.window)
