@@ -42,10 +42,12 @@ class HeldPublisher:
     def publish(self, msg):
         if not self.matched():
             if not self.held:
+                count = self.pub.get_subscription_count()
                 self.node.get_logger().info(
-                    f'{self.pub.get_subscription_count()} of {self.readers} subscriber(s) on '
-                    f'{self.topic_name} yet: holding up to {self.held.maxlen} messages until '
-                    'they match')
+                    (f'no subscriber on {self.topic_name} yet' if count == 0 else
+                     f'{count} of {self.readers} subscribers on {self.topic_name} yet')
+                    + f': holding up to {self.held.maxlen} messages until '
+                    + ('one matches' if self.readers == 1 else 'they match'))
             if len(self.held) == self.held.maxlen:
                 self.dropped += 1
                 self.node.get_logger().warning(
@@ -60,9 +62,10 @@ class HeldPublisher:
     def release(self):
         """Send what is held, if enough subscribers have matched."""
         if self.held and self.matched():
-            self.node.get_logger().info(f'{self.topic_name}: {self.readers} subscriber(s) '
-                                        f'matched, sending the {len(self.held)} held '
-                                        'message(s)')
+            self.node.get_logger().info(
+                f'{self.topic_name}: '
+                + ('a subscriber' if self.readers == 1 else f'{self.readers} subscribers')
+                + f' matched, sending the {len(self.held)} held message(s)')
             while self.held:
                 self.pub.publish(self.held.popleft())
 
