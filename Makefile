@@ -11,7 +11,7 @@ SRC_FILES := $(shell find src -type f -not -path '*/__pycache__/*' -not -name '*
 ENV := source env.sh &&
 PYTEST_ARGS ?=
 
-.PHONY: help setup build test lint demo conformance bench-sim bench-learn bench-skill bench-scale fuzz soak chaos study clean distclean
+.PHONY: help setup build test lint demo conformance robustness bench-sim bench-learn bench-skill bench-scale fuzz soak chaos study clean distclean
 
 help:
 	@echo "make demo   - set up, train SAC through the ROS nodes, evaluate (runs/<name>/)"
@@ -21,6 +21,8 @@ help:
 	@echo "               (SIM_NS=<robot namespace>, SIM_REQUIRE=reset,goal_pose,contact,clock,"
 	@echo "                SIM_SYNC=latest for sources whose scan and odom stamps differ;"
 	@echo "                without SIM: both rl_nav_sim simulators)"
+	@echo "make robustness RUN=runs/demo - success at each level of sensor noise, delay and"
+	@echo "               dynamics, both simulators (ROBUST_ARGS=\"--episodes 20 --jobs 2\")"
 	@echo "make bench-sim - simulator throughput figures (one JSON line)"
 	@echo "make bench-learn - learner figures vs stable-baselines3 (one JSON line)"
 	@echo "make bench-skill - wall seconds to 80/90/95 % success: rl_nav via ROS vs SB3 SAC"
@@ -63,6 +65,11 @@ conformance: setup
 	  RL_NAV_CONFORMANCE_REQUIRE='$(SIM_REQUIRE)' RL_NAV_CONFORMANCE_SYNC='$(SIM_SYNC)' \
 	  scripts/run_tests.sh tests/conformance/test_contract.py -v $(PYTEST_ARGS)
 
+RUN ?= runs/demo
+ROBUST_ARGS ?= --jobs 2
+robustness: setup
+	$(ENV) ros_ws/install/rl_nav_tools/lib/rl_nav_tools/robustness $(RUN) $(ROBUST_ARGS)
+
 bench-sim: setup
 	$(ENV) python benchmarks/bench_sim.py
 
@@ -73,15 +80,15 @@ bench-skill: setup
 	$(ENV) python benchmarks/time_to_skill.py $(BENCH_ARGS)
 
 bench-scale: setup
-	$(ENV) ros_ws/install/rl_nav_tools/lib/rl_nav_tools/multihost --out runs/scale $(BENCH_ARGS)
+	$(ENV) ros_ws/install/rl_nav_harness/lib/rl_nav_harness/multihost --out runs/scale $(BENCH_ARGS)
 
 REPEAT ?= 20
 fuzz: setup
-	$(ENV) ros_ws/install/rl_nav_tools/lib/rl_nav_tools/fuzz --out runs/fuzz --repeat $(REPEAT)
+	$(ENV) ros_ws/install/rl_nav_harness/lib/rl_nav_harness/fuzz --out runs/fuzz --repeat $(REPEAT)
 
 MINUTES ?= 60
 soak: setup
-	$(ENV) ros_ws/install/rl_nav_tools/lib/rl_nav_tools/soak --minutes $(MINUTES) --out runs/soak --progress
+	$(ENV) ros_ws/install/rl_nav_harness/lib/rl_nav_harness/soak --minutes $(MINUTES) --out runs/soak --progress
 
 STUDY ?= quick
 study: setup
@@ -89,7 +96,7 @@ study: setup
 
 CYCLES ?= 20
 chaos: setup
-	$(ENV) ros_ws/install/rl_nav_tools/lib/rl_nav_tools/chaos --cycles $(CYCLES) --out runs/chaos
+	$(ENV) ros_ws/install/rl_nav_harness/lib/rl_nav_harness/chaos --cycles $(CYCLES) --out runs/chaos
 
 clean:
 	rm -rf ros_ws/build ros_ws/install ros_ws/log

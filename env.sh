@@ -28,4 +28,18 @@ if [[ -f "$RL_NAV_ROOT/ros_ws/install/setup.bash" ]]; then
   source "$RL_NAV_ROOT/ros_ws/install/setup.bash"
 fi
 
+# The pip set-up has no ros2cli: put rl_nav's small `ros2` (run, topic list/echo/hz, bag
+# info; scripts/ros2_shim.py) and the workspace's executables (agent_node, report, ...) on
+# PATH. A real ROS 2 install keeps its own `ros2` and `ros2 run`.
+if [[ -n "${VIRTUAL_ENV:-}" && "$VIRTUAL_ENV" == "$RL_NAV_ROOT/.venv" ]]; then
+  for dir in "$RL_NAV_ROOT"/ros_ws/install/*/lib/rl_nav_*; do
+    case ":$PATH:" in *":$dir:"*) ;; *) [[ -d "$dir" ]] && PATH="$dir:$PATH" ;; esac
+  done
+  case ":$PATH:" in
+    *":$RL_NAV_ROOT/scripts/bin:"*) ;;
+    *) command -v ros2 >/dev/null 2>&1 || PATH="$RL_NAV_ROOT/scripts/bin:$PATH" ;;
+  esac
+  export PATH
+fi
+
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"

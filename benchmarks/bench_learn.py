@@ -86,7 +86,7 @@ def end_to_end(seconds, trainer_params=(), agent_params=()):
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-    from rl_nav_tools.launcher import Launcher
+    from rl_nav_tools.run.launcher import Launcher
     from rl_nav_msgs.msg import TrainingStats
     run = pathlib.Path(tempfile.mkdtemp(prefix='bench_learn_'))
     launcher = Launcher(run / 'logs')
@@ -223,7 +223,7 @@ def main():
                     help="name:=value for the end-to-end trainer (repeatable)")
     ap.add_argument('--agent-param', action='append', default=[],
                     help="name:=value for the end-to-end agent (repeatable), e.g. "
-                    'inference:=torch')
+                    'transition_batch:=32')
     args = ap.parse_args()
     torch.set_num_threads(1)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'

@@ -7,7 +7,7 @@ of held-out episodes and turned every 30 degrees (random_obstacles), then times
 scan_sectors and passage_sectors over them, --repeat passes, and prints one JSON line:
 microseconds per scan, the median pass. passage_grid_us is the same passages through
 grid_travel on the scan's points alone (the implementation before 2026-12-20), for
-comparison; both give the same values (tests/agent/test_passages.py).
+comparison; both give the same values (src/rl_nav_agent/test/test_passages.py).
 
     python benchmarks/bench_observation.py --scans 200 --repeat 5
 """

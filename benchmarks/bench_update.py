@@ -6,8 +6,6 @@ configuration. Run it alone (nothing else timed at the same time).
     python benchmarks/bench_update.py --hidden 128,256 --batch 256,1024 --threads 1,2
     python benchmarks/bench_update.py --compile      # also the torch.compile'd update
     python benchmarks/bench_update.py --adam fused,foreach   # Adam's fused kernel or not
-    python benchmarks/bench_update.py --variant sac,delay3,crossq,crossq_delay3
-    python benchmarks/bench_update.py --variant sac,tqc,tqc10,tqc5   # TQC, 25 / 10 / 5 quantiles
 """
 
 import argparse
@@ -26,11 +24,6 @@ from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer  # noqa: E402
 from rl_nav_agent.algorithms.sac import SAC, SACConfig  # noqa: E402
 
 OBS, ACT = 25, 2
-VARIANTS = {'sac': {}, 'delay3': {'policy_delay': 3}, 'crossq': {'crossq': True},
-            'crossq_delay3': {'crossq': True, 'policy_delay': 3},
-            'tqc': {'quantiles': 25}, 'tqc10': {'quantiles': 10},
-            'tqc5': {'quantiles': 5, 'quantiles_dropped': 1},
-            'layernorm': {'critic_layer_norm': True}}                 # SACConfig fields
 
 
 def filled_buffer(n=20_000):
@@ -64,9 +57,9 @@ def use_adam(sac, implementation):
         setattr(sac, name, torch.optim.Adam(params, lr=old.param_groups[0]['lr'], **kind))
 
 
-def measure(hidden, batch, threads, compiled, seconds, buf, adam='fused', variant='sac'):
+def measure(hidden, batch, threads, compiled, seconds, buf, adam='fused'):
     torch.set_num_threads(threads)
-    sac = SAC(OBS, ACT, SACConfig(hidden=hidden, batch_size=batch, **VARIANTS[variant]))
+    sac = SAC(OBS, ACT, SACConfig(hidden=hidden, batch_size=batch))
     use_adam(sac, adam)
     update = sac.update
     t_compile = 0.0
@@ -83,7 +76,7 @@ def measure(hidden, batch, threads, compiled, seconds, buf, adam='fused', varian
         n += 1
     dt = (time.perf_counter() - t0) / n
     return {'hidden': list(hidden), 'batch': batch, 'threads': threads, 'compiled': compiled,
-            'adam': adam, 'variant': variant,
+            'adam': adam,
             'ms_per_update': round(dt * 1e3, 3), 'updates_per_s': round(1 / dt, 1),
             'samples_per_s': round(batch / dt), 'gflops': round(
                 flops_per_update(hidden, batch) / dt / 1e9, 1),
@@ -97,7 +90,6 @@ def main():
     ap.add_argument('--threads', default='1')
     ap.add_argument('--compile', action='store_true')
     ap.add_argument('--adam', default='fused', help='fused, foreach and/or loop')
-    ap.add_argument('--variant', default='sac', help=f"any of {', '.join(VARIANTS)}")
     ap.add_argument('--seconds', type=float, default=5.0)
     args = ap.parse_args()
     buf = filled_buffer()
@@ -106,10 +98,8 @@ def main():
             for threads in (int(t) for t in args.threads.split(',')):
                 for compiled in ((False, True) if args.compile else (False,)):
                     for adam in args.adam.split(','):
-                        for variant in args.variant.split(','):
-                            print(json.dumps(measure((width, width), batch, threads,
-                                                     compiled, args.seconds, buf, adam,
-                                                     variant)), flush=True)
+                        print(json.dumps(measure((width, width), batch, threads, compiled,
+                                                 args.seconds, buf, adam)), flush=True)
 
 
 if __name__ == '__main__':

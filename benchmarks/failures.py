@@ -28,9 +28,9 @@ from rl_nav_agent.core import outcomes  # noqa: E402
 from rl_nav_agent.core.observation import ObservationConfig  # noqa: E402
 from rl_nav_agent.core.task import TaskConfig, action_to_command  # noqa: E402
 from rl_nav_common.episodes import eval_seeds  # noqa: E402
-from rl_nav_tools.evaluate import policy_from_checkpoint  # noqa: E402
-from rl_nav_tools.nav_task import NavTask  # noqa: E402
-from rl_nav_tools.rendering import render_record  # noqa: E402
+from rl_nav_tools.run.evaluate import policy_from_checkpoint  # noqa: E402
+from rl_nav_tools.learning.nav_task import NavTask  # noqa: E402
+from rl_nav_tools.run.rendering import render_record  # noqa: E402
 
 NAMES = {outcomes.GOAL: 'goal', outcomes.COLLISION: 'collision', outcomes.TIMEOUT: 'timeout'}
 

@@ -28,8 +28,8 @@ for package in ('rl_nav_tools', 'rl_nav_agent', 'rl_nav_sim', 'rl_nav_common'):
 def path_geometry(seeds) -> dict:
     """seed -> (narrowest clearance along the expert's path, m; path length / straight
     distance)."""
-    from rl_nav_tools.expert import Expert
-    from rl_nav_tools.nav_task import NavTask
+    from rl_nav_tools.learning.expert import Expert
+    from rl_nav_tools.learning.nav_task import NavTask
     env, expert, out = NavTask(seed=0), Expert(), {}
     for seed in seeds:
         env.reset(seed)

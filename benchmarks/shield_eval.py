@@ -24,7 +24,7 @@ from rl_nav_agent.core.observation import ObservationConfig  # noqa: E402
 from rl_nav_agent.core.policy import Policy  # noqa: E402
 from rl_nav_agent.core.policy_file import load_policy  # noqa: E402
 from rl_nav_agent.core.task import TaskConfig  # noqa: E402
-from rl_nav_tools.core_training import evaluate  # noqa: E402
+from rl_nav_tools.learning.core_training import evaluate  # noqa: E402
 
 
 def main():

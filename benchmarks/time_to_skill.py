@@ -7,7 +7,7 @@ for rl_nav through ROS and for stable-baselines3 SAC in one process, on the same
   evaluations; runs/<--name>/ and runs/<--name>.demo.log), `--budget` seconds. This
   process listens to the latched policy_weights topic and keeps the policy current at
   every `--every` seconds after the demo started, and the final one.
-- stable-baselines3: SAC on rl_nav_tools.gym_task.NavTaskEnv (the agent's own observation,
+- stable-baselines3: SAC on rl_nav_tools.learning.gym_task.NavTaskEnv (the agent's own observation,
   reward and episode code over the same simulator core, with the demo's agent parameters:
   its lidar sectors over the front 270 degrees), the same network ([128, 128]),
   batch 256, learning_starts 2000, both cores (torch threads 2), SB3's other defaults
@@ -43,7 +43,7 @@ MARKS = (0.8, 0.9, 0.95)
 def demo_configs(args):
     """(ObservationConfig, TaskConfig) of the demo's agent with these --demo-args: the task
     both systems learn and are evaluated on."""
-    from rl_nav_tools.demo import agent_configs, parse
+    from rl_nav_tools.run.demo import agent_configs, parse
     return agent_configs(parse(args.demo_args.split()).agent_overrides)
 
 
@@ -51,7 +51,7 @@ def evaluate_actor(act, episodes: int, configs) -> dict:
     """Success / collision of act(obs) -> action on the first held-out seeds."""
     from rl_nav_agent.core import outcomes
     from rl_nav_common.episodes import eval_seeds
-    from rl_nav_tools.nav_task import NavTask
+    from rl_nav_tools.learning.nav_task import NavTask
     obs_cfg, task_cfg = configs
     env = NavTask(seed=12345, obs_cfg=obs_cfg, task_cfg=task_cfg)
     counts = {outcomes.GOAL: 0, outcomes.COLLISION: 0, outcomes.TIMEOUT: 0}
@@ -82,7 +82,7 @@ def _evaluate_kept(job) -> dict:
         return evaluate_actor(lambda o: policy.act(o, deterministic=True)[0], episodes,
                               configs)
     from stable_baselines3 import SAC
-    from rl_nav_tools.gym_task import NavTaskEnv
+    from rl_nav_tools.learning.gym_task import NavTaskEnv
     model = SAC('MlpPolicy', NavTaskEnv(obs_cfg=configs[0], task_cfg=configs[1]),
                 **SB3_KWARGS)
     model.policy.actor.load_state_dict({k: torch.from_numpy(v) for k, v in payload.items()})
@@ -161,7 +161,7 @@ def run_rl_nav(args) -> list:
 def run_sb3(args) -> list:
     from stable_baselines3 import SAC
     from stable_baselines3.common.callbacks import BaseCallback
-    from rl_nav_tools.gym_task import NavTaskEnv
+    from rl_nav_tools.learning.gym_task import NavTaskEnv
 
     torch.set_num_threads(2)
 

@@ -3,10 +3,11 @@
 
 Loads each run's checkpoint.pt (the published policy, as `evaluate` does) and evaluates
 it, deterministic and unchanged, on the first --episodes held-out seeds of each world in
-the simulator core (rl_nav_tools/nav_task.py: sim_node's physics and lidar, the agent's
+the simulator core (rl_nav_tools/learning/nav_task.py: sim_node's physics and lidar, the agent's
 observation and episode code). Prints one JSON line per (run, world) and a markdown table.
 
     python benchmarks/unseen_worlds.py runs/d200s0 runs/d200s1 runs/d200s2
+    python benchmarks/unseen_worlds.py policies/sac_random_obstacles.npz   # a policy file
 """
 
 import argparse
@@ -20,30 +21,23 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 for package in ('rl_nav_tools', 'rl_nav_agent', 'rl_nav_sim', 'rl_nav_common'):
     sys.path.insert(0, str(ROOT / 'src' / package))
 
-from rl_nav_agent.core.policy import Policy  # noqa: E402
-from rl_nav_agent.training.checkpoint import load_checkpoint  # noqa: E402
-from rl_nav_agent.training.learner import LearnerBase  # noqa: E402
-from rl_nav_tools.core_training import evaluate  # noqa: E402
-from rl_nav_tools.demo import run_configs  # noqa: E402
-
-WORLDS = ('random_obstacles', 'maze', 'warehouse', 'moving_obstacles')
+from rl_nav_tools.learning.core_training import evaluate  # noqa: E402
+from rl_nav_tools.run.robustness import load_run  # noqa: E402
+from rl_nav_sim.environment.world import FAMILIES  # noqa: E402
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('runs', nargs='+', help='run folders with a checkpoint.pt')
-    ap.add_argument('--worlds', default=','.join(WORLDS))
+    ap.add_argument('runs', nargs='+', help='run folders with a checkpoint.pt, or policy files '
+                    '(.npz, with the observation layout they carry)')
+    ap.add_argument('--worlds', default=','.join(FAMILIES))
     ap.add_argument('--episodes', type=int, default=100)
     args = ap.parse_args()
     torch.set_num_threads(1)
     worlds = args.worlds.split(',')
     rows = {}
     for run in args.runs:
-        bundle = LearnerBase.policy_from_state(
-            load_checkpoint(pathlib.Path(run) / 'checkpoint.pt'))
-        policy = Policy(bundle.obs_dim, bundle.act_dim)
-        policy.load(bundle)
-        obs_cfg, task_cfg = run_configs(run)     # the observation it was trained with
+        policy, obs_cfg, task_cfg = load_run(run)
         for world in worlds:
             result = evaluate(policy, args.episodes, obs_cfg, world=world, task_cfg=task_cfg)
             print(json.dumps({'run': run, 'world': world, 'episodes': args.episodes,

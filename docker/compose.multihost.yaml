@@ -33,7 +33,7 @@ services:
     <<: *ros
     deploy:
       replicas: 2               # or --scale actor=N
-    command: ["ros2", "run", "rl_nav_tools", "actor_host", "--sim", "${RL_NAV_SIM:-sim_node}",
+    command: ["ros2", "run", "rl_nav_harness", "actor_host", "--sim", "${RL_NAV_SIM:-sim_node}",
               "--logs", "/tmp/actor_logs"]
     depends_on: [learner]
 

@@ -73,3 +73,17 @@ python3-optuna-pip:
   ubuntu:
     pip:
       packages: [optuna]
+python3-onnx-pip:
+  debian:
+    pip:
+      packages: [onnx]
+  ubuntu:
+    pip:
+      packages: [onnx]
+python3-onnxruntime-pip:
+  debian:
+    pip:
+      packages: [onnxruntime]
+  ubuntu:
+    pip:
+      packages: [onnxruntime]

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Screenshot of TensorBoard showing a run's curves (the README's picture): starts
 `tensorboard --logdir <runs>` on a free localhost port, opens its time-series page in
-headless Chromium (rl_nav_tools.browser), waits for the scalar cards and saves a PNG.
+headless Chromium (rl_nav_harness.browser), waits for the scalar cards and saves a PNG.
 
     python scripts/screenshot_tensorboard.py --logdir runs/demo --out docs/images/tensorboard.png
 """
@@ -13,7 +13,7 @@ import sys
 import time
 import urllib.request
 
-from rl_nav_tools.browser import Browser
+from rl_nav_harness.browser import Browser
 
 
 def free_port() -> int:
@@ -25,7 +25,8 @@ def free_port() -> int:
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--logdir', default='runs')
-    ap.add_argument('--out', default='docs/images/tensorboard.png')
+    ap.add_argument('--out', default='runs/tensorboard.png', help='the picture (the README\'s '
+                    'is docs/images/tensorboard.png: pass it to refresh that one)')
     ap.add_argument('--filter', default='charts/|eval/', help='tag filter (a regex)')
     ap.add_argument('--width', type=int, default=1400)
     ap.add_argument('--height', type=int, default=1000)

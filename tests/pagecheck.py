@@ -2,7 +2,7 @@
 
 import re
 
-from rl_nav_tools.browser import Browser
+from rl_nav_harness.browser import Browser
 
 
 def lookup(summary, key):

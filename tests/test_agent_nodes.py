@@ -144,29 +144,6 @@ def test_one_agent_serves_two_robots_with_batched_inference(ros_probe):
     assert codes == [0, 0]
 
 
-def test_a_training_agent_replays_the_seeds_of_failed_episodes(ros_probe):
-    """replay_failed 1: after a failed episode (an untrained policy times out in 30 steps)
-    the next resets ask for its seed again, replay_max times; fresh seeds are drawn from a
-    million, so a repeat without the replay is all but impossible."""
-    listen = Listener(ros_probe)
-    sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=['-p', 'world:=empty_room'])
-    agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
-        '-p', 'max_steps:=30', '-p', 'replay_failed:=1.0', '-p', 'replay_max:=2'])
-    try:
-        wait_for(lambda: len(listen.results) >= 6, 60.0, message='six episode ends')
-        results = list(listen.results)[:6]
-    finally:
-        codes = [agent.stop(), sim.stop()]
-    assert codes == [0, 0]
-    failed = [r for r in results if r.outcome != EpisodeResult.OUTCOME_GOAL_REACHED]
-    assert failed, 'an untrained policy should fail some 30-step episodes'
-    first = failed[0]
-    later = [r.world_seed for r in results[results.index(first) + 1:]]
-    assert later.count(first.world_seed) >= 1, (first.world_seed, later)
-    seeds = [r.world_seed for r in results]
-    assert max(seeds.count(s) for s in seeds) <= 3      # 1 + replay_max, then given up
-
-
 def test_evaluate_executable_reports_held_out_episodes(tmp_path):
     import json
 
@@ -175,18 +152,22 @@ def test_evaluate_executable_reports_held_out_episodes(tmp_path):
     learner = OffPolicyLearner(LearnerConfig(hidden=(16, 16)), ObservationConfig().dim, 2)
     learner.new_policy_version()
     save_checkpoint(tmp_path / 'checkpoint.pt', learner.state())
-    sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=['-p', 'world:=empty_room'])
+    # both ends on geometry_msgs/TwistStamped (cmd_vel_type): the robot drives on them
+    stamped = ['-p', 'cmd_vel_type:=twist_stamped']
+    sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=['-p', 'world:=empty_room', *stamped])
     try:
         ev = RosProcess('rl_nav_tools', 'evaluate', args=[
             '--checkpoint', str(tmp_path / 'checkpoint.pt'), '--episodes', '3',
             '--out', str(tmp_path / 'eval.json'), '--render', str(tmp_path / 'first.png'),
-            '--world', 'empty_room', '--timeout', '120'], ros_args=['-p', 'max_steps:=40'])
+            '--world', 'empty_room', '--timeout', '120'],
+            ros_args=['-p', 'max_steps:=40', *stamped])
         assert ev.wait(timeout=150) == 0, ev.output()
     finally:
         sim.stop()
     summary = json.loads((tmp_path / 'eval.json').read_text())
     assert summary['episodes'] == 3
     assert summary['seeds'] == [1_000_000, 1_000_001, 1_000_002]        # held-out seeds
+    assert summary['mean_path_length_m'] > 0.2, summary      # the commands moved it
     assert abs(summary['success_rate'] + summary['collision_rate'] + summary['timeout_rate']
                - 1.0) < 1e-9
     assert (tmp_path / 'first.png').read_bytes()[:4] == b'\x89PNG'
@@ -194,3 +175,43 @@ def test_evaluate_executable_reports_held_out_episodes(tmp_path):
     missing = str(tmp_path / 'missing.pt')
     bad = RosProcess('rl_nav_tools', 'evaluate', args=['--checkpoint', missing])
     assert bad.wait(timeout=60) == 2 and 'missing.pt' in bad.output()
+
+
+def test_evaluate_without_resets_runs_more_than_the_held_out_seeds_and_sigint_summarises(
+        tmp_path):
+    """Two defects found on a simulator without a reset service: --episodes above 100 was
+    refused even with use_reset:=false (no seeds used), and SIGINT ended evaluate with a
+    traceback instead of the summary of the episodes so far."""
+    import json
+    import signal
+
+    from rl_nav_agent.training.checkpoint import save_checkpoint
+    from rl_nav_agent.training.learner import LearnerConfig, OffPolicyLearner
+    learner = OffPolicyLearner(LearnerConfig(hidden=(16, 16)), ObservationConfig().dim, 2)
+    learner.new_policy_version()
+    save_checkpoint(tmp_path / 'checkpoint.pt', learner.state())
+    args = ['--checkpoint', str(tmp_path / 'checkpoint.pt'), '--episodes', '150',
+            '--out', str(tmp_path / 'eval.json'), '--timeout', '300']
+    # with resets: refused before anything runs, saying why and what to do
+    refused = RosProcess('rl_nav_tools', 'evaluate', args=args)
+    assert refused.wait(timeout=60) == 2, refused.output()
+    assert 'there are 100 held-out seeds' in refused.output()
+    assert 'use_reset:=false' in refused.output()
+    sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=['-p', 'world:=empty_room'])
+    try:
+        ev = RosProcess('rl_nav_tools', 'evaluate', args=args, ros_args=[
+            '-p', 'use_reset:=false', '-p', 'max_steps:=20', '-p', 'goal_source:=parameter',
+            '-p', 'fixed_goal:=[30.0, 30.0]'])     # unreachable: every episode times out
+        wait_for(lambda: ev.output().count('episode ') >= 2 or not ev.running(), 120.0,
+                 message='two episodes evaluated without resets')
+        assert ev.running(), ev.output()
+        ev.proc.send_signal(signal.SIGINT)
+        code = ev.wait(timeout=30)
+    finally:
+        sim.stop()
+    out = ev.output()
+    assert code == 130, out
+    assert 'Traceback' not in out and 'interrupted after' in out and 'SPL' in out, out
+    summary = json.loads((tmp_path / 'eval.json').read_text())
+    assert summary['interrupted'] and 2 <= summary['episodes'] < 150
+    assert summary['timeout_rate'] == 1.0

@@ -14,7 +14,7 @@ pytestmark = [pytest.mark.ros, pytest.mark.alone]
 
 def test_one_round_of_kills_recovers_every_process(tmp_path):
     out = tmp_path / 'chaos'
-    chaos = RosProcess('rl_nav_tools', 'chaos', args=[
+    chaos = RosProcess('rl_nav_harness', 'chaos', args=[
         '--cycles', '4', '--min-gap', '4', '--max-gap', '6', '--checkpoint-every', '300',
         '--split-mb', '4', '--out', str(out), '--seed', '0'])
     code = chaos.wait(timeout=500)

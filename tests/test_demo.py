@@ -14,7 +14,7 @@ pytestmark = [pytest.mark.ros, pytest.mark.alone]
 
 
 def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
-    short = ['--runs', str(tmp_path), '--name', 'short', '--budget', '12',
+    short = ['--runs', str(tmp_path), '--name', 'short', '--budget', '25',
              '--eval-episodes', '2', '--learning-starts', '200', '--hidden', '32,32',
              '--window', '10', '--progress-every', '2', '--demonstrations', '3',
              '--unseen-episodes', '2']
@@ -40,7 +40,8 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
         assert (run / name).stat().st_size > 0, name
     assert list((run / 'eval_bag').glob('*/metadata.yaml'))
     assert 'the same policy, unchanged, in kinematic_sim' in demo.output()
-    assert set(summary['unseen_worlds']) == {'maze', 'warehouse', 'moving_obstacles'}
+    assert set(summary['unseen_worlds']) == {'maze', 'warehouse', 'moving_obstacles', 'office',
+                                             'forest', 'crowd'}
     assert all(w['episodes'] == 2 for w in summary['unseen_worlds'].values())
     assert summary['examples'] and all((run / 'trajectories' / e['file']).stat().st_size
                                        for e in summary['examples'])

@@ -7,22 +7,22 @@ import math
 
 import pytest
 
-from rl_nav_tools.demo import AGENT_DEFAULTS, agent_configs, agent_overrides, parse
-from rl_nav_tools.demo import ros_params, trained_overrides, trainer_overrides
+from rl_nav_tools.run.demo import AGENT_DEFAULTS, agent_configs, agent_overrides, parse
+from rl_nav_tools.run.demo import ros_params, trained_overrides, trainer_overrides
 
 
 def test_agent_params_are_parsed_typed_and_passed_on():
-    args = parse(['--agent-param', 'time_feature:=true',
-                  '--agent-param', 'min_linear_velocity:=-0.25',
+    args = parse(['--agent-param', 'scan_history:=1',
+                  '--agent-param', 'max_linear_velocity:=0.25',
                   '--agent-param', 'max_steps:=300'])
-    assert args.agent_overrides == {**AGENT_DEFAULTS, 'time_feature': True,
-                                    'min_linear_velocity': -0.25, 'max_steps': 300}
+    assert args.agent_overrides == {**AGENT_DEFAULTS, 'scan_history': 1,
+                                    'max_linear_velocity': 0.25, 'max_steps': 300}
     obs_cfg, task_cfg = agent_configs(args.agent_overrides)
-    assert obs_cfg.time_feature and obs_cfg.dim == 46         # 20 sectors, 5, 1, 20 passages
-    assert task_cfg.min_linear_velocity == -0.25 and task_cfg.max_steps == 300
+    assert obs_cfg.scan_history == 1 and obs_cfg.dim == 65    # 20 sectors x 2, 5, 20 passages
+    assert task_cfg.max_linear_velocity == 0.25 and task_cfg.max_steps == 300
     assert ros_params(args.agent_overrides) == [
-        '-p', f'sector_fov:={1.5 * math.pi!r}', '-p', 'time_feature:=true',
-        '-p', 'min_linear_velocity:=-0.25', '-p', 'max_steps:=300']
+        '-p', f'sector_fov:={1.5 * math.pi!r}', '-p', 'scan_history:=1',
+        '-p', 'max_linear_velocity:=0.25', '-p', 'max_steps:=300']
     assert agent_configs({})[0].dim == 45 and parse([]).agent_overrides == AGENT_DEFAULTS
     off = parse(['--agent-param', 'passage_radius:=0'])               # the layout before
     assert agent_configs(off.agent_overrides)[0].dim == 25
@@ -37,9 +37,9 @@ def test_the_demo_sees_the_front_270_degrees_unless_told_otherwise():
 
 def test_eval_only_uses_the_observation_the_run_was_trained_with():
     old_run = {'demo_args': {'agent_overrides': {}}}            # agent_node's defaults then
-    tf_run = {'demo_args': {'agent_overrides': {'time_feature': True}}}
+    tf_run = {'demo_args': {'agent_overrides': {'scan_history': 2}}}
     assert trained_overrides(parse(['--eval-only']), old_run) == {}
-    assert trained_overrides(parse(['--eval-only']), tf_run) == {'time_feature': True}
+    assert trained_overrides(parse(['--eval-only']), tf_run) == {'scan_history': 2}
     given = parse(['--eval-only', '--agent-param', 'sector_fov:=3.0'])
     assert trained_overrides(given, tf_run) == {'sector_fov': 3.0}   # what was asked for
     assert trained_overrides(parse(['--eval-only']), {}) == AGENT_DEFAULTS   # no summary
@@ -47,11 +47,11 @@ def test_eval_only_uses_the_observation_the_run_was_trained_with():
 
 def test_an_unknown_or_mistyped_agent_param_is_refused_with_the_reason():
     with pytest.raises(ValueError, match='known: '):
-        agent_overrides(['time_featur:=true'])
+        agent_overrides(['use_rese:=true'])
     with pytest.raises(ValueError, match='takes a bool'):
-        agent_overrides(['time_feature:=3'])
+        agent_overrides(['use_reset:=3'])
     with pytest.raises(ValueError, match='NAME:=VALUE'):
-        agent_overrides(['time_feature=true'])
+        agent_overrides(['use_reset=true'])
     assert agent_overrides(['goal_tolerance:=1']) == {'goal_tolerance': 1.0}   # int as float
     with pytest.raises(ValueError, match='minimum'):       # the table's range, as the node's
         agent_overrides(['goal_tolerance:=-1'])
@@ -61,10 +61,10 @@ def test_an_unknown_or_mistyped_agent_param_is_refused_with_the_reason():
 
 def test_trainer_params_are_parsed_typed_checked_and_passed_on():
     args = parse(['--trainer-param', 'demo_fraction:=0.5',
-                  '--trainer-param', 'critic_layer_norm:=true'])
-    assert args.trainer_overrides == {'demo_fraction': 0.5, 'critic_layer_norm': True}
+                  '--trainer-param', 'her:=true'])
+    assert args.trainer_overrides == {'demo_fraction': 0.5, 'her': True}
     assert ros_params(args.trainer_overrides) == [
-        '-p', 'demo_fraction:=0.5', '-p', 'critic_layer_norm:=true']
+        '-p', 'demo_fraction:=0.5', '-p', 'her:=true']
     assert parse([]).trainer_overrides == {}
     with pytest.raises(ValueError, match='trainer_node parameter'):
         trainer_overrides(['demo_fractio:=0.5'])
@@ -84,10 +84,9 @@ def test_a_stop_rule_of_no_windows_is_refused_before_anything_starts(capsys):
 
 
 def test_the_memory_options_reach_the_observation_the_demo_builds():
-    args = parse(['--agent-param', 'scan_history:=2', '--agent-param', 'stall_feature:=true',
-                  '--agent-param', 'stall_margin:=0.2'])
+    args = parse(['--agent-param', 'scan_history:=2'])
     obs_cfg, _ = agent_configs(args.agent_overrides)
-    assert (obs_cfg.scan_history, obs_cfg.stall_feature, obs_cfg.stall_margin) == (2, True, 0.2)
-    assert obs_cfg.dim == 20 * 3 + 5 + 1 + 20 and obs_cfg.layout.endswith('h2p0.2w0.2')
+    assert obs_cfg.scan_history == 2
+    assert obs_cfg.dim == 20 * 3 + 5 + 20 and obs_cfg.layout.endswith('h2w0.2')
     with pytest.raises(ValueError, match='minimum'):
         agent_overrides(['scan_history:=-1'])

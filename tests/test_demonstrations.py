@@ -11,8 +11,8 @@ from rosharness import RosProcess, wait_for
 
 from rl_nav_agent.bags.replay import iter_transitions
 from rl_nav_agent.core.task import TaskConfig, action_to_command
-from rl_nav_tools.demonstrations import Summary, expert_transitions
-from rl_nav_tools.expert import command_to_action
+from rl_nav_tools.learning.demonstrations import Summary, expert_transitions
+from rl_nav_tools.learning.expert import command_to_action
 
 
 def test_command_to_action_inverts_the_task_mapping():

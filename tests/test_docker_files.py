@@ -48,7 +48,8 @@ def test_multihost_compose_runs_one_learner_and_actor_replicas():
     compose = yaml.safe_load((ROOT / 'docker' / 'compose.multihost.yaml').read_text())
     services = compose['services']
     assert set(services) == {'learner', 'actor'}
-    scripts = {p: console_scripts(p) for p in ('rl_nav_sim', 'rl_nav_agent', 'rl_nav_tools')}
+    packages = ('rl_nav_sim', 'rl_nav_agent', 'rl_nav_tools', 'rl_nav_harness')
+    scripts = {p: console_scripts(p) for p in packages}
     for service in services.values():
         cmd = service['command']
         assert cmd[:2] == ['ros2', 'run'] and cmd[3] in scripts[cmd[2]], cmd
@@ -58,5 +59,5 @@ def test_multihost_compose_runs_one_learner_and_actor_replicas():
         assert service['networks'] == ['rl_nav'] and 'network_mode' not in service
     assert services['learner']['command'][2:4] == ['rl_nav_agent', 'trainer_node']
     assert 'use_sim_time:=false' in services['learner']['command']   # no clock needed
-    assert services['actor']['command'][2:4] == ['rl_nav_tools', 'actor_host']
+    assert services['actor']['command'][2:4] == ['rl_nav_harness', 'actor_host']
     assert services['actor']['deploy']['replicas'] >= 2

@@ -1,9 +1,10 @@
 """Every algorithm through ROS: a trainer_node per algorithm (each in its own namespace)
 takes transition batches on its topic, sends policy weights back, and the policy version
 advances; the weights build into the agent's actor and act. One more SAC trainer runs with
-her:=true: it stores relabelled copies, and says that these synthetic transitions do not
-match its task parameters. PPO's trainer (an update per 64 transitions, far fewer than
-checkpoint_every) checkpoints by time (checkpoint_period) while it runs."""
+her:=true: it stores relabelled copies with the layouts the transitions carry, and says
+that these synthetic transitions do not match the layouts they are stamped with. PPO's
+trainer (an update per 64 transitions, far fewer than checkpoint_every) checkpoints by time
+(checkpoint_period) while it runs."""
 
 import time
 
@@ -31,8 +32,8 @@ SMALL = ['-p', 'hidden:=[16, 16]', '-p', 'learning_starts:=64', '-p', 'batch_siz
 class Feed:
     """Synthetic transitions into one trainer, tagged with the newest policy version."""
 
-    def __init__(self, node, namespace: str, rng):
-        self.rng = rng
+    def __init__(self, node, namespace: str, rng, layouts=('', '')):
+        self.rng, self.layouts = rng, layouts
         self.pub = node.create_publisher(TransitionBatch, f'/{namespace}/transition_batches',
                                          STREAM)
         self.weights, self.stats = [], []
@@ -49,6 +50,7 @@ class Feed:
             obs = self.rng.uniform(0, 1, 25).astype(np.float32)
             batch.transitions.append(Transition(
                 robot_id='robot_0', sequence=self.sequence, step=self.sequence % 50,
+                observation_layout=self.layouts[0], reward_layout=self.layouts[1],
                 episode_id=self.sequence // 50,
                 observation=obs.tolist(),
                 action=self.rng.uniform(-1, 1, 2).astype(np.float32).tolist(),
@@ -73,7 +75,9 @@ def test_every_algorithm_learns_over_topics_and_sends_weights_back(ros_probe, tm
         '-p', 'her_k:=2', '-p', 'n_step:=1', '-p', 'warn_period:=0.0', *SMALL])
     rng = np.random.default_rng(0)
     feeds = {a: Feed(ros_probe.node, a, rng) for a in ALGORITHMS}
-    her_feed = Feed(ros_probe.node, 'sac_her', rng)
+    # the layouts of 20 sectors without passages (25 inputs) and the default reward
+    her_feed = Feed(ros_probe.node, 'sac_her', rng,
+                    ('s20r3.5g10f4.7124t0', 'dense:t0.3p1g10c10s0.01'))
     try:
         # HER: each finished 50-step episode is stored again twice, relabelled
 
@@ -86,7 +90,8 @@ def test_every_algorithm_learns_over_topics_and_sends_weights_back(ros_probe, tm
         wait_for(relabelled, 120.0, message='relabelled transitions in the HER replay buffer')
         assert her_feed.stats[-1].buffer_size <= 3 * her_feed.stats[-1].env_steps
         wait_for(lambda: 'HER:' in her.output(), 10.0, message='the HER mismatch warning')
-        assert 'recomputes differently from the agent' in her.output()
+        assert 'is recomputed differently from what the agent sent' in her.output()
+        assert 'not relabelled' not in her.output()
 
         def advanced():
             for feed in feeds.values():

@@ -38,7 +38,7 @@ def test_a_flood_is_held_to_queue_depth_and_counted(ros_probe, tmp_path):
     pub = ros_probe.node.create_publisher(TransitionBatch, 'transition_batches', STREAM)
     trainer = RosProcess('rl_nav_agent', 'trainer_node', ros_args=[
         '-p', f'run_dir:={tmp_path}', '-p', 'queue_depth:=20', '-p', 'learning_starts:=16',
-        '-p', 'hidden:=[512, 512]', '-p', 'max_updates_per_tick:=8', '-p', 'stats_period:=0.5',
+        '-p', 'hidden:=[512, 512]', '-p', 'stats_period:=0.5',
         '-p', 'tensorboard:=false'])
     try:
         wait_for(lambda: pub.get_subscription_count() > 0, 30.0, message='the trainer')
@@ -81,7 +81,7 @@ def test_a_trainer_short_of_cpu_pauses_updates_instead_of_losing_transitions(ros
             '-r', f'__ns:=/{name}', '-p', f'run_dir:={tmp_path / name}',
             '-p', f'max_intake_lag:={lag}', '-p', 'queue_depth:=200',
             '-p', 'learning_starts:=16', '-p', 'hidden:=[512, 512]',
-            '-p', 'max_updates_per_tick:=4', '-p', 'updates_per_step:=8.0',
+            '-p', 'updates_per_step:=8.0',
             '-p', 'stats_period:=0.5', '-p', 'tensorboard:=false'])
         stats = []
         ros_probe.node.create_subscription(TrainingStats, f'/{name}/training_stats',

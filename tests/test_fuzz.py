@@ -1,4 +1,4 @@
-"""make fuzz, short: every hostile case of rl_nav_tools/fuzz/cases.py sent three times to
+"""make fuzz, short: every hostile case of rl_nav_harness/fuzz/cases.py sent three times to
 the real nodes (agent, trainer, viz, recorder under a fake simulator; sim_node for its own
 inputs). Each node must survive, log why, and go on with the next valid message; nothing
 non-finite may reach the commands or the learner; memory must stay bounded."""
@@ -8,14 +8,14 @@ import json
 import pytest
 from rosharness import RosProcess
 
-from rl_nav_tools.fuzz.cases import CASES
+from rl_nav_harness.fuzz.cases import CASES
 
 pytestmark = [pytest.mark.ros, pytest.mark.alone]
 
 
 def test_every_node_survives_logs_and_goes_on_after_hostile_input(tmp_path):
     out = tmp_path / 'fuzz'
-    fuzz = RosProcess('rl_nav_tools', 'fuzz', args=[
+    fuzz = RosProcess('rl_nav_harness', 'fuzz', args=[
         '--out', str(out), '--repeat', '3', '--warmup', '100', '--after', '8'])
     code = fuzz.wait(timeout=600)
     report = json.loads((out / 'fuzz_report.json').read_text())

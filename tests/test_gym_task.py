@@ -1,17 +1,18 @@
-"""rl_nav_tools.gym_task: the agent's task as the registered gymnasium id RlNav-v0, checked by
-gymnasium's own environment checker, the same episodes as nav_task for the same reset seed,
-a vector environment of robots in one simulator, and stable-baselines3 training on it."""
+"""rl_nav_tools.learning.gym_task: the agent's task as the registered gymnasium id RlNav-v0,
+checked by gymnasium's own environment checker, the same episodes as nav_task for the same
+reset seed, a vector environment of robots in one simulator, and stable-baselines3 training
+on it."""
 
 import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-import rl_nav_tools.gym_task  # noqa: F401  (registers RlNav-v0)
+import rl_nav_tools.learning.gym_task  # noqa: F401  (registers RlNav-v0)
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_common.episodes import eval_seeds
-from rl_nav_tools.gym_task import NavTaskEnv, NavTaskVectorEnv
-from rl_nav_tools.nav_task import NavTask
+from rl_nav_tools.learning.gym_task import NavTaskEnv, NavTaskVectorEnv
+from rl_nav_tools.learning.nav_task import NavTask
 
 SECTORS = ObservationConfig().sectors
 
@@ -20,7 +21,8 @@ def test_gymnasium_checker_accepts_the_registered_id():
     env = gym.make('RlNav-v0')
     assert isinstance(env.unwrapped, NavTaskEnv)
     check_env(env.unwrapped, skip_render_check=True)
-    assert gym.make('rl_nav_tools.gym_task:RlNav-v0').observation_space == env.observation_space
+    by_module = gym.make('rl_nav_tools.learning.gym_task:RlNav-v0')
+    assert by_module.observation_space == env.observation_space
     raw = gym.make('RlNav-v0', observation='raw')
     assert set(raw.observation_space.spaces) == {'scan', 'pose', 'goal'}
     with pytest.raises(ValueError, match="'agent' or 'raw'"):

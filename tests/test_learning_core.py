@@ -1,7 +1,7 @@
 """The default learning configuration, in the core (no ROS): a seeded, short SAC run on the
 navigation task must learn to reach goals on held-out seeds. It fails if the default
 regresses badly (with one-step returns, the previous default, the same budget reaches about
-0 %: see docs/LEARNING.md's ablation table)."""
+0 %: see docs/EXPERIMENTS.md)."""
 
 import concurrent.futures
 import math
@@ -12,8 +12,8 @@ import torch
 from rl_nav_agent.nodes.trainer_params import PARAMS
 from rl_nav_agent.training.learner import LearnerConfig
 from rl_nav_common.param_table import defaults
-from rl_nav_tools.core_training import train
-from rl_nav_tools.study.runs import SPARSE_COLLISION_PENALTY
+from rl_nav_tools.learning.core_training import train
+from rl_nav_tools.learning.study.runs import SPARSE_COLLISION_PENALTY
 
 DEFAULTS = defaults(PARAMS)
 # the HER test: the sparse task's collision penalty, the budget, and the floor; the lidar
@@ -37,12 +37,12 @@ def two_processes():
 
 def demo_final_point(demos: int, steps: int = DEFAULT_STEPS) -> dict:
     """The final evaluation after `steps` with `demos` expert episodes (0 = none)."""
-    from rl_nav_tools.demonstrations import expert_transitions
+    from rl_nav_tools.learning.demonstrations import expert_transitions
     torch.set_num_threads(1)
     cfg = LearnerConfig(algorithm='sac', hidden=(128, 128), batch_size=256,
                         updates_per_step=0.42, learning_starts=2000, seed=0,
                         n_step=DEFAULTS['n_step'], gamma=DEFAULTS['gamma'],
-                        lr=DEFAULTS['learning_rate'], tau=DEFAULTS['tau'],
+                        learning_rate=DEFAULTS['learning_rate'], tau=DEFAULTS['tau'],
                         demo_fraction=DEFAULTS['demo_fraction'])
     records = list(expert_transitions(demos, seed=1000)) if demos else ()
     _, curve = train(cfg, steps, seed=0, eval_episodes=50, demonstrations=records)
@@ -54,7 +54,7 @@ def test_the_default_configuration_learns_and_demonstrations_lift_it():
     15k seeded steps, with and without make demo's demonstrations (200 expert episodes,
     the trainer's demo_fraction, 0.5), in two processes. Without them it must still reach
     held-out goals (20 % when written; one-step TD, the previous default, about 0 % at
-    20k: docs/LEARNING.md); with them it must reach a floor of 50 % and 10 points above
+    20k: docs/EXPERIMENTS.md); with them it must reach a floor of 50 % and 10 points above
     (72 % when written). At 20k steps, the budget before, they gave 42 % and 60 % (with
     demo_fraction 0.25)."""
     with two_processes() as pool:
@@ -75,8 +75,8 @@ def her_final_success(her_k: int, steps: int = HER_STEPS) -> float:
     obs = ObservationConfig(fov=HER_FOV)
     cfg = LearnerConfig(algorithm='sac', hidden=(128, 128), batch_size=256,
                         updates_per_step=0.42, learning_starts=2000, seed=0, n_step=1,
-                        gamma=DEFAULTS['gamma'], lr=DEFAULTS['learning_rate'],
-                        tau=DEFAULTS['tau'], her_k=her_k, task=task, observation=obs)
+                        gamma=DEFAULTS['gamma'], learning_rate=DEFAULTS['learning_rate'],
+                        tau=DEFAULTS['tau'], her_k=her_k)
     _, curve = train(cfg, steps, obs, seed=0, eval_episodes=50, task_cfg=task)
     return curve[-1]['success']
 
@@ -88,7 +88,7 @@ def test_her_reaches_sparse_reward_goals_that_sac_alone_does_not():
     24 % held-out success, SAC alone 0 % (at 20,000: 36 % against 0 %; with the full-circle
     sectors it was measured with, HER_FOV). (Measured too: at 30,000 steps 8 % against 0 %,
     so HER's policy is far from stable; with 5-step returns SAC alone reaches 36 % and HER
-    28 % at 30,000 steps: docs/LEARNING.md.) The two runs go to two processes."""
+    28 % at 30,000 steps: docs/EXPERIMENTS.md.) The two runs go to two processes."""
     with two_processes() as pool:
         with_her, without = pool.map(her_final_success, [4, 0])
     assert with_her >= HER_FLOOR and without < HER_FLOOR, (with_her, without)

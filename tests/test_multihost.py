@@ -1,5 +1,5 @@
 """Many actor hosts and one learner host over DDS, as Linux network namespaces on this
-machine (rl_nav_tools/multihost.py, netns.py): the real executables, ordinary discovery,
+machine (rl_nav_harness/multihost.py, netns.py): the real executables, ordinary discovery,
 and the faults a network has. Skips, saying why, only where namespaces cannot be made."""
 
 import os
@@ -10,9 +10,9 @@ from rosharness import wait_for
 
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_msgs.msg import EpisodeResult
-from rl_nav_tools.demonstrations import expert_transitions, write_bag
-from rl_nav_tools.multihost import Cluster, wait_until
-from rl_nav_tools.netns import root_counters, unavailable
+from rl_nav_tools.learning.demonstrations import expert_transitions, write_bag
+from rl_nav_harness.multihost import Cluster, wait_until
+from rl_nav_harness.netns import root_counters, unavailable
 
 pytestmark = [pytest.mark.ros, pytest.mark.alone]
 WHY = unavailable()
@@ -95,16 +95,27 @@ def test_actor_hosts_train_one_learner_host_through_link_faults(tmp_path, ros_pr
                     for h in cluster.actors}
         cluster.net.link('learner', up=False)
         cut = time.time()
-        time.sleep(5.0)
-        for host in cluster.actors:          # seen on the actor host itself, during the cut
-            clock = [r['sim_s'] for r in cluster.records(host, 'clock') if r['wall'] > cut]
-            # lockstep went on, faster than real time (sim s against the cut's 5 wall s)
-            assert clock and clock[-1] - clock[0] > 10.0, (host, clock)
-            phase(f'{host} stepped {clock[-1] - clock[0]:.0f} sim s during the cut')
-            during = [r for r in cluster.records(host, 'episode_results')
-                      if r['robot'].startswith(f'/{host}') and r['wall'] > cut + 1.0]
-            assert during, host
-            assert all(r['policy_version'] <= versions[host] for r in during)
+
+        def ended_during_cut(host):
+            return [r for r in cluster.records(host, 'episode_results')
+                    if r['robot'].startswith(f'/{host}') and r['wall'] > cut + 1.0]
+        # the cut lasts until every actor host, seen on itself, has ended an episode (an
+        # untrained policy in a slow session times out rather than reaching its goal), and
+        # at least 5 s: the probes write a host's clock once a wall second
+        wait_until(lambda: time.time() > cut + 5.0
+                   and all(ended_during_cut(h) for h in cluster.actors), 90.0,
+                   'an episode ended on every actor host during the cut')
+        cut_s = time.time() - cut
+        for host in cluster.actors:
+            clock = [(r['wall'], r['sim_s']) for r in cluster.records(host, 'clock')
+                     if r['wall'] > cut]
+            # lockstep went on, faster than real time (sim s against the same rows' wall s)
+            assert len(clock) >= 3, (host, cut_s, clock)
+            sim_s, wall_s = clock[-1][1] - clock[0][1], clock[-1][0] - clock[0][0]
+            assert sim_s > 1.5 * wall_s, (host, cut_s, clock)
+            phase(f'{host} stepped {sim_s:.0f} sim s in {wall_s:.0f} wall s of the cut')
+            during = ended_during_cut(host)
+            assert all(r['policy_version'] <= versions[host] for r in during), during
         cluster.net.link('learner', up=True)
         wait_until(lambda: cluster.last_stats()['gradient_steps'] > stats['gradient_steps']
                    + 200, 60.0, 'updates after the learner came back')

@@ -1,5 +1,6 @@
 """rl_nav_agent installs on a robot without the simulator: every one of its modules imports
-with rl_nav_sim, pymunk and gymnasium made unimportable; rl_nav_common needs neither torch."""
+with rl_nav_sim, pymunk and gymnasium made unimportable; rl_nav_common needs no torch (numpy
+only for grid_paths, the path search the simulators' expert and the agent's planner share)."""
 
 import subprocess
 import sys
@@ -32,8 +33,9 @@ BLOCKER = textwrap.dedent('''
 
 
 @pytest.mark.parametrize('package,blocked', [
-    ('rl_nav_agent', 'rl_nav_sim,rl_nav_tools,pymunk,gymnasium'),
-    ('rl_nav_common', 'rl_nav_sim,rl_nav_agent,rl_nav_tools,torch,pymunk,gymnasium,numpy'),
+    ('rl_nav_agent', 'rl_nav_sim,rl_nav_tools,rl_nav_harness,pymunk,gymnasium'),
+    ('rl_nav_tools', 'rl_nav_harness,websockets'),
+    ('rl_nav_common', 'rl_nav_sim,rl_nav_agent,rl_nav_tools,torch,pymunk,gymnasium'),
 ])
 def test_package_imports_without(package, blocked):
     result = subprocess.run([sys.executable, '-c', BLOCKER, package, blocked],

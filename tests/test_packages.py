@@ -61,7 +61,7 @@ def declared(package_dir):
 
 def test_all_packages_exist():
     assert {p.name for p in PACKAGES} == {'rl_nav_msgs', 'rl_nav_common', 'rl_nav_sim',
-                                          'rl_nav_agent', 'rl_nav_tools'}
+                                          'rl_nav_agent', 'rl_nav_tools', 'rl_nav_harness'}
 
 
 @pytest.mark.parametrize('package_dir', PACKAGES, ids=lambda p: p.name)
@@ -99,3 +99,33 @@ def test_ament_python_layout(package_dir):
     cfg = (package_dir / 'setup.cfg').read_text()
     assert f'script_dir=$base/lib/{name}' in cfg
     assert f'install_scripts=$base/lib/{name}' in cfg
+
+
+# rosdep key of each third-party Python module the packages import (exec_depend)
+PYTHON_KEYS = {'numpy': 'python3-numpy', 'yaml': 'python3-yaml', 'PIL': 'python3-pil',
+               'matplotlib': 'python3-matplotlib', 'torch': 'python3-torch-pip',
+               'gymnasium': 'python3-gymnasium-pip', 'foxglove': 'python3-foxglove-sdk-pip',
+               'rosbags': 'python3-rosbags-pip', 'websockets': 'python3-websockets-pip',
+               'optuna': 'python3-optuna-pip', 'pymunk': 'python3-pymunk-pip',
+               'tensorboard': 'python3-tensorboard-pip', 'onnx': 'python3-onnx-pip'}
+
+
+def runtime_modules(package_dir):
+    """Top-level modules imported by the package's installed code (not its test/)."""
+    code = package_dir / package_dir.name
+    return set(imported_top_level_modules(code))
+
+
+@pytest.mark.parametrize('package_dir', PYTHON_PACKAGES, ids=lambda p: p.name)
+def test_python_run_time_dependencies_are_declared_exactly(package_dir):
+    """Each third-party module the package's code imports has its exec_depend, and each
+    python3-* exec_depend is imported by that code: a robot install pulls in what the
+    package runs, no more."""
+    pkg = parse_package(str(package_dir / 'package.xml'))
+    declared_keys = {d.name for d in pkg.exec_depends if d.name.startswith('python3-')}
+    imported = runtime_modules(package_dir)
+    needed = {PYTHON_KEYS[m] for m in imported if m in PYTHON_KEYS}
+    assert needed - declared_keys == set(), \
+        f'{package_dir.name}: undeclared {needed - declared_keys}'
+    assert declared_keys - needed == set(), \
+        f'{package_dir.name}: declared but never imported {declared_keys - needed}'

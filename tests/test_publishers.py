@@ -65,7 +65,7 @@ def test_two_hosts_with_the_same_robot_name_are_not_a_gap_or_one_chain():
 def test_an_agent_refuses_weights_of_another_observation_layout(tmp_path):
     cfg = ObservationConfig()
     learner = make_learner(LearnerConfig(hidden=(8,)), cfg.dim, 2)
-    learner.observation_layout = ObservationConfig(sectors=21, time_feature=False).layout
+    learner.observation_layout = ObservationConfig(sectors=21).layout
     other = learner.new_policy_version()          # 26 inputs would fail on size; 25 do not
     policy = Policy(cfg.dim, 2)
     policy.layout = cfg.layout
@@ -136,24 +136,3 @@ def test_trainer_counts_each_publisher_and_keeps_one_layout(ros_probe, tmp_path)
     finally:
         assert trainer.stop() == 0
     assert "of observation layout 's21r3.5g10f6.2832t0'" in trainer.output()
-
-
-@pytest.mark.ros
-def test_a_her_trainer_refuses_observations_with_the_stall_feature(ros_probe, tmp_path):
-    """The stall feature depends on the episode's goal and history: relabelled toward
-    another goal it would be wrong, so a HER trainer learns none of those transitions."""
-    stall = ObservationConfig(stall_feature=True)
-    assert stall.dim == ObservationConfig().dim + 1 == 46 and stall.layout != LAYOUT
-    node = ros_probe.node
-    stats = []
-    node.create_subscription(TrainingStats, 'training_stats', stats.append, STREAM)
-    pub = node.create_publisher(TransitionBatch, 'transition_batches', STREAM)
-    trainer = small_trainer(node, tmp_path, '-p', 'her:=true')
-    try:
-        pub.publish(batch('hostA/agent', 0, 20, layout=stall.layout, dim=stall.dim))
-        s = wait_for(lambda: [s for s in list(stats) if s.transitions_dropped >= 20], 30.0,
-                     message='the batch taken')[-1]
-        assert s.env_steps == 0
-    finally:
-        assert trainer.stop() == 0
-    assert 'HER cannot relabel observations' in trainer.output()

@@ -1,4 +1,4 @@
-"""rl_nav_tools.report: the run's HTML page, opened in a real headless Chromium (Debian's
+"""rl_nav_tools.run.report: the run's HTML page, opened in a real headless Chromium (Debian's
 package, over the DevTools protocol): it renders with no console error, shows the figures
 of summary.json exactly, embeds its pictures and links to nothing outside itself."""
 
@@ -8,9 +8,13 @@ import pytest
 from pagecheck import check_page
 
 from rl_nav_agent.training.metrics import MetricsLog, plot_learning_curve
-from rl_nav_tools.report import main as report_main
-from rl_nav_tools.report import write_report
+from rl_nav_tools.run.report import main as report_main
+from rl_nav_tools.run.report import write_report
 
+CLEAN = {'value': 0.0, 'unit': '', 'success_rate': 0.97, 'collision_rate': 0.01,
+         'timeout_rate': 0.02, 'realistic': False}
+SLIP = {'value': 0.1, 'unit': 'of the command', 'success_rate': 0.93, 'collision_rate': 0.04,
+        'timeout_rate': 0.03, 'realistic': True}
 SUMMARY = {
     'world': 'random_obstacles', 'algorithm': 'sac', 'simulator': 'sim_node', 'seed': 3,
     'eval_simulator': 'sim_node', 'budget_s': 600.0, 'target_success': 0.95,
@@ -26,6 +30,9 @@ SUMMARY = {
     'unseen_worlds': {'maze': {'episodes': 100, 'success_rate': 0.58,
                                'collision_rate': 0.03, 'timeout_rate': 0.39}},
     'demo_args': {'name': 'r', 'seed': 3, 'hidden': '128,128'},
+    'robustness': {'episodes': 100, 'world': 'random_obstacles', 'realistic_levels_met': False,
+                   'levels': {sim: {'clean': {'0': CLEAN}, 'wheel_slip': {'0': SLIP}}
+                              for sim in ('sim_node', 'kinematic_sim')}},
 }
 
 
@@ -44,10 +51,11 @@ def test_report_shows_the_summarys_figures_in_a_real_browser(tmp_path):
     keys, headings = check_page(run, SUMMARY, tmp_path / 'report.png')
     for key in ('eval.success_rate', 'eval.collision_rate', 'cross_eval.success_rate',
                 'cross_eval.collision_rate', 'eval.spl', 'unseen_worlds.maze.success_rate',
-                'rolling_success_reached_s.80%', 'train_wall_s', 'env_steps'):
+                'rolling_success_reached_s.80%', 'train_wall_s', 'env_steps',
+                'robustness.levels.kinematic_sim.wheel_slip.0.collision_rate'):
         assert key in keys, key
     assert 'rolling_success_reached_s.95%' not in keys      # not reached: shown as '-'
-    assert any('not trained on' in h for h in headings)
+    assert any('not trained on' in h for h in headings) and 'Robustness' in headings
 
 
 def test_report_of_a_run_without_cross_or_unseen_evaluation(tmp_path):
@@ -68,5 +76,5 @@ def test_report_command_names_a_missing_run(tmp_path, capsys):
 
 @pytest.fixture(autouse=True)
 def _chromium_is_installed():
-    from rl_nav_tools.browser import find_chromium
+    from rl_nav_harness.browser import find_chromium
     assert find_chromium(), 'Chromium missing: scripts/setup_browser.sh installs it'

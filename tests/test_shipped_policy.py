@@ -14,7 +14,7 @@ from rl_nav_agent.core.policy import Policy
 from rl_nav_agent.core.policy_file import load_policy
 from rl_nav_common.episodes import eval_seeds
 from rl_nav_msgs.msg import EpisodeResult
-from rl_nav_tools.core_training import evaluate
+from rl_nav_tools.learning.core_training import evaluate
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CARD = json.loads((ROOT / 'policies' / 'expected.json').read_text())
@@ -40,9 +40,7 @@ def test_the_shipped_policy_is_as_good_as_its_model_card():
 
 
 @pytest.mark.ros
-@pytest.mark.parametrize('inference', ['numpy', 'torch'])
-def test_agent_node_drives_with_the_policy_file_alone(ros_processes, ros_probe, tmp_path,
-                                                      inference):
+def test_agent_node_drives_with_the_policy_file_alone(ros_processes, ros_probe, tmp_path):
     results = []
     ros_probe.node.create_subscription(
         EpisodeResult, 'episode_results', results.append,
@@ -50,11 +48,14 @@ def test_agent_node_drives_with_the_policy_file_alone(ros_processes, ros_probe, 
     ros_processes('rl_nav_sim', 'sim_node')
     seeds = eval_seeds(3)
     agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
-        '-p', f'policy_file:={POLICY}', '-p', 'mode:=evaluate', '-p', 'episodes:=3',
-        '-p', f"episode_seeds:=[{','.join(map(str, seeds))}]", '-p', f'inference:={inference}'])
+        '-p', f'policy_file:={POLICY}', '-p', 'episodes:=3',    # mode auto: evaluate
+        '-p', f"episode_seeds:=[{','.join(map(str, seeds))}]"])
     assert agent.wait(timeout=120) == 0, agent.output()       # finished its episodes
     assert f'policy from {POLICY}' in agent.output()
-    assert f'{inference} inference' in agent.output()
+    assert 'numpy inference' in agent.output() and 'evaluate: 1 robot(s)' in agent.output()
+    for k in (1, 2, 3):                                   # an outcome line per episode
+        assert f'episode {k}: ' in agent.output(), agent.output()
+    assert 'transition' not in agent.output().lower()     # nothing held for a trainer
     wait_for(lambda: len(results) == 3, 10.0, message='three episode results')
     assert sorted(r.world_seed for r in results) == sorted(seeds)
     assert sum(r.outcome == EpisodeResult.OUTCOME_GOAL_REACHED for r in results) >= 2

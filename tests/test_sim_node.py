@@ -174,7 +174,7 @@ def _pose2d(x, y, theta):
 
 
 def test_twist_stamped_commands_when_configured(sim, ros_probe):
-    sim(*EMPTY, '-p', 'cmd_vel_stamped:=true')
+    sim(*EMPTY, '-p', 'cmd_vel_type:=twist_stamped')
     client = SimClient(ros_probe, stamped=True)
     client.wait_ready()
     res = client.reset(use_start=True, start=_pose2d(2.0, 4.0, 0.0), use_goal=True)

@@ -1,8 +1,8 @@
-"""The demo's early-stop rule (rl_nav_tools.stop_rule), a pure core."""
+"""The demo's early-stop rule (rl_nav_tools.run.stop_rule), a pure core."""
 
 import pytest
 
-from rl_nav_tools.stop_rule import StopRule
+from rl_nav_tools.run.stop_rule import StopRule
 
 
 def test_one_window_is_the_old_rule():

@@ -1,4 +1,4 @@
-"""The demo's validation gate (rl_nav_tools.stop_validation): the latest weights checked
+"""The demo's validation gate (rl_nav_tools.run.stop_validation): the latest weights checked
 with their mean action on validation seeds before an early stop, in the simulator core."""
 
 import dataclasses
@@ -12,7 +12,7 @@ from rl_nav_agent.core.task import TaskConfig
 from rl_nav_agent.core.weights import WeightsError
 from rl_nav_common.episodes import (EVAL_SEEDS, EVAL_SEED_BASE, VALIDATION_EPISODES,
                                     validation_seeds)
-from rl_nav_tools.stop_validation import ValidationGate
+from rl_nav_tools.run.stop_validation import ValidationGate
 
 SHIPPED = pathlib.Path(__file__).resolve().parents[1] / 'policies' / 'sac_random_obstacles.npz'
 

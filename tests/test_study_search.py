@@ -5,7 +5,7 @@ import optuna
 
 from rl_nav_agent.nodes.trainer_params import PARAMS
 from rl_nav_common.param_table import defaults
-from rl_nav_tools.study.search import sampler_settings, space
+from rl_nav_tools.learning.study.search import sampler_settings, space
 
 
 def first_points(algorithm: str, trials: int) -> list[dict]:
@@ -38,12 +38,15 @@ def test_short_searches_still_get_tpe_trials():
 
 
 def test_sparse_variants_penalise_a_collision_more_than_never_arriving():
-    from rl_nav_tools.study.runs import SPARSE_COLLISION_PENALTY, Variant, trainer_params
-    dense = trainer_params(Variant('sac', False, 'dense'))
-    sparse = trainer_params(Variant('sac', True, 'sparse'))
-    assert dense['collision_penalty'] == defaults(PARAMS)['collision_penalty']
-    # HER relabels with the penalty the agent gives (the trainer's copy of it), at least the
-    # discounted cost of never arriving at the trainer's default discount
-    assert sparse['collision_penalty'] == SPARSE_COLLISION_PENALTY
+    from rl_nav_agent.nodes.agent_params import PARAMS as AGENT
+    from rl_nav_tools.learning.study.runs import (SPARSE_COLLISION_PENALTY, Variant,
+                                                  agent_params, trainer_params)
+    dense = agent_params(Variant('sac', False, 'dense'))
+    sparse = agent_params(Variant('sac', True, 'sparse'))
+    assert dense['collision_penalty'] == defaults(AGENT)['collision_penalty']
+    # the agent's penalty (HER relabels with the reward layout its transitions carry), at
+    # least the discounted cost of never arriving at the trainer's default discount
+    assert sparse['collision_penalty'] == SPARSE_COLLISION_PENALTY and sparse['reward'] == 'sparse'
     assert SPARSE_COLLISION_PENALTY >= 1.0 / (1.0 - defaults(PARAMS)['gamma']) - 1e-6
-    assert sparse['n_step'] == 1 and sparse['reward'] == 'sparse'
+    assert trainer_params(Variant('sac', True, 'sparse'))['n_step'] == 1
+    assert trainer_params(Variant('sac', False, 'dense'))['n_step'] == defaults(PARAMS)['n_step']

@@ -1,7 +1,7 @@
 """benchmarks/time_to_skill.py (make bench-skill), the short version: its SB3 half trains for
 a few seconds, keeps policies on its clock, evaluates them in worker processes exactly as in
 this one, and reports the first time each success mark is reached. The figures themselves
-come from the full run (docs/LEARNING.md), not from a test."""
+come from the full run (docs/EXPERIMENTS.md), not from a test."""
 
 import argparse
 import json
@@ -27,7 +27,7 @@ def test_time_to_marks_is_the_first_point_at_or_over_each_mark():
 def test_a_policy_scores_the_same_in_a_worker_process_as_here():
     import torch
     from stable_baselines3 import SAC
-    from rl_nav_tools.gym_task import NavTaskEnv
+    from rl_nav_tools.learning.gym_task import NavTaskEnv
     torch.manual_seed(3)
     args = argparse.Namespace(eval_episodes=3, demo_args='', eval_workers=2)
     configs = time_to_skill.demo_configs(args)

@@ -14,5 +14,6 @@ setup(
     entry_points={'console_scripts': [
         'agent_node = rl_nav_agent.nodes.agent_node:main',
         'trainer_node = rl_nav_agent.nodes.trainer_node:main',
+        'planner_node = rl_nav_agent.nodes.planner_node:main',
     ]},
 )

@@ -21,9 +21,8 @@
   <exec_depend>python3-foxglove-sdk-pip</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-torch-pip</exec_depend>
-  <exec_depend>python3-rosbags-pip</exec_depend>
-  <exec_depend>python3-websockets-pip</exec_depend>
   <exec_depend>python3-optuna-pip</exec_depend>
+  <exec_depend>python3-onnx-pip</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
@@ -37,6 +36,7 @@
   <test_depend>python3-flake8</test_depend>
   <test_depend>python3-protobuf-pip</test_depend>
   <test_depend>python3-stable-baselines3-pip</test_depend>
+  <test_depend>python3-onnxruntime-pip</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

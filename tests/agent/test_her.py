@@ -2,16 +2,17 @@
 recomputed, collisions kept terminal, the future strategy, the check against the agent's own
 computation, and the learner storing k relabelled copies per transition."""
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
-from rl_nav_agent.core.her import HerStep, HindsightRelabeller, agrees, relabel
+from rl_nav_agent.core.her import HerStep, HindsightRelabeller, agrees, configs, relabel
 from rl_nav_agent.core.observation import ObservationConfig, build_observation, goal_features
-from rl_nav_agent.core.task import TaskConfig
+from rl_nav_agent.core.task import TaskConfig, parse_reward_layout
 from rl_nav_agent.training.learner import LearnerConfig, make_learner
-from rl_nav_tools.nav_task import NavTask
+from rl_nav_tools.learning.nav_task import NavTask
 
 OBS = ObservationConfig()
 SPARSE = TaskConfig(reward='sparse')
@@ -28,13 +29,13 @@ def step_toward(goal, pose, next_pose, task=TaskConfig(), terminated=False, rewa
         reward = (0.0 if d1 <= task.goal_tolerance else -1.0) if task.reward == 'sparse' \
             else d0 - d1 - task.step_cost
     return HerStep(obs, np.array([0.3, 0.4], np.float32), reward, nxt, terminated, pose,
-                   next_pose, goal)
+                   next_pose, goal, OBS, task)
 
 
 def test_relabelling_toward_the_reached_position_recomputes_observation_and_reward():
-    step = step_toward((5.0, 5.0), (0.0, 0.0, 0.0), (0.4, 0.0, 0.1))
     for task, reached_reward in ((TaskConfig(), 0.4 - 0.01 + 10.0), (SPARSE, 0.0)):
-        obs, nxt, reward, terminated = relabel(step, (0.4, 0.0), task, OBS)
+        step = step_toward((5.0, 5.0), (0.0, 0.0, 0.0), (0.4, 0.0, 0.1), task)
+        obs, nxt, reward, terminated = relabel(step, (0.4, 0.0))
         assert terminated and reward == pytest.approx(reached_reward)
         # only the goal part changes: the sectors and the previous action stay
         np.testing.assert_array_equal(obs[:OBS.sectors], step.obs[:OBS.sectors])
@@ -44,9 +45,10 @@ def test_relabelling_toward_the_reached_position_recomputes_observation_and_rewa
         np.testing.assert_allclose(nxt[OBS.sectors:OBS.sectors + 3],
                                    goal_features((0.4, 0.0, 0.1), (0.4, 0.0), OBS), atol=1e-6)
     # a goal not reached: sparse -1, dense the progress toward it, not terminal
-    _, _, reward, terminated = relabel(step, (0.0, 3.0), SPARSE, OBS)
+    _, _, reward, terminated = relabel(step, (0.0, 3.0))
     assert reward == -1.0 and not terminated
-    _, _, reward, _ = relabel(step, (3.0, 0.0), TaskConfig(), OBS)
+    _, _, reward, _ = relabel(step_toward((5.0, 5.0), (0.0, 0.0, 0.0), (0.4, 0.0, 0.1)),
+                              (3.0, 0.0))
     assert reward == pytest.approx(3.0 - 2.6 - 0.01)
 
 
@@ -54,16 +56,16 @@ def test_a_collision_stays_terminal_whatever_the_goal():
     crash = step_toward((5.0, 5.0), (0.0, 0.0, 0.0), (0.2, 0.0, 0.0), SPARSE, terminated=True,
                         reward=-1.0 - 10.0)
     for goal in ((3.0, 3.0), (-2.0, 1.0)):
-        _, _, reward, terminated = relabel(crash, goal, SPARSE, OBS)
+        _, _, reward, terminated = relabel(crash, goal)
         assert terminated and reward == -1.0 - 10.0
     # a goal reached by the very step that also touched something counts as reached, as in
     # the agent's own evaluate_step
-    _, _, reward, terminated = relabel(crash, (0.2, 0.0), SPARSE, OBS)
+    _, _, reward, terminated = relabel(crash, (0.2, 0.0))
     assert terminated and reward == 0.0
 
 
 def test_future_strategy_relabels_k_times_toward_later_positions_at_the_episode_end():
-    her = HindsightRelabeller(3, SPARSE, OBS, seed=1)
+    her = HindsightRelabeller(3, seed=1)
     goal = (4.0, 0.0)
     poses = [(0.1 * t, 0.0, 0.0) for t in range(6)]
     out = []
@@ -89,7 +91,8 @@ def test_future_strategy_relabels_k_times_toward_later_positions_at_the_episode_
 
 def test_the_relabeller_checks_itself_against_the_agents_transitions():
     """Transitions the agent's own Episode code produces (NavTask) are recomputed exactly
-    for their original goal; a trainer with another goal_reward or sector count is told."""
+    for their original goal with the layouts the agent stamps them with; layouts that do not
+    describe them (another reward, another sector count) are told."""
     env = NavTask(seed=3, task_cfg=SPARSE)
     env.reset(seed=5)
     rng = np.random.default_rng(0)
@@ -98,31 +101,53 @@ def test_the_relabeller_checks_itself_against_the_agents_transitions():
         _, _, term, trunc, _ = env.step(rng.uniform(-1, 1, 2))
         tr = env.transitions[0]
         steps.append(HerStep(tr.observation, tr.action, tr.reward, tr.next_observation,
-                             tr.terminated, tr.pose, tr.next_pose, tr.goal))
+                             tr.terminated, tr.pose, tr.next_pose, tr.goal,
+                             *configs(OBS.layout, SPARSE.reward_layout)))
         if term or trunc:
             env.reset()
-    assert all(agrees(s, SPARSE, OBS) is None for s in steps)
-    why = agrees(steps[0], TaskConfig(), OBS)                 # dense against sparse
-    assert 'reward' in why
-    assert 'goal features' in agrees(steps[0], SPARSE, ObservationConfig(sectors=12))
+    assert all(agrees(s) is None for s in steps)
+    why = agrees(dataclasses.replace(steps[0], task=TaskConfig()))    # dense against sparse
+    assert 'reward' in why and 'dense:' in why
+    assert 'goal features' in agrees(dataclasses.replace(steps[0],
+                                                         obs_cfg=ObservationConfig(sectors=12)))
     # the relabeller checks the first and the last step of each episode, not every step
-    dense = HindsightRelabeller(2, TaskConfig(), OBS)
+    dense = HindsightRelabeller(2)
     for t, s in enumerate(steps[:10]):
-        dense.add('robot_0', 1, s, t == 9)
+        dense.add('robot_0', 1, dataclasses.replace(s, task=TaskConfig()), t == 9)
     assert dense.mismatches == 2 and 'reward' in dense.first_mismatch
 
 
 def test_an_off_policy_learner_stores_k_relabelled_copies_per_transition():
-    cfg = LearnerConfig(algorithm='sac', hidden=(8,), her_k=2, task=SPARSE, n_step=1)
+    cfg = LearnerConfig(algorithm='sac', hidden=(8,), her_k=2, n_step=1)
     learner = make_learner(cfg, OBS.dim, 2)
     goal, poses = (4.0, 0.0), [(0.1 * t, 0.0, 0.0) for t in range(11)]
+    layouts = (OBS.layout, SPARSE.reward_layout)
     for t in range(10):
         s = step_toward(goal, poses[t], poses[t + 1], SPARSE)
         assert learner.add('robot_0', t, s.obs, s.act, s.reward, s.next_obs, False, t == 9,
-                           0, math.nan, (3, s.pose, s.next_pose, s.goal))
+                           0, math.nan, (3, s.pose, s.next_pose, s.goal, *layouts))
     assert learner.env_steps == 10 and len(learner.buffer) == 10 + 2 * 10
+    assert learner.her.mismatches == 0 and learner.her.unlabelled == 0
     # a transition without usable poses is learned from as it is, not relabelled
     s = step_toward(goal, poses[0], poses[1], SPARSE)
     learner.add('robot_1', 0, s.obs, s.act, s.reward, s.next_obs, False, True, 0, math.nan,
-                (0, (math.nan, 0.0, 0.0), s.next_pose, s.goal))
+                (0, (math.nan, 0.0, 0.0), s.next_pose, s.goal, *layouts))
     assert len(learner.buffer) == 31
+    # ... and so is one without a reward layout (a bag from before the field), counted
+    learner.add('robot_2', 0, s.obs, s.act, s.reward, s.next_obs, False, True, 0, math.nan,
+                (0, s.pose, s.next_pose, s.goal, OBS.layout, ''))
+    assert len(learner.buffer) == 32 and learner.her.unlabelled == 1
+    assert learner.her.first_unlabelled == 'no reward_layout'
+
+
+def test_reward_layouts_round_trip_and_bad_ones_are_refused_with_the_string():
+    for task in (TaskConfig(), SPARSE, TaskConfig(goal_tolerance=0.25, step_cost=1e-5,
+                                                  progress_weight=-2.0)):
+        back = parse_reward_layout(task.reward_layout)
+        assert back.reward_layout == task.reward_layout and back.reward == task.reward
+        assert back.step_cost == task.step_cost and back.goal_tolerance == task.goal_tolerance
+    assert TaskConfig().reward_layout == 'dense:t0.3p1g10c10s0.01'
+    for bad in ('', 'dense', 'dense:t0.3p1g10c10', 'dense:tnanp1g10c10s0.01',
+                'other:t0.3p1g10c10s0.01', 'dense:txp1g10c10s0.01'):
+        with pytest.raises(ValueError, match='not a reward layout'):
+            parse_reward_layout(bad)

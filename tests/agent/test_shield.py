@@ -10,7 +10,7 @@ from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.shield import arc, scan_points, shield_command, stopping_distance
 from rl_nav_agent.core.task import TaskConfig, shielded_command
 from rl_nav_common.episodes import eval_seeds
-from rl_nav_tools.nav_task import NavTask
+from rl_nav_tools.learning.nav_task import NavTask
 
 RADIUS, DECEL, REACT = 0.2, 2.5, 0.1
 
@@ -71,9 +71,9 @@ def test_turning_into_an_obstacle_is_cut_turning_away_is_not():
 
 def test_off_by_default_and_shielded_command_uses_the_task_mapping():
     ahead = wall(0.25, -1, 0.25, 1)
-    assert shielded_command(TaskConfig(), [1.0, 0.0], ahead) == (0.5, 0.0, 0.0)
-    v, w, cut = shielded_command(TaskConfig(shield_radius=RADIUS), [1.0, 0.5], ahead)
-    assert v < 0.5 and w == 1.0 and cut == pytest.approx(1.0 - v / 0.5)
+    assert shielded_command(TaskConfig(), [1.0, 0.0], ahead) == (0.5, 0.0)
+    v, w = shielded_command(TaskConfig(shield_radius=RADIUS), [1.0, 0.5], ahead)
+    assert 0.0 <= v < 0.5 and w == 1.0
 
 
 @pytest.mark.parametrize('kwargs', [{'shield_radius': -0.1}, {'shield_radius': math.nan},

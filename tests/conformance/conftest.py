@@ -29,8 +29,10 @@ def _builtin():
     return [
         ('sim_node', [str(executable('rl_nav_sim', 'sim_node')), '--ros-args', *fast],
          set(OPTIONAL)),
+        # and the other cmd_vel type the contract allows: the suite checks both
         ('kinematic_sim', [str(executable('rl_nav_sim', 'kinematic_sim')), '--ros-args',
-                           *fast, '-p', 'publish_contact:=true'], set(OPTIONAL)),
+                           *fast, '-p', 'publish_contact:=true',
+                           '-p', 'cmd_vel_type:=twist_stamped'], set(OPTIONAL)),
     ]
 
 

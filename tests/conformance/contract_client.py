@@ -9,7 +9,7 @@ import math
 import threading
 import time
 
-from geometry_msgs.msg import PoseStamped, Twist
+from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.qos import (DurabilityPolicy, QoSProfile, ReliabilityPolicy,
                        qos_profile_sensor_data)
@@ -22,7 +22,8 @@ from rl_nav_msgs.msg import Contact
 from rl_nav_msgs.srv import ResetEpisode
 
 TYPES = {'scan': 'sensor_msgs/msg/LaserScan', 'odom': 'nav_msgs/msg/Odometry',
-         'cmd_vel': 'geometry_msgs/msg/Twist', 'contact': 'rl_nav_msgs/msg/Contact',
+         'cmd_vel': ('geometry_msgs/msg/Twist', 'geometry_msgs/msg/TwistStamped'),
+         'contact': 'rl_nav_msgs/msg/Contact',
          'goal_pose': 'geometry_msgs/msg/PoseStamped', 'clock': 'rosgraph_msgs/msg/Clock',
          'reset': 'rl_nav_msgs/srv/ResetEpisode'}
 RELIABLE = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
@@ -57,7 +58,10 @@ class ContractClient:
         self.info['cmd_vel'] = self._subscriber('cmd_vel')
         self.info['reset'] = self._service_type()
         self.sensor_qos = self._matching(self.info['scan'])
-        self.cmd_pub = node.create_publisher(Twist, self.name('cmd_vel'), 10)
+        # either type the contract allows (a simulator's cmd_vel_type), as it subscribes
+        self.stamped = self.info['cmd_vel'].topic_type == 'geometry_msgs/msg/TwistStamped'
+        self.cmd_pub = node.create_publisher(TwistStamped if self.stamped else Twist,
+                                             self.name('cmd_vel'), 10)
         node.create_subscription(LaserScan, self.name('scan'), self._on_scan,
                                  self.sensor_qos)
         node.create_subscription(Odometry, self.name('odom'), self._keep(self.odoms),
@@ -138,8 +142,15 @@ class ContractClient:
                 self.command(*command)
 
     def command(self, v: float, w: float = 0.0):
-        msg = Twist()
-        msg.linear.x, msg.angular.z = float(v), float(w)
+        if self.stamped:
+            msg = TwistStamped()
+            scan = self.scans[-1] if self.scans else None    # (no lock: may be held)
+            if scan is not None:
+                msg.header.stamp = scan.header.stamp
+            twist = msg.twist
+        else:
+            msg = twist = Twist()
+        twist.linear.x, twist.angular.z = float(v), float(w)
         self.cmd_pub.publish(msg)
         self.commands_sent += 1
 

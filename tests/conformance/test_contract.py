@@ -47,9 +47,9 @@ def test_required_topics_have_the_contract_types(sim):
     for part in ('scan', 'odom'):
         assert sim.info[part].topic_type == TYPES[part], \
             f'{sim.name(part)} is {sim.info[part].topic_type}, must be {TYPES[part]}'
-    assert sim.info['cmd_vel'].topic_type == TYPES['cmd_vel'], \
+    assert sim.info['cmd_vel'].topic_type in TYPES['cmd_vel'], \
         f"{sim.name('cmd_vel')} is subscribed as {sim.info['cmd_vel'].topic_type}, must " \
-        f"be {TYPES['cmd_vel']}"
+        f"be one of {TYPES['cmd_vel']}"
     for part in ('scan', 'odom'):
         qos = sim.info[part].qos_profile
         assert qos.reliability in (ReliabilityPolicy.RELIABLE, ReliabilityPolicy.BEST_EFFORT)

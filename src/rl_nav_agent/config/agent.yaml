@@ -1,35 +1,29 @@
 # Defaults of every agent_node parameter (--ros-args --params-file config/agent.yaml);
-# tests/agent/test_config_files.py keeps them equal to the node's table.
+# src/rl_nav_agent/test/test_config_files.py keeps them equal to the node's table.
 /**:
   ros__parameters:
     robots: [""]
-    mode: "train"
+    mode: "auto"
     seed: 0
-    inference: "numpy"
     publisher_id: ""
     episodes: 0
     episode_seeds: [0]
-    replay_failed: 0.0
-    replay_pool: 100
-    replay_max: 4
     use_reset: true
     goal_source: "auto"
     fixed_goal: [0.0, 0.0]
+    plan_lookahead: 1.5
+    plan_timeout: 0.0
     sensor_qos: "reliable"
+    cmd_vel_type: "twist"
     sync: "stamp"
     max_odom_age: 0.1
     warn_period: 5.0
-    max_pending_steps: 20
     use_contact: "auto"
     sectors: 20
     sector_fov: 4.71238898038469
     max_range: 3.5
     max_goal_distance: 10.0
-    time_feature: false
     scan_history: 0
-    stall_feature: false
-    stall_margin: 0.1
-    sector_encoding: linear
     passage_radius: 0.2
     goal_tolerance: 0.3
     progress_weight: 1.0
@@ -40,14 +34,11 @@
     max_steps: 400
     collision_distance: 0.2
     max_linear_velocity: 0.5
-    min_linear_velocity: 0.0
     max_angular_velocity: 2.0
-    proximity_penalty: 0.0
-    proximity_distance: 0.35
     shield_radius: 0.0
     shield_deceleration: 2.5
     shield_reaction_time: 0.1
-    shield_penalty: 0.0
+    footprint_margin: 0.0
     transition_batch: 16
     transition_queue_depth: 1000
     transition_readers: 1

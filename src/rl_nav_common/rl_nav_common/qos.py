@@ -12,6 +12,9 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 # cmd_vel into a simulator: only the newest command matters.
 COMMAND = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
+# plan into the agent: the newest global plan; volatile, so that planners publishing it
+# volatile or transient local (planner_node: LATCHED) both match.
+PLAN = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
 
 
 def sensor_qos(name: str) -> QoSProfile:

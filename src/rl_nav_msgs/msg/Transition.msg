@@ -16,6 +16,8 @@ uint64 sequence            # per (publisher, robot) message counter, +1 per mess
 
 string observation_layout  # ObservationConfig.layout of the agent, e.g. "s20r3.5g10f6.2832t0"
                            # (empty: unknown); the trainer keeps one layout per run
+string reward_layout       # TaskConfig.reward_layout of the agent, e.g.
+                           # "dense:t0.3p1g10c10s0.01" (empty: unknown): HER relabels with it
 float32[] observation      # s_t, unitless (normalised features)
 float32[] action           # a_t in the policy's action space, each component in [-1, 1]
 float32 reward             # r_{t+1}, unitless

@@ -1,5 +1,5 @@
 # Defaults of every kinematic_sim parameter (ros2 run rl_nav_sim kinematic_sim --ros-args
-# --params-file config/kinematic_sim.yaml). tests/sim/test_kinematic.py keeps them equal to the node.
+# --params-file config/kinematic_sim.yaml). src/rl_nav_sim/test/test_kinematic.py keeps them equal to the node.
 /**:
   ros__parameters:
     world: "random_obstacles"
@@ -24,8 +24,20 @@
     lidar_noise_std: 0.01
     publish_map: true
     map_resolution: 0.05
+    lidar_noise_fraction: 0.0
+    lidar_dropout: 0.0
+    lidar_yaw_error: 0.0
+    lidar_offset_error: [0.0, 0.0]
+    command_latency: 0
+    period_jitter: 0.0
+    odom_lag: 0
+    acceleration_limit: 0.0
+    wheel_slip: 0.0
+    odom_drift_heading: 0.0
+    odom_drift_scale: 0.0
     lidar_x_offset: 0.0
     sensor_qos: "reliable"
+    cmd_vel_type: "twist"
     publish_contact: false
     odom_frame: "odom"
     base_frame: "base_footprint"

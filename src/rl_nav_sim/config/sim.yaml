@@ -16,7 +16,7 @@
     real_time_factor: 1.0
     lockstep_timeout: 0.5
     cmd_timeout: 0.5
-    cmd_vel_stamped: false
+    cmd_vel_type: "twist"
     robot_radius: 0.18
     wheel_base: 0.16
     max_linear_velocity: 0.5
@@ -31,6 +31,17 @@
     lidar_noise_std: 0.0
     publish_map: true
     map_resolution: 0.05
+    lidar_noise_fraction: 0.0
+    lidar_dropout: 0.0
+    lidar_yaw_error: 0.0
+    lidar_offset_error: [0.0, 0.0]
+    command_latency: 0
+    period_jitter: 0.0
+    odom_lag: 0
+    acceleration_limit: 0.0
+    wheel_slip: 0.0
+    odom_drift_heading: 0.0
+    odom_drift_scale: 0.0
     odom_frame: "odom"
     base_frame: "base_link"
     laser_frame: "laser"

@@ -147,14 +147,11 @@ class QNetwork(nn.Module):
 
 class TwinQ(nn.Module):
     """Two Q networks evaluated as one batched network (stacked weights, torch.baddbmm):
-    the same functions as two QNetworks at about half the per-call overhead.
-    layer_norm: every hidden layer's pre-activations normalised over its features, with a
-    gain and bias per network (the critics of DroQ and RLPD)."""
+    the same functions as two QNetworks at about half the per-call overhead."""
 
-    def __init__(self, obs_dim, act_dim, hidden=(256, 256), activation='relu', n=2, out=1,
-                 layer_norm: bool = False):
+    def __init__(self, obs_dim, act_dim, hidden=(256, 256), activation='relu', n=2):
         super().__init__()
-        sizes = [obs_dim + act_dim, *hidden, out]
+        sizes = [obs_dim + act_dim, *hidden, 1]
         self.weights = nn.ParameterList()
         self.biases = nn.ParameterList()
         for fan_in, fan_out in zip(sizes[:-1], sizes[1:]):
@@ -162,70 +159,17 @@ class TwinQ(nn.Module):
             self.weights.append(nn.Parameter(torch.empty(n, fan_in, fan_out).uniform_(
                 -bound, bound)))
             self.biases.append(nn.Parameter(torch.empty(n, 1, fan_out).uniform_(-bound, bound)))
-        self.norm_gains = nn.ParameterList(
-            nn.Parameter(torch.ones(n, 1, width)) for width in hidden) if layer_norm else None
-        self.norm_biases = nn.ParameterList(
-            nn.Parameter(torch.zeros(n, 1, width)) for width in hidden) if layer_norm else None
         self.act = ACTIVATIONS[activation]()
-        self.n, self.out = n, out
+        self.n = n
 
     def forward(self, obs, act):
-        """(n, batch) Q values; with out > 1, (n, batch, out) (TQC's quantiles)."""
+        """(n, batch) Q values."""
         x = torch.cat([obs, act], dim=-1).unsqueeze(0).expand(self.n, -1, -1)
         last = len(self.weights) - 1
         for i, (w, b) in enumerate(zip(self.weights, self.biases)):
             x = torch.baddbmm(b, x, w)
             if i < last:
-                if self.norm_gains is not None:
-                    x = torch.addcmul(self.norm_biases[i], F.layer_norm(x, x.shape[-1:]),
-                                      self.norm_gains[i])
                 x = self.act(x)
-        return x.squeeze(-1) if self.out == 1 else x
-
-
-class StackedBatchNorm(nn.Module):
-    """Batch normalisation of (n, batch, features) activations, each of the n stacked
-    networks over its own batch: per-(network, feature) batch statistics in training, the
-    running ones (momentum 0.01, as CrossQ's reference implementation) in evaluation."""
-
-    def __init__(self, n: int, features: int, momentum: float = 0.01, eps: float = 1e-3):
-        super().__init__()
-        self.weight = nn.Parameter(torch.ones(n, 1, features))
-        self.bias = nn.Parameter(torch.zeros(n, 1, features))
-        self.register_buffer('running_mean', torch.zeros(n, 1, features))
-        self.register_buffer('running_var', torch.ones(n, 1, features))
-        self.momentum, self.eps = momentum, eps
-
-    def forward(self, x):
-        if self.training:
-            mean = x.mean(1, keepdim=True)
-            var = x.var(1, keepdim=True, unbiased=False)
-            with torch.no_grad():
-                rows = x.shape[1]
-                self.running_mean.lerp_(mean, self.momentum)
-                self.running_var.lerp_(var * rows / max(rows - 1, 1), self.momentum)
-        else:
-            mean, var = self.running_mean, self.running_var
-        return (x - mean) * torch.rsqrt(var + self.eps) * self.weight + self.bias
-
-
-class BatchNormTwinQ(TwinQ):
-    """TwinQ with batch normalisation of its input and of every hidden layer before the
-    activation: CrossQ's critic (Bhatt et al. 2024), which needs no target network when
-    (s, a) and (s', a') go through it as one batch (SAC with crossq)."""
-
-    def __init__(self, obs_dim, act_dim, hidden=(256, 256), activation='relu', n=2):
-        super().__init__(obs_dim, act_dim, hidden, activation, n)
-        sizes = [obs_dim + act_dim, *hidden]
-        self.norms = nn.ModuleList(StackedBatchNorm(n, f) for f in sizes)
-
-    def forward(self, obs, act):
-        x = self.norms[0](torch.cat([obs, act], dim=-1).unsqueeze(0).expand(self.n, -1, -1))
-        last = len(self.weights) - 1
-        for i, (w, b) in enumerate(zip(self.weights, self.biases)):
-            x = torch.baddbmm(b, x, w)
-            if i < last:
-                x = self.act(self.norms[i + 1](x))
         return x.squeeze(-1)
 
 

@@ -22,15 +22,14 @@ class NStep:
         self.last_sequence = None
 
     def add(self, sequence: int, obs, act, reward: float, next_obs, terminated: bool,
-            truncated: bool, label=None) -> list:
+            truncated: bool) -> list:
         """The transitions ready to store, each (obs, act, R, next_obs, terminated,
-        discount, label), oldest first; label: anything that belongs to this step's obs
-        (the expert's action there), handed back with the transition that starts here."""
+        discount), oldest first."""
         out = []
         if self.last_sequence is not None and sequence != self.last_sequence + 1:
             out += self.flush()                 # a gap: the chain is broken
         self.last_sequence = sequence
-        self.window.append((obs, act, float(reward), next_obs, bool(terminated), label))
+        self.window.append((obs, act, float(reward), next_obs, bool(terminated)))
         if terminated or truncated:
             out += self.flush()
         elif len(self.window) == self.n:
@@ -47,11 +46,11 @@ class NStep:
         return out
 
     def _head(self):
-        obs, act, label = self.window[0][0], self.window[0][1], self.window[0][5]
+        obs, act = self.window[0][0], self.window[0][1]
         ret, discount = 0.0, 1.0
-        for _, _, reward, next_obs, terminated, _ in self.window:
+        for _, _, reward, next_obs, terminated in self.window:
             ret += discount * reward
             discount *= self.gamma
             if terminated:
                 break
-        return obs, act, ret, next_obs, terminated, discount, label
+        return obs, act, ret, next_obs, terminated, discount

@@ -1,9 +1,7 @@
 """Replay buffer for off-policy learners: a fixed-size ring of transitions in numpy.
 
 Each transition carries the discount of its bootstrap, gamma^m for a transition that sums
-m rewards (n-step returns, nstep.py; m = 1 otherwise), so one buffer holds both. With
-`labels`, each also carries an expert's action for its first state (`expert_act`; NaN where
-none was given), for the learner's expert-label loss (algorithms/expert_labels.py).
+m rewards (n-step returns, nstep.py; m = 1 otherwise), so one buffer holds both.
 """
 
 from __future__ import annotations
@@ -26,7 +24,7 @@ def _committed(shape) -> np.ndarray:
 
 class ReplayBuffer:
     def __init__(self, obs_dim: int, act_dim: int, capacity: int, seed: int = 0,
-                 gamma: float = 0.99, labels: bool = False):
+                 gamma: float = 0.99):
         if capacity < 1:
             raise ValueError(f'replay capacity must be >= 1, got {capacity}')
         self.capacity = capacity
@@ -40,9 +38,6 @@ class ReplayBuffer:
         self.terminated = _committed(capacity)
         self.discount = np.full(capacity, gamma, np.float32)
         self.gamma = gamma
-        self.expert_act = None
-        if labels:
-            self.expert_act = np.full((capacity, act_dim), np.nan, np.float32)
         self.size = 0
         self.pos = 0
         self.rng = np.random.default_rng(seed)
@@ -50,16 +45,10 @@ class ReplayBuffer:
     def __len__(self):
         return self.size
 
-    @property
-    def labelled(self) -> bool:
-        return self.expert_act is not None
-
-    def add(self, obs, act, reward, next_obs, terminated: bool, discount: float | None = None,
-            label=None):
+    def add(self, obs, act, reward, next_obs, terminated: bool, discount: float | None = None):
         """Store one transition. Only `terminated` stops bootstrapping: a truncated step's
         next_obs is a real state whose value the target still uses. discount: of the
-        bootstrap, gamma^m (None = gamma). label: the expert's action at obs (a labelled
-        buffer only; None = none, stored as NaN)."""
+        bootstrap, gamma^m (None = gamma)."""
         i = self.pos
         self.obs[i] = obs
         self.act[i] = act
@@ -67,8 +56,6 @@ class ReplayBuffer:
         self.next_obs[i] = next_obs
         self.terminated[i] = float(terminated)
         self.discount[i] = self.gamma if discount is None else discount
-        if self.expert_act is not None:
-            self.expert_act[i] = np.nan if label is None else label
         self.pos = (i + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
 
@@ -76,6 +63,5 @@ class ReplayBuffer:
         if self.size == 0:
             raise ValueError('cannot sample from an empty replay buffer')
         idx = self.rng.integers(0, self.size, size=batch_size)
-        keys = ('obs', 'act', 'rew', 'next_obs', 'terminated', 'discount') + (
-            ('expert_act',) if self.expert_act is not None else ())
+        keys = ('obs', 'act', 'rew', 'next_obs', 'terminated', 'discount')
         return {k: torch.from_numpy(getattr(self, k)[idx]) for k in keys}

@@ -16,7 +16,6 @@ from dataclasses import dataclass
 import torch
 from torch.nn import functional as F
 
-from rl_nav_agent.algorithms.bc import bc_loss
 from rl_nav_agent.algorithms.networks import DeterministicActor, TwinQ, adam, seeded
 from rl_nav_agent.algorithms.replay_buffer import discount_of
 
@@ -75,7 +74,7 @@ class TD3:
         if self.updates % self.cfg.policy_delay == 0:
             self.q.requires_grad_(False)
             q_pi = self.q(batch['obs'], self.actor(batch['obs']))[0]
-            actor_loss = -q_pi.mean() + bc_loss(self.actor, batch, q_pi)
+            actor_loss = -q_pi.mean()
             self.actor_opt.zero_grad(set_to_none=True)
             actor_loss.backward()
             self.actor_opt.step()

@@ -66,34 +66,31 @@ class Episode:
         self.last_pose = None
         self.start_distance = None
         self.prev = None            # (obs, action, log_prob, value, version, distance)
-        self.shield_cut = 0.0
         self.last_action = np.zeros(self.act_dim, np.float32)
         self.history = []           # previous steps' sectors, newest first (scan_history)
-        self.closest = math.inf     # the closest approach to the goal so far, m
-        self.stalled = 0            # steps since it last improved by stall_margin
 
-    def observe(self, scan, pose, stamp_ns: int) -> tuple[np.ndarray, float]:
-        """Observation vector and goal distance for a synchronised step."""
+    def observe(self, scan, pose, stamp_ns: int, steer=None) -> tuple[np.ndarray, float]:
+        """Observation vector and goal distance for a synchronised step. steer: the point
+        the policy is shown as its goal (a subgoal along a plan); the episode's goal
+        otherwise. Rewards and outcomes are the episode goal's. With the task's
+        footprint_margin the policy sees every range that much shorter: a robot larger
+        than the one it was trained for, among obstacles grown by the difference."""
+        if self.task_cfg.footprint_margin > 0:
+            scan = {**scan, 'ranges': np.asarray(scan['ranges'], np.float64)
+                    - self.task_cfg.footprint_margin}     # NaN, +-inf stay as they are
         sectors = scan_sectors(scan['ranges'], scan['angle_min'], scan['angle_increment'],
                                scan['range_min'], scan['range_max'], self.obs_cfg)
-        taken = self.steps + (self.prev is not None)     # steps before this observation
         distance = math.hypot(self.goal[0] - pose[0], self.goal[1] - pose[1])
-        if distance < self.closest - self.obs_cfg.stall_margin or self.last_pose is None:
-            self.closest, self.stalled = distance, 0
-        else:
-            self.stalled += 1
-        self.clearance = float(np.min(sectors)) * self.obs_cfg.max_range   # nearest, m
         h = self.obs_cfg.scan_history
         if h and not self.history:
             self.history = [sectors] * h    # before the episode's first scan: itself
-        steps = max(self.task_cfg.max_steps, 1)
         c = self.obs_cfg
         passages = passage_sectors(
             scan['ranges'], scan['angle_min'], scan['angle_increment'], scan['range_min'],
             scan['range_max'], c.sectors, c.fov, c.max_range, c.passage_radius,
         ) if c.passage_radius > 0 else None
-        obs = build_observation(sectors, pose, self.goal, self.last_action, c,
-                                taken / steps, self.stalled / steps, self.history, passages)
+        obs = build_observation(sectors, pose, self.goal if steer is None else steer,
+                                self.last_action, c, self.history, passages)
         if h:
             self.history = [sectors] + self.history[:h - 1]
         if self.last_pose is not None:
@@ -111,9 +108,7 @@ class Episode:
             return None
         p_obs, p_act, p_logp, p_value, p_version, p_distance, p_pose = self.prev
         self.steps += 1
-        clearance = self.clearance if self.task_cfg.proximity_penalty > 0 else math.inf
-        out = evaluate_step(self.task_cfg, p_distance, distance, in_contact, self.steps,
-                            clearance, self.shield_cut)
+        out = evaluate_step(self.task_cfg, p_distance, distance, in_contact, self.steps)
         self.ret += out.reward
         tr = Transition(self.episode_id, self.steps - 1, p_obs, p_act, out.reward, obs,
                         out.terminated, out.truncated, p_version, p_logp, p_value,
@@ -124,11 +119,6 @@ class Episode:
         self.prev = (obs, np.asarray(action, np.float32), log_prob, value, version, distance,
                      self.last_pose)
         self.last_action = np.clip(np.asarray(action, np.float32), -1.0, 1.0)
-        self.shield_cut = 0.0        # set by shielded() when the shield slows this action
-
-    def shielded(self, cut: float):
-        """The safety shield took this share of the last action's forward speed."""
-        self.shield_cut = float(cut)
 
     def finish(self, outcome: int, stamp_ns: int, version: int) -> EpisodeSummary:
         self.active = False

@@ -1,7 +1,9 @@
 """Hindsight experience replay for navigation (Andrychowicz et al. 2017), 'future' strategy.
 
 Each transition carries the robot's pose before and after the step and the episode's goal,
-all in the odometry frame (rl_nav_msgs/Transition pose, next_pose, goal). When an episode
+all in the odometry frame (rl_nav_msgs/Transition pose, next_pose, goal), and the layouts of
+its observation and reward (observation_layout, reward_layout): the relabeller recomputes
+with the sending agent's own configuration, so the trainer copies none of it. When an episode
 ends, every one of its transitions is stored again `k` times, each toward a goal the robot
 actually reached later in the same episode (the position after a step t' >= t, drawn
 uniformly). For such a goal the goal part of both observations (observation.py's
@@ -12,21 +14,22 @@ goal (the agent's time limit is not part of the relabelled task).
 
 The recomputation is checked on the original goal, at the first and the last step of each
 episode (the last is where goal reward and collision penalty show): the goal features and
-the reward it gives must equal what the agent sent, else the relabeller's task or
-observation parameters differ from the agent's (`mismatches` counts the checked steps that
-differ, `first_mismatch` describes the first).
-Proximity penalties are not recomputed (they need the clearance): with one the check fails.
+the reward it gives must equal what the agent sent, else the layouts do not describe what
+the agent computed (`mismatches` counts the checked steps that differ, `first_mismatch`
+describes the first).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from rl_nav_agent.core.observation import ObservationConfig, goal_features, with_goal
-from rl_nav_agent.core.task import TaskConfig, evaluate_step
+from rl_nav_agent.core.observation import ObservationConfig, goal_features, parse_layout, \
+    with_goal
+from rl_nav_agent.core.task import TaskConfig, evaluate_step, parse_reward_layout
 
 
 @dataclass
@@ -39,55 +42,69 @@ class HerStep:
     pose: tuple
     next_pose: tuple
     goal: tuple
+    obs_cfg: ObservationConfig      # the sending agent's (from its observation_layout)
+    task: TaskConfig                # the sending agent's reward (from its reward_layout)
 
 
 def distance(pose, goal) -> float:
     return math.hypot(goal[0] - pose[0], goal[1] - pose[1])
 
 
-def collided(step: HerStep, task: TaskConfig) -> bool:
+def collided(step: HerStep) -> bool:
     """A terminated step that did not reach its goal ended by a collision."""
-    return step.terminated and distance(step.next_pose, step.goal) > task.goal_tolerance
+    return step.terminated and distance(step.next_pose, step.goal) > step.task.goal_tolerance
 
 
-def relabel(step: HerStep, goal, task: TaskConfig, obs_cfg: ObservationConfig):
+def relabel(step: HerStep, goal):
     """(obs, next_obs, reward, terminated) of step toward goal."""
-    out = evaluate_step(task, distance(step.pose, goal), distance(step.next_pose, goal),
-                        collided(step, task), steps=0)
-    return (with_goal(step.obs, step.pose, goal, obs_cfg),
-            with_goal(step.next_obs, step.next_pose, goal, obs_cfg), out.reward,
+    out = evaluate_step(step.task, distance(step.pose, goal), distance(step.next_pose, goal),
+                        collided(step), steps=0)
+    return (with_goal(step.obs, step.pose, goal, step.obs_cfg),
+            with_goal(step.next_obs, step.next_pose, goal, step.obs_cfg), out.reward,
             out.terminated)
 
 
-def agrees(step: HerStep, task: TaskConfig, obs_cfg: ObservationConfig) -> str | None:
+def agrees(step: HerStep) -> str | None:
     """None if the original goal's recomputation gives what the agent sent, else what
     differs."""
-    features = np.asarray(goal_features(step.pose, step.goal, obs_cfg), np.float32)
-    sent = np.asarray(step.obs[obs_cfg.sectors:obs_cfg.sectors + 3], np.float32)
+    cfg = step.obs_cfg
+    features = np.asarray(goal_features(step.pose, step.goal, cfg), np.float32)
+    sent = np.asarray(step.obs[cfg.sectors:cfg.sectors + 3], np.float32)
     if sent.shape != features.shape or not np.allclose(sent, features, atol=1e-4):
         return (f'goal features {np.round(sent, 4).tolist()} sent, '
-                f'{np.round(features, 4).tolist()} recomputed (sectors, max_goal_distance?)')
-    _, _, reward, _ = relabel(step, step.goal, task, obs_cfg)
+                f'{np.round(features, 4).tolist()} recomputed with observation layout '
+                f'{cfg.layout!r}')
+    _, _, reward, _ = relabel(step, step.goal)
     if not math.isclose(reward, step.reward, abs_tol=1e-3):
-        return (f'reward {step.reward:.4f} sent, {reward:.4f} recomputed (goal_tolerance, '
-                'progress_weight, goal_reward, collision_penalty, step_cost, reward, '
-                'proximity_penalty?)')
+        return (f'reward {step.reward:.4f} sent, {reward:.4f} recomputed with reward layout '
+                f'{step.task.reward_layout!r}')
     return None
+
+
+@functools.lru_cache(maxsize=64)
+def configs(observation_layout: str, reward_layout: str):
+    """(ObservationConfig, TaskConfig) of a transition's layouts; ValueError naming the one
+    that is empty or not a layout."""
+    if not observation_layout or not reward_layout:
+        raise ValueError('no ' + ('observation_layout' if not observation_layout
+                                  else 'reward_layout'))
+    return parse_layout(observation_layout), parse_reward_layout(reward_layout)
 
 
 class HindsightRelabeller:
     """Collects each publisher's current episode; returns its relabelled transitions when
     it ends (a terminated or truncated step, or a step of a newer episode)."""
 
-    def __init__(self, k: int, task: TaskConfig, obs_cfg: ObservationConfig, seed: int = 0,
-                 max_episode_steps: int = 10_000):
-        self.k, self.task, self.obs_cfg = k, task, obs_cfg
+    def __init__(self, k: int, seed: int = 0, max_episode_steps: int = 10_000):
+        self.k = k
         self.rng = np.random.default_rng([seed, 7])
         self.max_episode_steps = max_episode_steps
         self.open = {}                  # publisher -> (episode id, [HerStep])
         self.mismatches = 0
         self.first_mismatch = None
         self.relabelled = 0
+        self.unlabelled = 0             # transitions without usable layouts: kept, not relabelled
+        self.first_unlabelled = None    # why, for the first of them
 
     def add(self, publisher: str, episode_id: int, step: HerStep,
             ends: bool) -> list[tuple]:
@@ -108,7 +125,7 @@ class HindsightRelabeller:
         return out
 
     def check(self, step: HerStep):
-        why = agrees(step, self.task, self.obs_cfg)
+        why = agrees(step)
         if why is not None:
             self.mismatches += 1
             self.first_mismatch = self.first_mismatch or why
@@ -117,8 +134,7 @@ class HindsightRelabeller:
         n, out = len(steps), []
         for t, step in enumerate(steps):
             for future in self.rng.integers(t, n, size=self.k):
-                obs, nxt, reward, terminated = relabel(step, steps[future].next_pose[:2],
-                                                       self.task, self.obs_cfg)
+                obs, nxt, reward, terminated = relabel(step, steps[future].next_pose[:2])
                 out.append((obs, step.act, reward, nxt, terminated))
         self.relabelled += len(out)
         return out

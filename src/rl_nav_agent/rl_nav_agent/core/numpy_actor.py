@@ -3,7 +3,7 @@
 checked PolicyWeights, without torch. agent_node acts with it, so a robot's computer
 needs NumPy only, and the node starts without torch's import (about 2 s of CPU).
 
-tests/agent/test_numpy_actor.py checks it against the torch modules, kind by kind, for
+src/rl_nav_agent/test/test_numpy_actor.py checks it against the torch modules, kind by kind, for
 the deterministic action and for the sample and log-probability of the same noise.
 """
 

@@ -1,21 +1,12 @@
 """Observation: any LaserScan + odometry + goal -> a fixed-size vector for the policy.
 
-Layout (ObservationConfig.dim = sectors x (1 + scan_history) + 3 + 2, + 1 for each of
-time_feature and stall_feature, + sectors with passage_radius):
+Layout (ObservationConfig.dim = sectors x (1 + scan_history) + 3 + 2, + sectors with
+passage_radius):
   [0, sectors)      lidar sectors: the scan's field of view cut into `sectors` equal arcs,
-                    min-pooled, divided by max_range (1 = nothing within max_range); with
-                    sector_encoding 'log', log(d / LOG_FLOOR) / log(max_range / LOG_FLOOR)
-                    clipped to [0, 1] instead, which spreads the close range (0.18 m and
-                    0.25 m read 0.30 and 0.38, not 0.051 and 0.071);
+                    min-pooled, divided by max_range (1 = nothing within max_range);
   sectors + 0       goal distance / max_goal_distance, clipped to [0, 1];
   sectors + 1, + 2  cos and sin of the goal bearing in the robot frame;
   sectors + 3, + 4  the previous action (policy space, [-1, 1]);
-  sectors + 5       with time_feature only: the steps taken this episode / max_steps, in
-                    [0, 1] (a standing robot's observation then changes from step to step:
-                    no fixed point for a deterministic policy);
-  next              with stall_feature only: the steps since the goal distance last fell
-                    below its episode minimum by stall_margin, / max_steps, in [0, 1] (it
-                    grows while the robot circles without getting closer);
   then              with scan_history h > 0: the sectors of the h previous steps, the
                     newest first (the episode's first scan repeated before it has any);
   last              with passage_radius > 0: `sectors` more entries, the farthest a disc
@@ -37,25 +28,17 @@ from dataclasses import dataclass
 import numpy as np
 
 
-SECTOR_ENCODINGS = ('linear', 'log')
-LOG_FLOOR = 0.05      # m, the distance the log encoding reads as 0
-
-
 @dataclass(frozen=True)
 class ObservationConfig:
     sectors: int = 20
     max_range: float = 3.5            # m, sector distances are divided by this
     max_goal_distance: float = 10.0   # m
     # rad, arc covered by the sectors, centred ahead: the front 270 degrees (13.5 degrees
-    # a sector; a 270-degree lidar is covered too; docs/LEARNING.md has why)
+    # a sector; a 270-degree lidar is covered too; docs/EXPERIMENTS.md has why)
     fov: float = 1.5 * math.pi
-    time_feature: bool = False        # append the episode's elapsed fraction of max_steps
     scan_history: int = 0             # previous steps' sectors appended (0 = none)
-    stall_feature: bool = False       # append the steps since the last new closest approach
-    stall_margin: float = 0.1         # m, a new closest approach must beat the old by this
-    sector_encoding: str = 'linear'   # sector distances: 'linear' (d / max_range) or 'log'
     # m, > 0: append each sector's passage for a disc of this radius (the robot's 0.18 m
-    # plus 2 cm; core/passages.py, docs/LEARNING.md has why); 0 = none
+    # plus 2 cm; core/passages.py, docs/EXPERIMENTS.md has why); 0 = none
     passage_radius: float = 0.2
 
     def __post_init__(self):
@@ -67,39 +50,30 @@ class ObservationConfig:
             raise ValueError(f'fov must be in (0, 2 pi], got {self.fov}')
         if self.scan_history < 0:
             raise ValueError(f'scan_history must be >= 0, got {self.scan_history}')
-        if self.sector_encoding not in SECTOR_ENCODINGS:
-            raise ValueError(f'sector_encoding must be one of {SECTOR_ENCODINGS}, got '
-                             f'{self.sector_encoding!r}')
-        if self.sector_encoding == 'log' and not self.max_range > LOG_FLOOR:
-            raise ValueError(f'sector_encoding log needs max_range > {LOG_FLOOR} m')
-        if self.stall_margin < 0:
-            raise ValueError(f'stall_margin must be >= 0, got {self.stall_margin}')
         if not (math.isfinite(self.passage_radius) and self.passage_radius >= 0):
             raise ValueError(f'passage_radius must be a finite number >= 0, got '
                              f'{self.passage_radius}')
 
     @property
     def dim(self) -> int:
-        return (self.sectors * (1 + self.scan_history + int(self.passage_radius > 0)) + 5
-                + int(self.time_feature) + int(self.stall_feature))
+        return self.sectors * (1 + self.scan_history + int(self.passage_radius > 0)) + 5
 
     @property
     def layout(self) -> str:
         """What the observation's entries mean, in a few characters: transitions carry it,
         weights are stamped with it, and an agent refuses weights of another layout (the
-        same length can mean other things, e.g. 21 sectors against 20 plus the time)."""
+        same length can mean other things, e.g. 21 sectors against 20 with other ranges).
+        The 't0' after the field of view is a fixed token: layouts once had a time input
+        there ('t1'), and the token keeps files stamped since then readable."""
         extra = (f'h{self.scan_history}' if self.scan_history else '') + (
-            f'p{self.stall_margin:g}' if self.stall_feature else '') + (
-            'L' if self.sector_encoding == 'log' else '') + (
             f'w{self.passage_radius:g}' if self.passage_radius > 0 else '')
         return (f's{self.sectors}r{self.max_range:g}g{self.max_goal_distance:g}'
-                f'f{self.fov:.4f}t{int(self.time_feature)}{extra}')
+                f'f{self.fov:.4f}t0{extra}')
 
 
 # ObservationConfig.layout's grammar, field by field
 LAYOUT = re.compile(r's(?P<sectors>[0-9]+)r(?P<max_range>[^rgf]+)g(?P<max_goal_distance>[^f]+)'
-                    r'f(?P<fov>[0-9.]+)t(?P<time_feature>[01])(h(?P<scan_history>[0-9]+))?'
-                    r'(p(?P<stall_margin>[^Lw]+))?(?P<log>L)?(w(?P<passage_radius>.+))?')
+                    r'f(?P<fov>[0-9.]+)t0(h(?P<scan_history>[0-9]+))?(w(?P<passage_radius>.+))?')
 
 
 def parse_layout(layout: str) -> ObservationConfig:
@@ -115,26 +89,10 @@ def parse_layout(layout: str) -> ObservationConfig:
         return ObservationConfig(
             sectors=int(m['sectors']), max_range=float(m['max_range']),
             max_goal_distance=float(m['max_goal_distance']), fov=fov,
-            time_feature=m['time_feature'] == '1', scan_history=int(m['scan_history'] or 0),
-            stall_feature=m['stall_margin'] is not None,
-            stall_margin=float(m['stall_margin'] or ObservationConfig.stall_margin),
-            sector_encoding='log' if m['log'] else 'linear',
+            scan_history=int(m['scan_history'] or 0),
             passage_radius=float(m['passage_radius'] or 0.0))
     except ValueError as exc:
         raise ValueError(f'not an observation layout: {layout!r} ({exc})') from None
-
-
-def layout_has_stall(layout: str) -> bool:
-    """Whether observations of this layout carry the stall feature, which depends on the
-    episode's goal and history: hindsight relabelling cannot recompute it. No layout
-    ('' : never stated) does not; one that does not parse does (nothing unknown is
-    relabelled)."""
-    if not layout:
-        return False
-    try:
-        return parse_layout(layout).stall_feature
-    except ValueError:
-        return True
 
 
 def scan_sectors(ranges, angle_min: float, angle_increment: float, range_min: float,
@@ -187,20 +145,9 @@ def with_goal(obs: np.ndarray, pose, goal, cfg: ObservationConfig) -> np.ndarray
     return out
 
 
-def encode_sectors(sectors: np.ndarray, cfg: ObservationConfig) -> np.ndarray:
-    """Sector distances / max_range (scan_sectors' output) as the policy reads them."""
-    if cfg.sector_encoding == 'linear':
-        return sectors
-    d = np.maximum(np.asarray(sectors, np.float64) * cfg.max_range, LOG_FLOOR)
-    return np.clip(np.log(d / LOG_FLOOR) / math.log(cfg.max_range / LOG_FLOOR), 0.0, 1.0)
-
-
 def build_observation(sectors: np.ndarray, pose, goal, last_action,
-                      cfg: ObservationConfig, elapsed: float = 0.0, stalled: float = 0.0,
-                      history=(), passages=None) -> np.ndarray:
-    """elapsed: the episode's steps so far / max_steps (used with cfg.time_feature);
-    stalled: steps since the last new closest approach / max_steps (cfg.stall_feature);
-    history: the cfg.scan_history previous sector vectors, newest first;
+                      cfg: ObservationConfig, history=(), passages=None) -> np.ndarray:
+    """history: the cfg.scan_history previous sector vectors, newest first;
     passages: the sectors' passages (core/passages.py), with cfg.passage_radius only."""
     if len(history) != cfg.scan_history:
         raise ValueError(f'{len(history)} previous scans given, the layout has '
@@ -208,11 +155,8 @@ def build_observation(sectors: np.ndarray, pose, goal, last_action,
     if (passages is not None) != (cfg.passage_radius > 0):
         raise ValueError('passages are given exactly when the layout has passage_radius')
     return np.concatenate([
-        encode_sectors(sectors, cfg), goal_features(pose, goal, cfg),
-        np.asarray(last_action, dtype=np.float64).reshape(2),
-        [min(max(elapsed, 0.0), 1.0)] if cfg.time_feature else [],
-        [min(max(stalled, 0.0), 1.0)] if cfg.stall_feature else [],
-        *(encode_sectors(h, cfg) for h in history),
+        sectors, goal_features(pose, goal, cfg),
+        np.asarray(last_action, dtype=np.float64).reshape(2), *history,
         [] if passages is None else np.asarray(passages, np.float64).reshape(cfg.sectors),
     ]).astype(np.float32)
 

@@ -1,12 +1,11 @@
-"""Episode outcome codes: the rl_nav_msgs/EpisodeResult constants, their one source, with
-the names reports print."""
+"""Episode outcome codes, with the names reports print. They are the values of the
+rl_nav_msgs/EpisodeResult OUTCOME_* constants (src/rl_nav_agent/test/test_outcomes.py holds the two
+together), written here so that the cores need no message package."""
 
-from rl_nav_msgs.msg import EpisodeResult
-
-GOAL = EpisodeResult.OUTCOME_GOAL_REACHED
-COLLISION = EpisodeResult.OUTCOME_COLLISION
-TIMEOUT = EpisodeResult.OUTCOME_TIMEOUT
-ABORTED = EpisodeResult.OUTCOME_ABORTED
+GOAL = 0          # robot within the goal tolerance
+COLLISION = 1     # contact with an obstacle or wall
+TIMEOUT = 2       # step limit reached (truncation)
+ABORTED = 3       # ended from outside (a reset by someone else, a simulator restart, ...)
 
 NAMES = {GOAL: 'goal', COLLISION: 'collision', TIMEOUT: 'timeout', ABORTED: 'aborted'}
 

@@ -77,6 +77,20 @@ class Policy:
             x, deterministic)
         return a, (np.full(n, math.nan) if logp is None else logp), raw
 
+    def step(self, obs: np.ndarray, training: bool, noise: float = 0.0, rng=None):
+        """The rollout step every loop takes, agent_node's and the in-process trainer's
+        (rl_nav_tools/learning/core_training.py): for a batch (N, obs_dim), (actions to
+        execute in [-1, 1], log-probs, the actions the transitions record). Training: the
+        policy's sample, and for deterministic actors (TD3, DDPG) their action plus Gaussian
+        noise of std `noise` drawn from `rng`, clipped (what is executed is then what is
+        recorded); not training: the mean action."""
+        actions, log_probs, raws = self.act_batch(obs, deterministic=not training)
+        if training and self.actor is not None and self.actor.kind == 'deterministic':
+            raws = np.clip(raws + rng.normal(0.0, noise, raws.shape), -1.0, 1.0
+                           ).astype(np.float32)
+            actions = raws
+        return actions, log_probs, raws
+
     def act(self, obs: np.ndarray, deterministic: bool = False):
         """(action in [-1, 1]^act_dim for the task, log-prob or NaN, raw action sample)."""
         if self.actor is None:

@@ -26,12 +26,30 @@ FORMAT = 'rl_nav_policy/1'
 META = '__meta__'
 
 
-def save_policy(bundle: PolicyBundle, path, provenance: dict | None = None) -> pathlib.Path:
-    """Write bundle to path atomically (a temporary file renamed); FileExistsError rather
-    than overwrite an existing file."""
+def write_new_file(path, write) -> pathlib.Path:
+    """Create path atomically (write(f) fills a temporary file, renamed into place, with
+    the umask's mode); FileExistsError rather than overwrite an existing policy file."""
     path = pathlib.Path(path)
     if path.exists():
         raise FileExistsError(f'{path} exists; not overwriting a policy file')
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix='.tmp')
+    try:
+        with os.fdopen(fd, 'wb') as f:
+            write(f)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)        # a shared file, not mkstemp's private mode
+        os.replace(tmp, path)
+    except BaseException:
+        pathlib.Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def save_policy(bundle: PolicyBundle, path, provenance: dict | None = None) -> pathlib.Path:
+    """Write bundle to path atomically (a temporary file renamed); FileExistsError rather
+    than overwrite an existing file."""
     meta = {'format': FORMAT, 'algorithm': bundle.algorithm, 'network': bundle.network,
             'obs_dim': bundle.obs_dim, 'act_dim': bundle.act_dim, 'version': bundle.version,
             'gradient_steps': bundle.gradient_steps, 'env_steps': bundle.env_steps,
@@ -43,19 +61,7 @@ def save_policy(bundle: PolicyBundle, path, provenance: dict | None = None) -> p
         arrays['obs_mean'] = np.asarray(bundle.obs_mean, np.float32)
         arrays['obs_var'] = np.asarray(bundle.obs_var, np.float32)
     arrays[META] = np.array(json.dumps(meta, sort_keys=True))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix='.tmp')
-    try:
-        with os.fdopen(fd, 'wb') as f:
-            np.savez_compressed(f, **arrays)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)        # a shared file, not mkstemp's private mode
-        os.replace(tmp, path)
-    except BaseException:
-        pathlib.Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return write_new_file(path, lambda f: np.savez_compressed(f, **arrays))
 
 
 def load_policy(path) -> tuple[PolicyBundle, dict]:

@@ -21,7 +21,7 @@ import numpy as np
 from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.episode import Episode, EpisodeSummary, Transition
 from rl_nav_agent.core.observation import ObservationConfig
-from rl_nav_agent.core.seed_replay import FailedSeedReplay
+from rl_nav_agent.core.plan import PlanFollower
 from rl_nav_agent.core.task import TaskConfig
 
 START_TOLERANCE = 0.05        # m: the first observation of an episode is at its start
@@ -83,6 +83,7 @@ class RobotSession:
     early: object = None              # a step that arrived before the reset response
     ready: object = None              # a complete step waiting for the batched act
     trajectory: list = field(default_factory=list)
+    follower: PlanFollower = field(default_factory=lambda: PlanFollower(0.0, 0))  # off
     episode: Episode = field(init=False)
 
     def __post_init__(self):
@@ -152,7 +153,8 @@ class RobotSession:
             # a step of the previous episode with the reset's stamp (the simulator stepped
             # on its lockstep timeout before the reset): the episode has not begun yet
             return None
-        obs, distance = ep.observe(step.scan, step.pose, t)
+        steer = self.follower.subgoal(step.pose, ep.goal, t)     # None: steer for the goal
+        obs, distance = ep.observe(step.scan, step.pose, t, steer)
         self.trajectory.append(step.pose)
         closed = ep.close_step(obs, distance, step.contact)
         if closed is None:
@@ -184,14 +186,11 @@ class RobotSession:
 
 class EpisodeSchedule:
     """Which seed the next reset asks for: the given ones in order (evaluation), or training
-    seeds drawn below the held-out range (some of them failed ones again, with a
-    seed_replay.FailedSeedReplay); and when the agent has run enough episodes."""
+    seeds drawn below the held-out range; and when the agent has run enough episodes."""
 
-    def __init__(self, seeds, limit: int, rng: np.random.Generator, seed_base: int,
-                 replay: FailedSeedReplay | None = None):
+    def __init__(self, seeds, limit: int, rng: np.random.Generator, seed_base: int):
         self.seeds = list(seeds) or None
         self.limit, self.rng, self.seed_base = limit, rng, seed_base
-        self.replay = replay if self.seeds is None else None
         self.started = 0
         self.done = 0
 
@@ -206,18 +205,14 @@ class EpisodeSchedule:
             if self.started >= len(self.seeds):
                 return None
             seed = self.seeds[self.started]
-        elif self.replay is not None:
-            seed = self.replay.draw(lambda: int(self.rng.integers(0, self.seed_base)))
         else:
             seed = int(self.rng.integers(0, self.seed_base))
         self.started += 1
         return seed
 
-    def finished(self, seed: int | None, outcome: int):
-        """An episode started with `seed` (None: without a reset) ended with `outcome`."""
+    def finished(self):
+        """An episode ended."""
         self.done += 1
-        if self.replay is not None and seed is not None:
-            self.replay.record(seed, outcome)
 
     def start_unseeded(self) -> bool:
         """An episode without a reset (no seed); False when none is left."""

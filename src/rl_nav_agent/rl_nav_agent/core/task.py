@@ -4,8 +4,6 @@ reward = progress_weight * (previous goal distance - goal distance)
          + goal_reward        when the goal is reached (terminated)
          - collision_penalty  on contact (terminated)
          - step_cost          every step
-         - proximity_penalty * max(0, 1 - clearance / proximity_distance)   every step
-                              (clearance: the closest lidar sector, m; off when 0)
 or, with reward 'sparse' (as in the HER study): 0 when the goal is reached, -1 otherwise,
 and - collision_penalty on contact as well.
 The action mapping can end in a safety shield (shield_radius > 0, core/shield.py) that
@@ -18,7 +16,8 @@ A collision comes from the simulator's contact signal when it has one, else from
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+import re
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -38,21 +37,50 @@ class TaskConfig:
     step_cost: float = 0.01
     max_steps: int = 400               # control steps before truncation
     collision_distance: float = 0.2    # m, scan fallback when no contact signal
-    max_linear_velocity: float = 0.5   # m/s at action +1
-    min_linear_velocity: float = 0.0   # m/s at action -1 (0: no reversing)
+    max_linear_velocity: float = 0.5   # m/s at action +1 (action -1: 0, no reversing)
     max_angular_velocity: float = 2.0  # rad/s at action +-1
-    proximity_penalty: float = 0.0     # per step at clearance 0, falling to 0 at ...
-    proximity_distance: float = 0.35   # m of clearance (from the lidar, the base centre)
     reward: str = 'dense'              # 'dense' (above) or 'sparse'
     shield_radius: float = 0.0         # m, the safety shield's protected disc; 0 = off
     shield_deceleration: float = 2.5   # m/s^2 the shield assumes the robot brakes at
     shield_reaction_time: float = 0.1  # s before braking starts (one control step)
-    shield_penalty: float = 0.0        # per step, times the share of forward speed it cut
+    footprint_margin: float = 0.0      # m the robot's radius exceeds the trained one's: the
+    #                                    policy sees every scan range this much shorter
 
     def __post_init__(self):
         if self.reward not in REWARDS:
             raise ValueError(f"reward must be one of {', '.join(REWARDS)}, got {self.reward!r}")
         shield.validate(self.shield_radius, self.shield_deceleration, self.shield_reaction_time)
+        if not (math.isfinite(self.footprint_margin) and self.footprint_margin >= 0):
+            raise ValueError(f'footprint_margin must be >= 0 m, got {self.footprint_margin!r}')
+
+    @property
+    def reward_layout(self) -> str:
+        """The reward in a few characters, e.g. 'dense:t0.3p1g10c10s0.01' (reward, then
+        goal_tolerance, progress_weight, goal_reward, collision_penalty, step_cost):
+        transitions carry it, so that HER relabels with the reward of the agent that sent
+        them (parse_reward_layout is the inverse)."""
+        return (f'{self.reward}:t{self.goal_tolerance:.9g}p{self.progress_weight:.9g}'
+                f'g{self.goal_reward:.9g}c{self.collision_penalty:.9g}s{self.step_cost:.9g}')
+
+
+REWARD_LAYOUT = re.compile(r'(?P<reward>[a-z]+):t(?P<goal_tolerance>[^p]+)'
+                           r'p(?P<progress_weight>[^g]+)g(?P<goal_reward>[^c]+)'
+                           r'c(?P<collision_penalty>[^s]+)s(?P<step_cost>.+)')
+
+
+def parse_reward_layout(layout: str) -> TaskConfig:
+    """The TaskConfig (its reward fields; the rest default) a TaskConfig.reward_layout
+    describes; ValueError for a string that is not one."""
+    m = REWARD_LAYOUT.fullmatch(layout)
+    if m is None:
+        raise ValueError(f'not a reward layout: {layout!r}')
+    try:
+        values = {k: float(v) for k, v in m.groupdict().items() if k != 'reward'}
+        if not all(math.isfinite(v) for v in values.values()):
+            raise ValueError('a value is not finite')
+        return replace(TaskConfig(), reward=m['reward'], **values)
+    except ValueError as exc:
+        raise ValueError(f'not a reward layout: {layout!r} ({exc})') from None
 
 
 @dataclass(frozen=True)
@@ -72,19 +100,13 @@ def collided_from_scan(ranges, range_min: float, collision_distance: float) -> b
 
 
 def evaluate_step(cfg: TaskConfig, previous_distance: float, distance: float,
-                  in_contact: bool, steps: int, clearance: float = math.inf,
-                  shield_cut: float = 0.0) -> StepOutcome:
-    """Reward and end-of-episode flags for a step that has now been taken `steps` times;
-    clearance: distance to the closest obstacle after the step, m (for proximity_penalty);
-    shield_cut: the share of the step's forward speed the safety shield took away."""
+                  in_contact: bool, steps: int) -> StepOutcome:
+    """Reward and end-of-episode flags for a step that has now been taken `steps` times."""
     reached = distance <= cfg.goal_tolerance
     if cfg.reward == 'sparse':
         reward = 0.0 if reached else -1.0
     else:
         reward = cfg.progress_weight * (previous_distance - distance) - cfg.step_cost
-        if cfg.proximity_penalty > 0 and cfg.proximity_distance > 0:
-            reward -= cfg.proximity_penalty * max(0.0, 1.0 - clearance / cfg.proximity_distance)
-        reward -= cfg.shield_penalty * shield_cut
     if reached:
         return StepOutcome(reward + (cfg.goal_reward if cfg.reward == 'dense' else 0.0),
                            True, False, GOAL)
@@ -101,17 +123,15 @@ def action_to_command(cfg: TaskConfig, action) -> tuple[float, float]:
     a1 = min(max(float(action[1]), -1.0), 1.0)
     if not (math.isfinite(a0) and math.isfinite(a1)):
         return 0.0, 0.0
-    v = cfg.min_linear_velocity + (a0 + 1.0) / 2.0 * (cfg.max_linear_velocity
-                                                      - cfg.min_linear_velocity)
+    v = (a0 + 1.0) / 2.0 * cfg.max_linear_velocity
     return v, a1 * cfg.max_angular_velocity
 
 
-def shielded_command(cfg: TaskConfig, action, points) -> tuple[float, float, float]:
+def shielded_command(cfg: TaskConfig, action, points) -> tuple[float, float]:
     """action_to_command, then the safety shield (core/shield.py) when shield_radius > 0;
-    points: the step's scan_points. (v, w, the share of v the shield cut, in [0, 1])."""
+    points: the step's scan_points. (v, w)."""
     v, w = action_to_command(cfg, action)
     if cfg.shield_radius <= 0 or v <= 0:
-        return v, w, 0.0
-    safe, w = shield.shield_command(v, w, points, cfg.shield_radius, cfg.shield_deceleration,
-                                    cfg.shield_reaction_time)
-    return safe, w, 1.0 - safe / v
+        return v, w
+    return shield.shield_command(v, w, points, cfg.shield_radius, cfg.shield_deceleration,
+                                 cfg.shield_reaction_time)

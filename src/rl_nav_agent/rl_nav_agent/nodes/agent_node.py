@@ -1,8 +1,9 @@
 """agent_node: acts in a simulator (or on a robot) through topics, with the current policy.
 
 Per robot (namespace `<robot>/`, or the node's own when `robots` is ['']):
-  subscribes scan, odom, goal_pose (latched), contact (optional, rl_nav_msgs/Contact)
-  publishes  cmd_vel (geometry_msgs/Twist)
+  subscribes scan, odom, goal_pose (latched), contact (optional, rl_nav_msgs/Contact),
+             plan (nav_msgs/Path, when evaluating with plan_lookahead > 0: core/plan.py)
+  publishes  cmd_vel (geometry_msgs/Twist, or TwistStamped)
   calls      reset (rl_nav_msgs/ResetEpisode) asynchronously at episode ends
 and for all robots: publishes transition_batches (rl_nav_msgs/TransitionBatch, reliable,
 depth 1000; or single rl_nav_msgs/Transition on transitions with transition_batch 1),
@@ -10,7 +11,8 @@ episode_results (rl_nav_msgs/EpisodeResult); subscribes policy_weights (latched)
 
 The node converts messages and wires timers, subscriptions and the reset client; step
 matching is core/step_sync.py, each robot's episode core/session.py (docs/CONTRACT.md says
-what happens without a reset service, a goal topic or a contact topic).
+what happens without a reset service, a goal topic or a contact topic), where the weights
+come from nodes/weights_follower.py.
 """
 
 from __future__ import annotations
@@ -25,27 +27,24 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from rl_nav_common.complaints import Complaints, kind_of
+from rl_nav_common.complaints import Complaints
 from rl_nav_common.episodes import EVAL_SEED_BASE
 from rl_nav_common.node_main import ConfigError, run
-from rl_nav_common.qos import LATCHED
 from rl_nav_common.ros_params import declare_table
-from rl_nav_common.stamps import stamp_ns
-from rl_nav_msgs.msg import PolicyWeights
+from rl_nav_common.stamps import stamp_ns, time_msg
 from rl_nav_agent.core import outcomes
+from rl_nav_agent.core.plan import PlanFollower
 from rl_nav_agent.core.policy import Policy
-from rl_nav_agent.core.policy_file import load_policy
-from rl_nav_agent.core.seed_replay import FailedSeedReplay
 from rl_nav_agent.core.session import EpisodeSchedule, Phase, RobotSession
 from rl_nav_agent.core.shield import scan_points
 from rl_nav_agent.core.task import shielded_command
-from rl_nav_agent.core.weights import WeightsError
 from rl_nav_agent.nodes import agent_params
 from rl_nav_agent.nodes.agent_params import PARAMS  # noqa: F401 (the node's table)
-from rl_nav_agent.nodes.messages import (episode_result_msg, msg_to_bundle, step_from_msgs,
-                                         transition_msg)
+from rl_nav_agent.nodes.messages import episode_result_msg, step_from_msgs, transition_msg
+from rl_nav_agent.nodes.navigate_server import NavigateServer
 from rl_nav_agent.nodes.robot_io import RobotIO
 from rl_nav_agent.nodes.transition_sender import TransitionSender
+from rl_nav_agent.nodes.weights_follower import WeightsFollower
 
 RESET_TIMEOUT = 5.0           # wall s before a reset request is sent again
 KEEP_RECORDS = 20
@@ -60,28 +59,22 @@ class AgentNode(Node):
             Parameter(k, value=v) for k, v in (overrides or {}).items()])
         self.p = p = declare_table(self, agent_params.PARAMS)
         self.complaints = Complaints(self.get_logger(), p['warn_period'], error=True)
-        self.training = p['mode'] == 'train'
+        self.mode = p['mode'] if p['mode'] != 'auto' else (
+            'evaluate' if p['policy_file'] else 'train')
+        self.training = self.mode == 'train'
         self.obs_cfg = agent_params.observation_config(p)
         self.task_cfg = agent_params.task_config(p)
-        self.policy = policy or Policy(self.obs_cfg.dim, 2, seed=p['seed'],
-                                       backend=p['inference'])
+        self.policy = policy or Policy(self.obs_cfg.dim, 2, seed=p['seed'], backend='numpy')
         self.policy.layout = self.obs_cfg.layout
-        if p['policy_file']:
-            self._load_policy_file(p['policy_file'])
+        self.weights = WeightsFollower(self, self.policy, self.complaints, p['policy_file'])
         self.rng = np.random.default_rng([p['seed'], 7])
-        replay = (FailedSeedReplay(p['replay_failed'], np.random.default_rng([p['seed'], 13]),
-                                   p['replay_pool'], p['replay_max'])
-                  if self.training and p['replay_failed'] > 0 else None)
         self.schedule = EpisodeSchedule([s for s in p['episode_seeds'] if s], p['episodes'],
-                                        self.rng, EVAL_SEED_BASE, replay)
+                                        self.rng, EVAL_SEED_BASE)
         # EpisodeResult messages: all of an evaluation (for `evaluate`), the last
         # KEEP_RESULTS when training (a day of training must not grow the agent)
         self.results = (collections.deque(maxlen=KEEP_RESULTS) if self.training else [])
         self.trajectories = []       # session.Record of the last keep_records episodes
         self.keep_records = KEEP_RECORDS
-        self.rejected_weights = 0
-        self.trainer_id = ''             # the trainer whose weights this agent takes
-        self.refused_trainer = 0
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)   # housekeeping: wall time
         group = ReentrantCallbackGroup()
         self.sender = TransitionSender(self, p['transition_batch'],
@@ -89,22 +82,30 @@ class AgentNode(Node):
                                        readers=p['transition_readers'])
         self.publisher_id = p['publisher_id'] or (socket.gethostname()
                                                   + self.get_fully_qualified_name())
-        if not p['policy_file']:
-            self.weights_sub = self.create_subscription(PolicyWeights, 'policy_weights',
-                                                        self._on_weights, LATCHED)
         self.robots, self.io = [], {}
+        follows = p['plan_lookahead'] > 0 and not self.training    # plans subscribed
         for name in p['robots']:
             r = RobotSession(name, self.obs_cfg, self.task_cfg)
+            r.follower = PlanFollower(p['plan_lookahead'], int(p['plan_timeout'] * 1e9))
             self.io[name] = RobotIO(self, r.ns, p, lambda e, r=r: self._on_step(r, e),
-                                    lambda x, y, r=r: self._on_goal(r, x, y), group)
+                                    lambda x, y, r=r: self._on_goal(r, x, y), group,
+                                    r.follower.take if follows else None)
             if p['goal_source'] == 'parameter':
                 r.set_goal(p['fixed_goal'])
             self.robots.append(r)
+        if p['goal_source'] == 'action':
+            if p['use_reset']:
+                raise ConfigError('parameter goal_source: action drives from where the robot '
+                                  'is; set use_reset:=false as well')
+            self.navigate = {r.name: NavigateServer(self, r, self.io[r.name])
+                             for r in self.robots}
+        else:
+            self.navigate = {}
         self.create_timer(0.5, self._start_idle_robots, clock=self.steady)
         self.create_timer(0.5, self.sender.flush, clock=self.steady)
         self.create_timer(0.1, self._flush_ready, clock=self.steady)   # a silent robot
         self.get_logger().info(
-            f"{p['mode']}: {len(self.robots)} robot(s) {p['robots']}, observation "
+            f"{self.mode}: {len(self.robots)} robot(s) {p['robots']}, observation "
             f'{self.obs_cfg.dim} values, policy version {self.policy.version}')
 
     # ---- episodes ---------------------------------------------------------------------
@@ -129,6 +130,8 @@ class AgentNode(Node):
                     r.start_here()
             elif self.p['goal_source'] == 'parameter':
                 r.phase = Phase.DONE    # fixed_goal reached (or a collision): finished
+            elif self.p['goal_source'] == 'action':
+                pass                    # the next goal comes from navigate_to_goal
             else:
                 self.get_logger().info(
                     f"{r.ns}waiting for a{' new' if r.goal else ''} goal on "
@@ -163,11 +166,18 @@ class AgentNode(Node):
             self._act_ready()
 
     def _on_goal(self, r: RobotSession, x: float, y: float):
-        if self.p['goal_source'] != 'parameter':
+        if self.p['goal_source'] not in ('parameter', 'action'):
             r.set_goal((x, y))
+
+    def abort_episode(self, r: RobotSession):
+        """End r's running episode now, ABORTED (the navigate action's cancel)."""
+        if r.phase is Phase.RUNNING:
+            self._finish(r, outcomes.ABORTED, time_msg(self.io[r.name].last_step_ns or 0))
 
     # ---- synchronised steps -----------------------------------------------------------
     def _on_step(self, r: RobotSession, entry: dict):
+        if r.name in self.navigate:
+            self.navigate[r.name].stepped()
         if r.phase is Phase.RUNNING:
             if r.ready is not None:     # a newer step while waiting for the others
                 self._act_ready(force=True)
@@ -191,17 +201,12 @@ class AgentNode(Node):
                 acting.append((r, seen, entry['scan']))
         if not acting:
             return
-        actions, log_probs, raws = self.policy.act_batch(
-            np.stack([s.obs for _, s, _ in acting]), deterministic=not self.training)
+        actions, log_probs, raws = self.policy.step(
+            np.stack([s.obs for _, s, _ in acting]), self.training,
+            self.p['exploration_noise'], self.rng)
         for (r, seen, scan), action, log_prob, raw in zip(acting, actions, log_probs, raws):
-            if self.training and self.policy.actor is not None and \
-                    self.policy.actor.kind == 'deterministic':
-                raw = np.clip(raw + self.rng.normal(0, self.p['exploration_noise'], raw.shape),
-                              -1.0, 1.0).astype(np.float32)
-                action = raw
             r.act(seen.obs, seen.distance, raw, float(log_prob), self.policy.version)
-            v, w, cut = shielded_command(self.task_cfg, action, self._shield_points(scan))
-            r.episode.shielded(cut)
+            v, w = shielded_command(self.task_cfg, action, self._shield_points(scan))
             self.io[r.name].command(v, w)
 
     def _shield_points(self, scan):
@@ -228,7 +233,7 @@ class AgentNode(Node):
             self.sender.send(transition_msg(r.name or self.get_namespace(),
                                             r.next_sequence(), seen.transition,
                                             scan.header.stamp, self.publisher_id,
-                                            self.obs_cfg.layout))
+                                            self.obs_cfg.layout, self.task_cfg.reward_layout))
         if seen.outcome is not None:
             self._finish(r, seen.outcome, scan.header.stamp)
             return None
@@ -242,8 +247,15 @@ class AgentNode(Node):
                                  not self.training, r.seed)
         self.sender.result(msg)
         self.results.append(msg)
+        if r.name in self.navigate:
+            self.navigate[r.name].episode_ended(outcome)
         self.trajectories = (self.trajectories + [record])[-self.keep_records:]
-        self.schedule.finished(r.seed if client is not None else None, outcome)
+        self.schedule.finished()
+        if not self.training:
+            self.get_logger().info(
+                f"{r.ns}episode {self.schedule.done}: {outcomes.name(outcome)} after "
+                f'{msg.steps} steps ({stamp_ns(msg.sim_duration) * 1e-9:.1f} s sim time)'
+                + (f', seed {r.seed}' if client is not None else ''))
         # Without a reset service: stop the robot (with one, the reset does that, and a
         # command now would make a lockstep simulator step).
         if client is None:
@@ -254,57 +266,6 @@ class AgentNode(Node):
                 self.get_logger().info(f"{r.ns}{WHY.get(outcome, 'episode aborted')} after "
                                        f'{msg.steps} steps; no reset service: {then}')
         self._request_reset(r)
-
-    # ---- weights ----------------------------------------------------------------------
-    def _from_followed_trainer(self, msg: PolicyWeights) -> bool:
-        """One trainer per agent: the first one heard. Weights of another are refused while
-        the followed one still publishes (two trainers on one domain would interleave two
-        learners' policies); once it is gone, the agent follows the new one."""
-        if not msg.trainer_id or msg.trainer_id == self.trainer_id:
-            return True
-        if self.trainer_id and self.count_publishers(self.weights_sub.topic_name) > 1:
-            self.refused_trainer += 1
-            self.complaints.warn('second trainer', (
-                f'refused policy weights v{msg.version} from trainer {msg.trainer_id!r}: this '
-                f'agent follows {self.trainer_id!r}, which still publishes; two trainers on '
-                f'one ROS domain ({self.refused_trainer} refused so far)'))
-            return False
-        if self.trainer_id:
-            self.get_logger().warning(f'trainer {self.trainer_id!r} is gone: following '
-                                      f'{msg.trainer_id!r}')
-        self.trainer_id = msg.trainer_id
-        return True
-
-    def _load_policy_file(self, path: str):
-        try:
-            bundle, provenance = load_policy(path)
-            self.policy.load(bundle)
-        except WeightsError as exc:
-            raise ConfigError(f'parameter policy_file: {exc}') from None
-        self.get_logger().info(
-            f'policy from {path}: {bundle.algorithm}, {bundle.gradient_steps} updates, '
-            f'{self.policy.backend} inference'
-            + (f", trained by: {provenance['command']}" if 'command' in provenance else ''))
-
-    def _on_weights(self, msg: PolicyWeights):
-        if not self._from_followed_trainer(msg):
-            return
-        if msg.version == self.policy.version:      # the latched copy of what we have
-            return
-        if msg.version < self.policy.version:       # a trainer restarted from an older
-            self.get_logger().warning(              # checkpoint, or a bogus version before
-                f'policy weights went back from v{self.policy.version} to v{msg.version}: '
-                'taking them (trainer restarted?)', throttle_duration_sec=10.0)
-        try:
-            self.policy.load(msg_to_bundle(msg))
-        except WeightsError as exc:
-            self.rejected_weights += 1
-            self.complaints.warn(kind_of('weights', exc),
-                                 f'rejected policy weights v{msg.version} ({msg.algorithm}): '
-                                 f'{exc}; keeping v{self.policy.version}')
-            return
-        self.get_logger().info(f'policy v{msg.version} ({msg.algorithm}, '
-                               f'{msg.gradient_steps} updates)', throttle_duration_sec=10.0)
 
     # ---- the end ----------------------------------------------------------------------
     def finished(self) -> bool:

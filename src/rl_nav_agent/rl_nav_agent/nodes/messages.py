@@ -7,7 +7,7 @@ import array
 import numpy as np
 
 from rl_nav_common.stamps import stamp_ns
-from rl_nav_msgs.msg import EpisodeResult, PolicyWeights, Tensor, Transition
+from rl_nav_msgs.msg import EpisodeResult, PolicyWeights, Tensor, TrainingStats, Transition
 from rl_nav_agent.core.observation import yaw_from_quaternion
 from rl_nav_agent.core.session import Step
 from rl_nav_agent.core.task import collided_from_scan
@@ -52,12 +52,13 @@ def msg_to_bundle(msg: PolicyWeights) -> PolicyBundle:
 
 
 def transition_msg(robot_id: str, sequence: int, tr, stamp, publisher_id: str = '',
-                   layout: str = '') -> Transition:
+                   layout: str = '', reward_layout: str = '') -> Transition:
     msg = Transition()
     msg.header.stamp = stamp
     msg.robot_id = robot_id
     msg.publisher_id = publisher_id
     msg.observation_layout = layout
+    msg.reward_layout = reward_layout
     msg.episode_id = int(tr.episode_id)
     msg.step = int(tr.step)
     msg.sequence = int(sequence)
@@ -109,4 +110,33 @@ def episode_result_msg(summary, robot_id: str, stamp, deterministic: bool,
     msg.policy_version = summary.policy_version
     msg.deterministic = deterministic
     msg.world_seed = int(world_seed or 0)
+    return msg
+
+
+def stats_msg(intake, row: dict, stamp, dropped: int) -> TrainingStats:
+    """The TrainingStats of a trainer's intake (training/intake.py), its stats row and the
+    transitions dropped so far."""
+    learner = intake.learner
+    msg = TrainingStats()
+    msg.header.stamp = stamp
+    msg.algorithm = learner.cfg.algorithm
+    msg.policy_version = learner.version
+    msg.gradient_steps = learner.updates
+    msg.env_steps = learner.env_steps
+    msg.transitions_lost = learner.sequences.lost
+    msg.transitions_dropped = int(dropped)
+    msg.batches_dropped = intake.dropped_batches
+    msg.buffer_size = len(learner.buffer)
+    msg.episodes = intake.episodes
+    msg.success_rate = float(row['success_rate'])
+    msg.collision_rate = float(row['collision_rate'])
+    msg.mean_return = float(row['mean_return'])
+    msg.updates_per_second = float(learner.updates_per_second)
+    rows = learner.sequences.by_publisher()
+    msg.publishers = [r[0] for r in rows]
+    msg.publisher_transitions = [int(r[1]) for r in rows]
+    msg.publisher_lost = [int(r[2]) for r in rows]
+    msg.publisher_last_seen = [float(r[3]) for r in rows]
+    msg.loss_names = list(learner.last_stats)
+    msg.loss_values = [float(v) for v in learner.last_stats.values()]
     return msg

@@ -3,17 +3,20 @@ the step matcher fed by the subscriptions."""
 
 from __future__ import annotations
 
+import time
 
-from geometry_msgs.msg import PoseStamped, Twist
-from nav_msgs.msg import Odometry
+import numpy as np
+from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
+from nav_msgs.msg import Odometry, Path
 from sensor_msgs.msg import LaserScan
 
 from rl_nav_common.complaints import Complaints, kind_of
-from rl_nav_common.qos import LATCHED, SENSOR, sensor_qos
-from rl_nav_common.stamps import stamp_ns
+from rl_nav_common.qos import LATCHED, PLAN, SENSOR, sensor_qos
+from rl_nav_common.stamps import stamp_ns, time_msg
 from rl_nav_msgs.msg import Contact
 from rl_nav_msgs.srv import ResetEpisode
 from rl_nav_agent.core.inputs import odom_problem, quaternion_note, scan_problem
+from rl_nav_agent.core.observation import yaw_from_quaternion
 from rl_nav_agent.core.step_sync import make_sync
 from rl_nav_agent.nodes.contact_watch import ContactWatch
 
@@ -22,16 +25,24 @@ FAR_FUTURE_NS = 3600 * 1_000_000_000
 
 
 class RobotIO:
-    def __init__(self, node, ns: str, p: dict, on_step, on_goal, callback_group):
-        """on_step(entry) gets each complete step; on_goal(x, y) each goal_pose."""
+    def __init__(self, node, ns: str, p: dict, on_step, on_goal, callback_group,
+                 on_plan=None):
+        """on_step(entry) gets each complete step; on_goal(x, y) each goal_pose;
+        on_plan(points (n, 2), stamp_ns) each plan in the odometry frame (None: plans are
+        not subscribed)."""
         self.node, self.ns, self.max_odom_age = node, ns, p['max_odom_age']
         self.watch = ContactWatch(node, ns + 'contact', p['use_contact'])
-        self.sync = make_sync(p['sync'], self.watch.expected, int(p['max_odom_age'] * 1e9),
-                              p['max_pending_steps'])
+        self.sync = make_sync(p['sync'], self.watch.expected, int(p['max_odom_age'] * 1e9))
         self.on_step = on_step
         self.last_step_ns = None        # stamp of the last complete step
+        self.last_step_wall = None      # monotonic time it came
+        self.last_scan = self.last_odom = None   # of the last complete step
+        self.odom_frame = ''            # odometry's frame (goals must be in it)
         self.complaints = Complaints(node.get_logger(), p['warn_period'])
-        self.cmd_pub = node.create_publisher(Twist, ns + 'cmd_vel', SENSOR)
+        self.stamped = p['cmd_vel_type'] == 'twist_stamped'
+        self.base_frame = ''            # odometry's child frame: a stamped command's frame
+        self.cmd_pub = node.create_publisher(TwistStamped if self.stamped else Twist,
+                                             ns + 'cmd_vel', SENSOR)
         qos = sensor_qos(p['sensor_qos'])
         for part, kind in PARTS:
             node.create_subscription(kind, ns + part, lambda m, k=part: self._on_part(k, m),
@@ -39,6 +50,9 @@ class RobotIO:
         node.create_subscription(
             PoseStamped, ns + 'goal_pose',
             lambda m: on_goal(m.pose.position.x, m.pose.position.y), LATCHED)
+        if on_plan is not None:
+            node.create_subscription(Path, ns + 'plan',
+                                     lambda m: self._on_plan(m, on_plan), PLAN)
         self.reset_client = (node.create_client(ResetEpisode, ns + 'reset',
                                                 callback_group=callback_group)
                              if p['use_reset'] else None)
@@ -81,12 +95,27 @@ class RobotIO:
                                skipped=False)
         return True
 
+    def _on_plan(self, msg: Path, on_plan):
+        frame = msg.header.frame_id
+        if self.odom_frame and frame != self.odom_frame:
+            self._complain('plan', f"frame '{frame}' is not odometry's '{self.odom_frame}' "
+                           '(no tf2 here: plan in the odometry frame)')
+            return
+        points = np.array([(q.pose.position.x, q.pose.position.y) for q in msg.poses],
+                          float).reshape(-1, 2)
+        if not np.isfinite(points).all():
+            self._complain('plan', 'a pose that is not finite')
+            return
+        on_plan(points, stamp_ns(msg.header.stamp))
+
     def _on_part(self, part: str, msg):
         if part == 'contact':
             self.watch.seen = True
         stamp = stamp_ns(msg.header.stamp)
         if not self._check(part, msg, stamp):
             return
+        if part == 'odom':              # frames of odometry that passed its checks
+            self.base_frame, self.odom_frame = msg.child_frame_id, msg.header.frame_id
         skipped = self.sync.skipped
         entry = self.sync.add(part, stamp, msg)
         if self.sync.skipped > skipped:
@@ -94,12 +123,29 @@ class RobotIO:
                 f'{self.ns}no odometry within max_odom_age ({self.max_odom_age} s) of a '
                 'scan: step skipped', throttle_duration_sec=5.0)
         if entry is not None:
-            self.last_step_ns = stamp
+            self.last_step_ns, self.last_step_wall = stamp, time.monotonic()
+            self.last_scan, self.last_odom = entry['scan'], entry['odom']
             self.on_step(entry)
 
+    @property
+    def last_pose(self):
+        """(x, y, yaw) of the last complete step's odometry, None before one."""
+        if self.last_odom is None:
+            return None
+        q = self.last_odom.pose.pose
+        return (q.position.x, q.position.y, yaw_from_quaternion(
+            q.orientation.x, q.orientation.y, q.orientation.z, q.orientation.w))
+
     def command(self, v: float, w: float):
-        cmd = Twist()
-        cmd.linear.x, cmd.angular.z = float(v), float(w)
+        """(v, w) on cmd_vel; stamped with the last step's time (the scan it answers)."""
+        if self.stamped:
+            cmd = TwistStamped()
+            cmd.header.stamp = time_msg(self.last_step_ns or 0)
+            cmd.header.frame_id = self.base_frame
+            twist = cmd.twist
+        else:
+            cmd = twist = Twist()
+        twist.linear.x, twist.angular.z = float(v), float(w)
         self.cmd_pub.publish(cmd)
 
     def request_reset(self, seed: int, done_callback):

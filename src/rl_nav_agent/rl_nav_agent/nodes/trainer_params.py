@@ -4,16 +4,8 @@ from __future__ import annotations
 
 import dataclasses
 
-from rl_nav_common.param_table import Param, defaults
-from rl_nav_agent.nodes.agent_params import PARAMS as AGENT, observation_config, task_config
+from rl_nav_common.param_table import Param
 from rl_nav_agent.training.learner import ALGORITHMS, LearnerConfig
-
-# HER recomputes the goal part of observations and rewards: with the agent's own parameters
-# (same names, defaults and meaning; checked against what the agent sends)
-RELABEL_NAMES = ('goal_tolerance', 'progress_weight', 'goal_reward', 'collision_penalty',
-                 'step_cost', 'reward', 'sectors', 'max_goal_distance')
-RELABEL = [dataclasses.replace(p, description=f'HER: the agent\'s {p.name} ({p.description})')
-           for p in AGENT if p.name in RELABEL_NAMES]
 
 PARAMS = [
     Param('algorithm', 'sac', 'Learning algorithm: sac, td3, ddpg (off-policy, replay '
@@ -35,22 +27,11 @@ PARAMS = [
           'returns; 1 = one-step TD)', low=1, high=100),
     Param('tau', 0.005, 'Polyak averaging factor of target networks', low=0.0, high=1.0),
     Param('learning_rate', 3e-4, 'Adam learning rate', low=0.0),
-    Param('policy_delay', 1, 'SAC: critic updates per actor and temperature update', low=1),
-    Param('crossq', False, 'SAC: CrossQ critics (batch normalisation, no target network; '
-          'Adam beta1 0.5)'),
-    Param('quantiles', 0, 'SAC: TQC, quantile critics with this many quantiles each and a '
-          'truncated target (0 = plain SAC critics)', low=0, high=200),
-    Param('quantiles_dropped', 2, 'TQC: the largest target quantiles dropped per critic',
-          low=0),
-    Param('critic_layer_norm', False, "SAC: layer normalisation of the critics' hidden "
-          'layers, before the activation (as DroQ and RLPD)'),
     Param('n_steps', 2048, 'On-policy: transitions per update (all robots together)', low=1),
     Param('epochs', 10, 'PPO: passes over each rollout', low=1),
     Param('minibatch_size', 64, 'PPO: minibatch size', low=1),
     Param('max_kl', 0.01, 'TRPO, Q-Prop: trust region, the largest mean KL divergence of '
           'one policy step (nats)', low=0.0),
-    Param('cg_damping', 0.1, 'TRPO, Q-Prop: damping added to the Fisher-vector products of '
-          'the conjugate-gradient solve', low=0.0),
     Param('qprop_eta', 'conservative', "Q-Prop: use the critic's control variate when it "
           "correlates with the advantages ('conservative') or with its sign either way "
           "('aggressive')", choices=('conservative', 'aggressive')),
@@ -58,9 +39,9 @@ PARAMS = [
           'buffer_size replay buffer) before each policy step', low=0),
     Param('q_learning_rate', 1e-3, "Q-Prop: the critic's Adam learning rate", low=0.0),
     Param('her', False, 'Off-policy: hindsight experience replay (future strategy); needs '
-          'transitions that carry pose, next_pose and goal (agent_node sends them)'),
+          'transitions that carry pose, next_pose, goal and the observation and reward '
+          'layouts they were made with (agent_node sends them)'),
     Param('her_k', 4, 'HER: relabelled goals per transition', low=1),
-    *RELABEL,
     Param('publish_every', 200, 'Publish policy weights every this many updates', low=1),
     Param('checkpoint_every', 2_000, 'Write a checkpoint every this many updates', low=1),
     Param('checkpoint_period', 60.0, 'Also write one when this many seconds (wall) have '
@@ -72,8 +53,6 @@ PARAMS = [
           'it holds for actors on other hosts) the trainer stops updating until it has '
           'caught up with its inbound queue: short of CPU it learns less per step instead '
           'of losing transitions past queue_depth; 0 = never pause', low=0.0),
-    Param('max_updates_per_tick', 4, 'Updates per timer tick; transitions are taken between '
-          'ticks', low=1),
     Param('warm_start_bags', [''], 'Recordings (bags or folders of splits) whose transitions '
           "pre-fill the replay buffer of an off-policy learner ([''] = none)"),
     Param('demonstration_bags', [''], 'Recordings of expert demonstrations (rl_nav_tools '
@@ -81,24 +60,12 @@ PARAMS = [
           "demo_fraction of every minibatch from it and clones them ([''] = none)"),
     Param('demo_fraction', 0.5, 'Share of each minibatch drawn from the demonstrations',
           low=0.0, high=1.0),
-    Param('bc_weight', 0.0, 'Behaviour-cloning weight on demonstration rows at the first '
-          'update, times mean |Q| (scale-free, as TD3+BC); 0 = no cloning', low=0.0),
-    Param('bc_updates', 20_000, 'Updates over which bc_weight falls linearly to 0', low=0),
-    Param('policy_averaging', 0.0, 'Off-policy: publish (and checkpoint as the policy) an '
-          'exponential moving average of the actor weights, this rate per update; 0 = the '
-          'latest weights', low=0.0, high=1.0),
-    Param('lr_decay_updates', 0, 'Off-policy: the learning rate falls linearly over this '
-          'many updates to learning_rate * lr_final, then stays there (0 = constant)', low=0),
-    Param('lr_final', 0.1, 'lr_decay_updates: the final learning rate, a fraction of '
-          'learning_rate', low=0.0, high=1.0),
     Param('torch_threads', 1, 'torch intra-op threads', low=1),
     Param('warn_period', 5.0, 'Seconds between warnings of one kind about bad input (the '
           'others are counted and the count logged with the next)', low=0.0),
     Param('queue_depth', 1000, 'Inbound queue: transition messages that may wait for the '
           "trainer (the subscriptions' history depth); a reliable publisher is held back "
           'beyond it', low=1),
-    Param('max_batch_transitions', 4096, 'A TransitionBatch with more transitions than this '
-          'is dropped whole (and logged): bounds what one message can push', low=1),
     Param('max_batch_bytes', 8_000_000, 'A TransitionBatch whose serialised size is over this '
           'many bytes is dropped whole, and logged, before it is read (a huge one would '
           'otherwise become Python objects first)', low=1024),
@@ -108,23 +75,8 @@ PARAMS = [
 
 
 def learner_config(p: dict) -> LearnerConfig:
-    return LearnerConfig(
-        algorithm=p['algorithm'], buffer_size=p['buffer_size'],
-        learning_starts=p['learning_starts'], updates_per_step=p['updates_per_step'],
-        batch_size=p['batch_size'], hidden=tuple(p['hidden']), gamma=p['gamma'],
-        tau=p['tau'], lr=p['learning_rate'], seed=p['seed'], n_steps=p['n_steps'],
-        epochs=p['epochs'], minibatch_size=p['minibatch_size'], n_step=p['n_step'],
-        demo_fraction=p['demo_fraction'], bc_weight=p['bc_weight'],
-        bc_updates=p['bc_updates'], policy_averaging=p['policy_averaging'],
-        lr_decay_updates=p['lr_decay_updates'], lr_final=p['lr_final'],
-        max_kl=p['max_kl'], cg_damping=p['cg_damping'], qprop_eta=p['qprop_eta'],
-        q_updates=p['q_updates'], q_lr=p['q_learning_rate'],
-        policy_delay=p['policy_delay'], crossq=p['crossq'], quantiles=p['quantiles'],
-        quantiles_dropped=p['quantiles_dropped'], critic_layer_norm=p['critic_layer_norm'],
-        her_k=p['her_k'] if p['her'] else 0, task=task_config(relabel_params(p)),
-        observation=observation_config(relabel_params(p)))
-
-
-def relabel_params(p: dict) -> dict:
-    """The agent's parameter table filled with the trainer's HER parameters."""
-    return {**defaults(AGENT), **{n: p[n] for n in RELABEL_NAMES}}
+    """The LearnerConfig of these parameter values: every field from the parameter of its
+    name (her_k 0 without her)."""
+    named = {f.name: p[f.name] for f in dataclasses.fields(LearnerConfig) if f.name in p}
+    return LearnerConfig(**{**named, 'hidden': tuple(p['hidden']),
+                            'her_k': p['her_k'] if p['her'] else 0})

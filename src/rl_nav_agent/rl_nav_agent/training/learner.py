@@ -10,9 +10,7 @@ versions, weights export and checkpoints. The trainer asks it
   have arrived it keeps `updates_per_step` gradient updates per received transition (the
   update-to-data ratio). Truncated transitions bootstrap; only `terminated` masks.
   Demonstrations (`demonstrate`, from bags) go to a buffer of their own: `demo_fraction`
-  of every minibatch is drawn from it, and the actor's loss adds a behaviour-cloning term
-  on those rows (`bc_weight`, annealed linearly to 0 over `bc_updates` updates), so the
-  final policy is the reinforcement learner's own.
+  of every minibatch is drawn from it.
 - OnPolicyLearner (PPO, A2C, REINFORCE): learns only from transitions of the current policy
   version (others are dropped and counted), one update per `n_steps` transitions, after
   which the trainer publishes a new version.
@@ -20,7 +18,6 @@ versions, weights export and checkpoints. The trainer asks it
 
 from __future__ import annotations
 
-import copy
 import time
 from dataclasses import dataclass
 
@@ -31,9 +28,7 @@ from rl_nav_agent.algorithms.networks import describe
 from rl_nav_agent.algorithms.nstep import NStep
 from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer
 from rl_nav_agent.algorithms.rollout_buffer import RolloutBuffer
-from rl_nav_agent.core.her import HerStep, HindsightRelabeller
-from rl_nav_agent.core.observation import ObservationConfig
-from rl_nav_agent.core.task import TaskConfig
+from rl_nav_agent.core.her import HerStep, HindsightRelabeller, configs as her_configs
 from rl_nav_agent.core.weights import PolicyBundle, export_actor
 from rl_nav_agent.training.publishers import SequenceTracker, stream_key
 from rl_nav_agent.training.validation import usable
@@ -46,6 +41,10 @@ ALGORITHMS = OFF_POLICY + ON_POLICY
 
 @dataclass(frozen=True)
 class LearnerConfig:
+    """What a learner is made with. Field names are trainer_node's parameter names
+    (nodes/trainer_params.py builds it from them by name; a test holds the two together),
+    less `her` (her_k > 0 here). HER relabels with each transition's own observation and
+    reward layouts (core/her.py), so no agent parameter is copied here."""
     algorithm: str = 'sac'
     buffer_size: int = 300_000
     learning_starts: int = 2_000
@@ -54,34 +53,18 @@ class LearnerConfig:
     hidden: tuple = (256, 256)
     gamma: float = 0.99
     tau: float = 0.005
-    lr: float = 3e-4
+    learning_rate: float = 3e-4
     seed: int = 0
     n_steps: int = 2048                # on-policy: transitions per update
     epochs: int = 10                   # PPO passes over a rollout
     minibatch_size: int = 64           # PPO minibatch
     n_step: int = 1                    # off-policy: rewards summed per stored transition
     demo_fraction: float = 0.0         # off-policy: share of each minibatch from demonstrations
-    bc_weight: float = 0.0             # behaviour cloning on demonstration rows, at update 0
-    bc_updates: int = 20_000           # ... annealed linearly to 0 over this many updates
-    policy_averaging: float = 0.0      # off-policy: publish an EMA of the actor (rate/update)
-    expert_weight: float = 0.0         # SAC: cloning weight toward expert labels (0 = off)
-    expert_q_filter: bool = True       # ... only where Q(s, a_expert) > Q(s, mu(s))
-    lr_decay_updates: int = 0          # off-policy: lr falls linearly over this many updates
-    lr_final: float = 0.1              # ... to this fraction of lr, then stays there
     max_kl: float = 0.01               # TRPO / Q-Prop trust region
-    cg_damping: float = 0.1            # TRPO / Q-Prop Fisher-vector damping
     qprop_eta: str = 'conservative'    # Q-Prop control-variate variant
     q_updates: int = 500               # Q-Prop critic updates per rollout
-    q_lr: float = 1e-3                 # Q-Prop critic learning rate
-    policy_delay: int = 1              # SAC: critic updates per actor update
-    target_entropy: float | None = None   # SAC: the temperature's target (None: -dim(A))
-    crossq: bool = False               # SAC: batch-normalised critics, no target network
-    critic_layer_norm: bool = False    # SAC: layer normalisation in the critics
-    quantiles: int = 0                 # SAC: > 0, TQC quantile critics with this many each
-    quantiles_dropped: int = 2         # TQC: largest target atoms dropped per critic
+    q_learning_rate: float = 1e-3      # Q-Prop critic learning rate
     her_k: int = 0                     # off-policy: HER relabelled goals per transition
-    task: TaskConfig = TaskConfig()    # HER: the agent's reward, to relabel with
-    observation: ObservationConfig = ObservationConfig()   # HER: the agent's layout
 
 
 def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
@@ -97,28 +80,23 @@ def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
         cls = {'ppo': PPO, 'a2c': A2C, 'reinforce': Reinforce, 'trpo': TRPO,
                'qprop': QProp}[cfg.algorithm]
         return cls(obs_dim, act_dim, PGConfig(
-            hidden=hidden, lr=cfg.lr, gamma=cfg.gamma, n_steps=cfg.n_steps, epochs=cfg.epochs,
-            minibatch_size=cfg.minibatch_size, max_kl=cfg.max_kl, cg_damping=cfg.cg_damping,
-            qprop_eta=cfg.qprop_eta, q_lr=cfg.q_lr, q_updates=cfg.q_updates,
+            hidden=hidden, lr=cfg.learning_rate, gamma=cfg.gamma, n_steps=cfg.n_steps,
+            epochs=cfg.epochs, minibatch_size=cfg.minibatch_size, max_kl=cfg.max_kl,
+            qprop_eta=cfg.qprop_eta, q_lr=cfg.q_learning_rate,
+            q_updates=cfg.q_updates,
             q_batch_size=cfg.batch_size, q_buffer_size=cfg.buffer_size, tau=cfg.tau),
             seed=cfg.seed)
     if cfg.algorithm == 'sac':
         from rl_nav_agent.algorithms.sac import SAC, SACConfig
-        return SAC(obs_dim, act_dim, SACConfig(hidden=hidden, actor_lr=cfg.lr,
-                                               critic_lr=cfg.lr, alpha_lr=cfg.lr,
-                                               gamma=cfg.gamma, tau=cfg.tau,
-                                               batch_size=cfg.batch_size,
-                                               policy_delay=cfg.policy_delay,
-                                               crossq=cfg.crossq,
-                                               quantiles=cfg.quantiles,
-                                               quantiles_dropped=cfg.quantiles_dropped,
-                                               critic_layer_norm=cfg.critic_layer_norm,
-                                               target_entropy=cfg.target_entropy),
-                   seed=cfg.seed)
+        lr = cfg.learning_rate
+        return SAC(obs_dim, act_dim, SACConfig(hidden=hidden, actor_lr=lr, critic_lr=lr,
+                                               alpha_lr=lr, gamma=cfg.gamma, tau=cfg.tau,
+                                               batch_size=cfg.batch_size), seed=cfg.seed)
     if cfg.algorithm == 'td3':
         from rl_nav_agent.algorithms.td3 import TD3, TD3Config
-        return TD3(obs_dim, act_dim, TD3Config(hidden=hidden, actor_lr=cfg.lr,
-                                               critic_lr=cfg.lr, gamma=cfg.gamma, tau=cfg.tau,
+        return TD3(obs_dim, act_dim, TD3Config(hidden=hidden, actor_lr=cfg.learning_rate,
+                                               critic_lr=cfg.learning_rate, gamma=cfg.gamma,
+                                               tau=cfg.tau,
                                                batch_size=cfg.batch_size), seed=cfg.seed)
     if cfg.algorithm == 'ddpg':
         from rl_nav_agent.algorithms.ddpg import DDPG, DDPGConfig
@@ -138,7 +116,6 @@ class LearnerBase:
         self.sequences = SequenceTracker()
         self.env_steps = 0
         self.rejected = 0               # malformed or non-finite: never stored
-        self.bad_labels = 0             # expert labels dropped (shape, non-finite)
         self.dropped = 0                # well-formed but unusable here (stale policy)
         self.version = 0
         self.observation_layout = ''    # of the transitions learned from ('' = unknown)
@@ -152,12 +129,10 @@ class LearnerBase:
     # ---- transitions in ---------------------------------------------------------------
     def add(self, publisher: str, sequence: int, obs, act, reward: float, next_obs,
             terminated: bool, truncated: bool = False, policy_version: int = 0,
-            log_prob: float = float('nan'), hindsight=None, expert_action=None) -> bool:
+            log_prob: float = float('nan'), hindsight=None) -> bool:
         """Store a transition; False (and counted in `rejected`) if its shape or values
-        are unusable. hindsight: (episode id, pose, next pose, goal) for HER.
-        expert_action: a map-aware expert's action at obs (off-policy learners with
-        expert_weight > 0 keep it; a label of the wrong shape or not finite is dropped and
-        the transition kept)."""
+        are unusable. hindsight: (episode id, pose, next pose, goal, observation layout, reward
+        layout) for HER."""
         self.sequences.see(publisher, sequence)
         arrays = usable(self.obs_dim, self.act_dim, obs, act, reward, next_obs,
                         log_prob if self.on_policy else 0.0)
@@ -165,14 +140,8 @@ class LearnerBase:
             self.rejected += 1
             return False
         self.env_steps += 1
-        label = None
-        if expert_action is not None and len(expert_action):
-            label = np.asarray(expert_action, np.float32).reshape(-1)
-            if label.shape != (self.act_dim,) or not np.all(np.isfinite(label)):
-                self.bad_labels += 1
-                label = None
         self.store(*arrays, float(reward), bool(terminated), bool(truncated),
-                   int(policy_version), float(log_prob), publisher, sequence, label=label)
+                   int(policy_version), float(log_prob), publisher, sequence)
         if hindsight is not None:
             self.hindsight(publisher, arrays, float(reward), bool(terminated),
                            bool(truncated), *hindsight)
@@ -187,7 +156,8 @@ class LearnerBase:
         returns how many were rejected."""
         rejected = 0
         for t in transitions:
-            her = ((t.episode_id, t.pose, t.next_pose, t.goal)
+            her = ((t.episode_id, t.pose, t.next_pose, t.goal,
+                    getattr(t, 'observation_layout', ''), getattr(t, 'reward_layout', ''))
                    if self.cfg.her_k and hasattr(t, 'goal') else None)
             rejected += not self.add(stream_key(getattr(t, 'publisher_id', ''), t.robot_id),
                                      t.sequence, t.observation, t.action,
@@ -196,7 +166,7 @@ class LearnerBase:
         return rejected
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
-              publisher, sequence, label=None):
+              publisher, sequence):
         raise NotImplementedError
 
     # ---- updates ----------------------------------------------------------------------
@@ -213,14 +183,10 @@ class LearnerBase:
     def obs_statistics(self) -> dict:
         return {}
 
-    def published_actor(self):
-        """The actor that agents get (and checkpoints name as the policy)."""
-        return self.algo.actor
-
     def new_policy_version(self) -> PolicyBundle:
         """Bump the policy version and export the published actor as that version."""
         self.version += 1
-        return export_actor(self.published_actor(), self.version, self.cfg.algorithm,
+        return export_actor(self.algo.actor, self.version, self.cfg.algorithm,
                             self.network(), self.obs_dim, self.act_dim,
                             gradient_steps=self.updates, env_steps=self.env_steps,
                             observation_layout=self.observation_layout,
@@ -233,8 +199,7 @@ class LearnerBase:
                 'algo': self.algo.state_dict(), 'env_steps': self.env_steps,
                 'version': self.version, 'lost': self.sequences.lost,
                 'sequences': dict(self.sequences.last),
-                'observation_layout': self.observation_layout,
-                'published_actor': self.published_actor().state_dict()}
+                'observation_layout': self.observation_layout}
 
     def restore(self, state: dict):
         """Load a checkpoint's state; ValueError naming what differs from this learner."""
@@ -254,7 +219,8 @@ class LearnerBase:
 
     @staticmethod
     def policy_from_state(state: dict) -> PolicyBundle:
-        """The actor stored in a checkpoint, as the bundle agents load."""
+        """The actor stored in a checkpoint, as the bundle agents load (checkpoints written
+        before the pruning release may name another published actor: an average)."""
         actor = state.get('published_actor') or state['algo']['actor']
         tensors = {k: v.numpy().astype(np.float32) for k, v in actor.items()}
         rms = state['algo'].get('obs_rms')
@@ -270,33 +236,16 @@ class LearnerBase:
 class OffPolicyLearner(LearnerBase):
     def __init__(self, cfg: LearnerConfig, obs_dim: int, act_dim: int):
         super().__init__(cfg, obs_dim, act_dim)
-        if cfg.expert_weight > 0 and cfg.algorithm != 'sac':
-            raise ValueError(f'expert_weight: expert labels are a SAC actor loss, not '
-                             f'{cfg.algorithm!r}')
         self.buffer = ReplayBuffer(obs_dim, act_dim, cfg.buffer_size, seed=cfg.seed,
-                                   gamma=cfg.gamma, labels=cfg.expert_weight > 0)
+                                   gamma=cfg.gamma)
         self.nstep = {}                 # (buffer, publisher) -> NStep (n_step > 1)
         self.demos = None               # ReplayBuffer of demonstrations, once given some
         self._rate = (time.monotonic(), 0)
         self.refill = 0                 # transitions collected again after resumes
-        self.her = (HindsightRelabeller(cfg.her_k, cfg.task, cfg.observation, cfg.seed)
-                    if cfg.her_k > 0 else None)
-        self._optimizers = [v for v in vars(self.algo).values()
-                            if isinstance(v, torch.optim.Optimizer)]
-        self.averaged = None            # EMA of the actor's weights (policy_averaging > 0)
-        if cfg.policy_averaging > 0:
-            self.averaged = copy.deepcopy(self.algo.actor).requires_grad_(False)
-            self._average_pairs = (list(self.averaged.parameters()),
-                                   list(self.algo.actor.parameters()))
-
-    def published_actor(self):
-        return self.averaged if self.averaged is not None else self.algo.actor
+        self.her = HindsightRelabeller(cfg.her_k, cfg.seed) if cfg.her_k > 0 else None
 
     def restore(self, state: dict):
         super().restore(state)
-        if self.averaged is not None:
-            self.averaged.load_state_dict(state.get('published_actor')
-                                          or state['algo']['actor'])
         # the replay buffer is not in the checkpoint: gather learning_starts transitions
         # again before updating (not hundreds of updates on the first few), and owe no
         # updates for them afterwards (nor for those of earlier resumes)
@@ -308,7 +257,7 @@ class OffPolicyLearner(LearnerBase):
         return {**super().state(), 'refill': self.refill}
 
     def hindsight(self, publisher, arrays, reward, terminated, truncated, episode_id, pose,
-                  next_pose, goal):
+                  next_pose, goal, observation_layout, reward_layout):
         if self.her is None:
             return
         pose, next_pose, goal = (np.asarray(v, np.float64) for v in (pose, next_pose, goal))
@@ -316,24 +265,30 @@ class OffPolicyLearner(LearnerBase):
                 and np.all(np.isfinite(pose)) and np.all(np.isfinite(next_pose))
                 and np.all(np.isfinite(goal))):
             return                      # nothing to relabel with: the original only
+        try:
+            obs_cfg, task = her_configs(str(observation_layout), str(reward_layout))
+        except ValueError as exc:       # a bag from before reward_layout, or a bad one
+            self.her.unlabelled += 1
+            self.her.first_unlabelled = self.her.first_unlabelled or str(exc)
+            return
         obs, act, next_obs = arrays
         step = HerStep(obs, act, reward, next_obs, terminated, tuple(pose),
-                       tuple(next_pose), tuple(goal))
+                       tuple(next_pose), tuple(goal), obs_cfg, task)
         for o, a, r, nxt, term in self.her.add(publisher, int(episode_id), step,
                                                terminated or truncated):
             self.buffer.add(o, a, r, nxt, term)
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
-              publisher, sequence, buffer=None, label=None):
+              publisher, sequence, buffer=None):
         buffer = self.buffer if buffer is None else buffer
         if self.cfg.n_step <= 1:
-            buffer.add(obs, act, reward, next_obs, terminated, label=label)
+            buffer.add(obs, act, reward, next_obs, terminated)
             return
         chain = self.nstep.setdefault((id(buffer), publisher),
                                       NStep(self.cfg.n_step, self.cfg.gamma))
-        for o, a, ret, nxt, term, discount, lab in chain.add(
-                sequence, obs, act, reward, next_obs, terminated, truncated, label):
-            buffer.add(o, a, ret, nxt, term, discount, label=lab)
+        for o, a, ret, nxt, term, discount in chain.add(
+                sequence, obs, act, reward, next_obs, terminated, truncated):
+            buffer.add(o, a, ret, nxt, term, discount)
 
     def demonstrate(self, transitions, into_replay: bool = False) -> tuple[int, int]:
         """Store recorded transitions (rl_nav_msgs/Transition-like) as demonstrations, with
@@ -358,39 +313,21 @@ class OffPolicyLearner(LearnerBase):
                        0.0, 'demo/' + t.robot_id, int(t.sequence), buffer)
             stored += 1
         for key in [k for k in self.nstep if k[0] == id(buffer) and k[1].startswith('demo/')]:
-            for o, a, ret, nxt, term, discount, lab in self.nstep.pop(key).flush():
-                buffer.add(o, a, ret, nxt, term, discount, label=lab)
+            for o, a, ret, nxt, term, discount in self.nstep.pop(key).flush():
+                buffer.add(o, a, ret, nxt, term, discount)
         return stored, rejected
-
-    def bc_weight(self) -> float:
-        """The behaviour-cloning weight of the next update (0 without demonstrations)."""
-        if self.demos is None or not self.cfg.bc_weight or self.cfg.bc_updates <= 0:
-            return 0.0
-        return self.cfg.bc_weight * max(0.0, 1.0 - self.updates / self.cfg.bc_updates)
 
     def minibatch(self) -> dict:
         """A minibatch of the replay buffer, demo_fraction of it (rounded) demonstrations
-        when there are any; `demo` marks those rows, `bc_weight` is the cloning weight."""
+        when there are any."""
         size = self.cfg.batch_size
         k = 0
         if self.demos is not None and len(self.demos):
             k = int(round(size * self.cfg.demo_fraction))
         if k == 0:
-            return self._labelled(self.buffer.sample(size))
+            return self.buffer.sample(size)
         online, demos = self.buffer.sample(size - k), self.demos.sample(k)
-        if 'expert_act' in online:       # demonstrations carry no labels
-            demos['expert_act'] = torch.full_like(demos['act'], float('nan'))
-        batch = {key: torch.cat([online[key], demos[key]]) for key in online}
-        batch['demo'] = torch.cat([torch.zeros(size - k, dtype=torch.bool),
-                                   torch.ones(k, dtype=torch.bool)])
-        batch['bc_weight'] = self.bc_weight()
-        return self._labelled(batch)
-
-    def _labelled(self, batch: dict) -> dict:
-        if 'expert_act' in batch:
-            batch['expert_weight'] = self.cfg.expert_weight
-            batch['expert_q_filter'] = self.cfg.expert_q_filter
-        return batch
+        return {key: torch.cat([online[key], demos[key]]) for key in online}
 
     def updates_due(self) -> int:
         if self.env_steps < self.cfg.learning_starts or len(self.buffer) == 0:
@@ -406,25 +343,8 @@ class OffPolicyLearner(LearnerBase):
             self.update_on(self.minibatch())
         return n
 
-    def learning_rate(self) -> float:
-        """The learning rate of the next update: lr, or with lr_decay_updates falling
-        linearly to lr * lr_final over that many updates."""
-        cfg = self.cfg
-        if cfg.lr_decay_updates <= 0:
-            return cfg.lr
-        done = min(self.updates / cfg.lr_decay_updates, 1.0)
-        return cfg.lr * (1.0 - done * (1.0 - cfg.lr_final))
-
     def update_on(self, batch: dict):
-        if self.cfg.lr_decay_updates > 0:
-            lr = self.learning_rate()
-            for opt in self._optimizers:
-                for group in opt.param_groups:
-                    group['lr'] = lr
         self.last_stats = self.algo.update(batch)
-        if self.averaged is not None:
-            with torch.no_grad():
-                torch._foreach_lerp_(*self._average_pairs, self.cfg.policy_averaging)
         now = time.monotonic()
         t0, u0 = self._rate
         if now - t0 >= 2.0:
@@ -441,7 +361,7 @@ class OnPolicyLearner(LearnerBase):
         self.buffer = RolloutBuffer(cfg.n_steps)
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
-              publisher, sequence, label=None):
+              publisher, sequence):
         if hasattr(self.algo, 'observe'):   # an off-policy critic (Q-Prop) takes them all
             self.algo.observe(obs, act, reward, next_obs, terminated)
         if version != self.version:     # another policy's data: not usable here

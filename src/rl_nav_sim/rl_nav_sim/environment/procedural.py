@@ -1,4 +1,7 @@
-"""Procedural worlds from a seed: empty room, random obstacles, maze, moving obstacles.
+"""Procedural worlds from a seed: empty room, random obstacles, maze, moving obstacles, and
+the places robots work in: an office (rooms off a corridor, joined by doors), a forest of
+thin poles with narrow gaps, and a crowd of discs that move at varied speeds, straight,
+wandering or across the room.
 
 Each generator is deterministic in (spec, seed). A YAML world file selects one with
 `procedural: {generator: <name>, <parameters>}`; unknown parameters are errors.
@@ -21,6 +24,21 @@ DEFAULTS = {
     'moving_obstacles': {'size': [8.0, 8.0], 'count': 10, 'min_size': 0.2, 'max_size': 0.5,
                          'circle_fraction': 0.5, 'margin': 0.6, 'moving_count': 4,
                          'moving_radius': 0.25, 'moving_speed': 0.3},
+    # rooms on both sides of a corridor, a door from each onto it and some between
+    # neighbours; desks and cabinets inside, clear of the walls (the doors stay reachable);
+    # `bands` such floors stacked, joined by doors between back-to-back rooms
+    'office': {'cols': 3, 'bands': 1, 'room_size': 3.0, 'corridor_width': 1.5,
+               'wall_thickness': 0.1, 'door_width': 0.9, 'side_door_fraction': 0.5, 'furniture': 2,
+               'furniture_min': 0.4, 'furniture_max': 0.9, 'furniture_margin': 0.8},
+    # thin poles, every gap between two poles (or a pole and a wall) at least min_gap:
+    # 0.54 m is 1.5 times the default robot's width
+    'forest': {'size': [8.0, 8.0], 'count': 60, 'min_radius': 0.05, 'max_radius': 0.15,
+               'min_gap': 0.54},
+    # discs moving at speeds in [min_speed, max_speed]: some straight back and forth, some
+    # wandering through `waypoints` random points, some crossing the room through its centre
+    'crowd': {'size': [8.0, 8.0], 'count': 8, 'min_radius': 0.15, 'max_radius': 0.3,
+              'min_speed': 0.1, 'max_speed': 0.5, 'waypoints': 4, 'crossing_fraction': 0.35,
+              'wander_fraction': 0.35, 'statics': 4},
 }
 
 
@@ -131,8 +149,119 @@ def moving_obstacles(p, rng, name, seed) -> World:
                  seed=seed)
 
 
+def _wall_with_door(start, end, t: float, door: float | None, rng) -> list:
+    """Boxes of an axis-aligned wall from start to end, with a gap of width `door` at a
+    random place at least 0.3 m from either end (None: no door)."""
+    (x0, y0), (x1, y1) = start, end
+    length = abs(x1 - x0) + abs(y1 - y0)
+    horizontal = y0 == y1
+    pieces = [(0.0, length)]
+    if door is not None and length > door + 0.6:
+        mid = float(rng.uniform(0.3 + door / 2, length - 0.3 - door / 2))
+        pieces = [(0.0, mid - door / 2), (mid + door / 2, length)]
+    boxes = []
+    for a, b in pieces:
+        if b - a <= 1e-6:
+            continue
+        c = (a + b) / 2
+        if horizontal:
+            boxes.append(Box((min(x0, x1) + c, y0), (b - a + t, t)))
+        else:
+            boxes.append(Box((x0, min(y0, y1) + c), (t, b - a + t)))
+    return boxes
+
+
+def office(p, rng, name, seed) -> World:
+    """`bands` floors of (rooms, corridor, rooms) stacked in y; the back walls of two bands'
+    rooms are shared, with a door between back-to-back rooms at side_door_fraction and at
+    least one per shared wall (so every room is reachable)."""
+    cols, room, cw, t = p['cols'], float(p['room_size']), float(p['corridor_width']), \
+        float(p['wall_thickness'])
+    door = float(p['door_width'])
+    band = 2 * room + cw
+    bands = max(p['bands'], 1)
+    sx, sy = cols * room, bands * band
+    rows = [b * band + y for b in range(bands) for y in (0.0, room + cw)]   # rooms' y0
+    obstacles = []
+    for b in range(bands):                           # the corridors' walls, a door per room
+        for y_wall in (b * band + room, b * band + room + cw):
+            for c in range(cols):
+                obstacles += _wall_with_door((c * room, y_wall), ((c + 1) * room, y_wall), t,
+                                             door, rng)
+    for y0 in rows:                                  # walls between neighbouring rooms
+        for c in range(1, cols):
+            side = door if rng.random() < p['side_door_fraction'] else None
+            obstacles += _wall_with_door((c * room, y0), (c * room, y0 + room), t, side, rng)
+    for b in range(1, bands):                        # shared back walls between bands
+        forced = int(rng.integers(cols))
+        for c in range(cols):
+            back = door if c == forced or rng.random() < p['side_door_fraction'] else None
+            obstacles += _wall_with_door((c * room, b * band), ((c + 1) * room, b * band), t,
+                                         back, rng)
+    m = float(p['furniture_margin'])
+    for y0 in rows:                                  # furniture clear of every wall
+        for c in range(cols):
+            for _ in range(p['furniture']):
+                w, h = (float(rng.uniform(p['furniture_min'], p['furniture_max']))
+                        for _ in range(2))
+                if rng.random() < 0.5:
+                    w, h = h, w
+                lo_x, hi_x = c * room + m + w / 2, (c + 1) * room - m - w / 2
+                lo_y, hi_y = y0 + m + h / 2, y0 + room - m - h / 2
+                if lo_x >= hi_x or lo_y >= hi_y:
+                    continue
+                obstacles.append(Box((float(rng.uniform(lo_x, hi_x)),
+                                      float(rng.uniform(lo_y, hi_y))), (w, h)))
+    return World(name=name, size=(sx, sy), obstacles=obstacles, wall_thickness=t, seed=seed)
+
+
+def forest(p, rng, name, seed) -> World:
+    """Poles placed by rejection: a candidate is kept when its gap to every kept pole and to
+    the walls is at least min_gap; up to 100 candidates per pole wanted."""
+    sx, sy = p['size']
+    gap = float(p['min_gap'])
+    poles: list[tuple[float, float, float]] = []
+    for _ in range(100 * p['count']):
+        if len(poles) >= p['count']:
+            break
+        r = float(rng.uniform(p['min_radius'], p['max_radius']))
+        x = float(rng.uniform(r + gap, sx - r - gap))
+        y = float(rng.uniform(r + gap, sy - r - gap))
+        if all(math.hypot(x - px, y - py) - r - pr >= gap for px, py, pr in poles):
+            poles.append((x, y, r))
+    return World(name=name, size=(float(sx), float(sy)),
+                 obstacles=[Circle((x, y), r) for x, y, r in poles], seed=seed)
+
+
+def crowd(p, rng, name, seed) -> World:
+    sx, sy = p['size']
+    statics = _scatter(rng, p['size'], p['statics'], 0.2, 0.5, 0.5, 0.6)
+    moving = []
+    for _ in range(p['count']):
+        r = float(rng.uniform(p['min_radius'], p['max_radius']))
+
+        def point(lo=r + 0.2):
+            return (float(rng.uniform(lo, sx - lo)), float(rng.uniform(lo, sy - lo)))
+        kind = rng.random()
+        if kind < p['crossing_fraction']:        # from one side, through the centre, across
+            a = float(rng.uniform(-math.pi, math.pi))
+            reach = min(sx, sy) / 2 - r - 0.2
+            cx, cy = sx / 2, sy / 2
+            path = ((cx + reach * math.cos(a), cy + reach * math.sin(a)),
+                    (cx - reach * math.cos(a), cy - reach * math.sin(a)))
+        elif kind < p['crossing_fraction'] + p['wander_fraction']:
+            path = tuple(point() for _ in range(max(p['waypoints'], 2)))
+        else:
+            path = (point(), point())
+        speed = float(rng.uniform(p['min_speed'], p['max_speed']))
+        moving.append(MovingObstacle(r, speed, path))
+    return World(name=name, size=(float(sx), float(sy)), obstacles=statics, moving=moving,
+                 seed=seed)
+
+
 GENERATORS = {'empty_room': empty_room, 'random_obstacles': random_obstacles, 'maze': maze,
-              'moving_obstacles': moving_obstacles}
+              'moving_obstacles': moving_obstacles, 'office': office, 'forest': forest,
+              'crowd': crowd}
 
 
 def generate(spec: dict, seed: int = 0, source: str = '<procedural>', name: str = '') -> World:

@@ -20,7 +20,9 @@ World file (YAML), every field validated; an error names the file and the field:
     start: [1.0, 1.0, 0.0]     # optional fixed start pose x, y, theta
     goal: [7.0, 5.0]           # optional fixed goal x, y
 
-or a procedural world (see procedural.py): `procedural: {generator: random_obstacles, ...}`.
+or a procedural world (see procedural.py): `procedural: {generator: random_obstacles, ...}`,
+or a mix of worlds: `mix: {random_obstacles: 2, maze: 1, office: 1}` (name or file: weight);
+each seed draws one of them by weight (mix_family) and gets that world of that seed.
 """
 
 from __future__ import annotations
@@ -218,16 +220,47 @@ def _moving(item, source, where) -> MovingObstacle:
 
 
 WORLD_KEYS = {'name', 'size', 'enclosed', 'wall_thickness', 'obstacles', 'moving', 'start',
-              'goal', 'procedural'}
+              'goal', 'procedural', 'mix'}
+# the built-in families a policy is evaluated in (worlds/*.yaml less the empty room and the
+# mix of them): held-out seeds of each stay out of training, in a mix too
+FAMILIES = ('random_obstacles', 'maze', 'warehouse', 'moving_obstacles', 'office', 'forest',
+            'crowd')
+MIX_SALT = 0x313                # the family draw's stream, apart from the worlds' own
 
 
-def world_from_dict(data: Any, source: str = '<dict>', seed: int | None = None) -> World:
-    """Validate a parsed world description and build the World (procedural ones too)."""
+def mix_family(weights: dict, seed: int) -> str:
+    """The family a world mix gives a seed: drawn by weight from a stream of the seed's
+    own, so one seed is always the same family (and the family's world of that seed)."""
+    names = sorted(weights)
+    p = np.array([float(weights[n]) for n in names])
+    rng = np.random.default_rng([int(seed), MIX_SALT])
+    return names[int(rng.choice(len(names), p=p / p.sum()))]
+
+
+def _mix(data, source: str, seed: int | None) -> World:
+    weights = _mapping(data, source, 'mix')
+    if not weights:
+        _fail(source, 'mix', 'expected at least one family: weight')
+    for family, weight in weights.items():
+        _number(weight, source, f'mix.{family}', positive=True)
+    family = mix_family(weights, seed or 0)
+    world = resolve_world(str(family), seed=seed, mixed=False)
+    return world
+
+
+def world_from_dict(data: Any, source: str = '<dict>', seed: int | None = None,
+                    allow_mix: bool = True) -> World:
+    """Validate a parsed world description and build the World (procedural ones too; for
+    a mix, the world of the family the seed draws)."""
     data = _mapping(data, source, '<top level>')
     _check_keys(data, WORLD_KEYS, source, '<top level>')
     name = data.get('name', pathlib.Path(source).stem)
     if not isinstance(name, str) or not name:
         _fail(source, 'name', f'expected a non-empty string, got {name!r}')
+    if 'mix' in data:
+        if not allow_mix:
+            _fail(source, 'mix', 'a family of a world mix cannot be a mix itself')
+        return _mix(data['mix'], source, seed)
     if 'procedural' in data:
         from rl_nav_sim.environment.procedural import generate   # avoid an import cycle
         spec = _mapping(data['procedural'], source, 'procedural')
@@ -255,7 +288,8 @@ def world_from_dict(data: Any, source: str = '<dict>', seed: int | None = None) 
         goal=None if goal is None else _vector(goal, 2, source, 'goal'))
 
 
-def load_world(path: str | pathlib.Path, seed: int | None = None) -> World:
+def load_world(path: str | pathlib.Path, seed: int | None = None,
+               allow_mix: bool = True) -> World:
     """Load and validate a world file; WorldError names the file and the bad field."""
     path = pathlib.Path(path)
     try:
@@ -266,7 +300,7 @@ def load_world(path: str | pathlib.Path, seed: int | None = None) -> World:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise WorldError(f'{path}: not valid YAML ({exc})') from exc
-    return world_from_dict(data, source=str(path), seed=seed)
+    return world_from_dict(data, source=str(path), seed=seed, allow_mix=allow_mix)
 
 
 def builtin_worlds_dir() -> pathlib.Path:
@@ -281,14 +315,15 @@ def builtin_worlds_dir() -> pathlib.Path:
         return source_tree
 
 
-def resolve_world(name_or_path: str, seed: int | None = None) -> World:
-    """A built-in world by name ('random_obstacles') or a path to a YAML world file."""
+def resolve_world(name_or_path: str, seed: int | None = None, mixed: bool = True) -> World:
+    """A built-in world by name ('random_obstacles') or a path to a YAML world file.
+    mixed: False refuses a world mix (a mix's families are not mixes)."""
     candidate = pathlib.Path(name_or_path)
     if candidate.suffix in ('.yaml', '.yml') or candidate.exists():
-        return load_world(candidate, seed=seed)
+        return load_world(candidate, seed=seed, allow_mix=mixed)
     path = builtin_worlds_dir() / f'{name_or_path}.yaml'
     if not path.exists():
         known = sorted(p.stem for p in builtin_worlds_dir().glob('*.yaml'))
         raise WorldError(f"world '{name_or_path}': no such file and not a built-in world "
                          f'(built-in: {", ".join(known)})')
-    return load_world(path, seed=seed)
+    return load_world(path, seed=seed, allow_mix=mixed)

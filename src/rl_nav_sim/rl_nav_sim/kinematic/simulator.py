@@ -204,14 +204,17 @@ class KinematicSim:
         return ResetResult(self.episode_id, seed, s, g, self.time, new_world.name)
 
     # ---- stepping -------------------------------------------------------------------
-    def step(self, v_cmd: float, w_cmd: float) -> KinematicObservation:
-        """One control period under command (v m/s, w rad/s); non-finite stops the robot."""
+    def step(self, v_cmd: float, w_cmd: float,
+             duration: float | None = None) -> KinematicObservation:
+        """One control period under command (v m/s, w rad/s); non-finite stops the robot.
+        duration: the robot moves this long instead (a jittered period, perturbation.py);
+        the clock still advances one control period."""
         cfg = self.config
         if not (math.isfinite(v_cmd) and math.isfinite(w_cmd)):
             v_cmd = w_cmd = 0.0
         v_cmd = min(max(v_cmd, -cfg.max_linear_velocity), cfg.max_linear_velocity)
         w_cmd = min(max(w_cmd, -cfg.max_angular_velocity), cfg.max_angular_velocity)
-        dt = cfg.control_period
+        dt = cfg.control_period if duration is None else duration
         keep = math.exp(-dt / cfg.velocity_time_constant) if cfg.velocity_time_constant else 0
         v = v_cmd + (self.velocity[0] - v_cmd) * keep
         w = w_cmd + (self.velocity[1] - w_cmd) * keep

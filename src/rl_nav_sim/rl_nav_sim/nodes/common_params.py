@@ -79,3 +79,41 @@ def map_params() -> list[Param]:
               'viewers such as viz_node'),
         Param('map_resolution', 0.05, 'Cell size of the map, m', low=0.01, high=1.0),
     ]
+
+
+CMD_VEL_TYPES = ('twist', 'twist_stamped')
+
+
+def command_param() -> Param:
+    return Param('cmd_vel_type', 'twist', "Message type of cmd_vel: 'twist' "
+                 "(geometry_msgs/Twist) or 'twist_stamped' (geometry_msgs/TwistStamped, as "
+                 'Nav2 and many drivers take on Jazzy)', choices=CMD_VEL_TYPES)
+
+
+def perturbation_params() -> list[Param]:
+    """The deviations of a real robot from the clean simulator (rl_nav_sim/perturbation.py),
+    all off by default; docs/ROBUSTNESS.md."""
+    return [
+        Param('lidar_noise_fraction', 0.0, 'Range noise proportional to the range: Gaussian '
+              'std per m of range (on top of lidar_noise_std)', low=0.0, high=1.0),
+        Param('lidar_dropout', 0.0, 'Fraction of beams lost each scan, reading NaN, +inf or '
+              '0 (a third each)', low=0.0, high=1.0),
+        Param('lidar_yaw_error', 0.0, 'The lidar is mounted this far (rad, counter-clockwise) '
+              'off the heading its frame states', low=-math.pi, high=math.pi),
+        Param('lidar_offset_error', [0.0, 0.0], 'The lidar sits this far (ahead, left; m) from '
+              'where its frame states', length=2),
+        Param('command_latency', 0, 'Control steps a command waits before the wheels get it '
+              '(the robot stands still until the first one arrives)', low=0, high=10),
+        Param('period_jitter', 0.0, 'Each step the robot moves for control_period x U(1 - j, '
+              '1 + j) of sim time, the clock advancing one control_period', low=0.0, high=0.9),
+        Param('odom_lag', 0, 'Odometry carries the values of this many steps before the scan '
+              'of its stamp', low=0, high=10),
+        Param('acceleration_limit', 0.0, 'Limit on the change of the linear velocity the '
+              'wheels get, m/s^2, both ways (0 = none)', low=0.0),
+        Param('wheel_slip', 0.0, 'Each step the wheels give the commanded v, w times U(1 - '
+              'slip, 1)', low=0.0, high=1.0),
+        Param('odom_drift_heading', 0.0, "Odometry's heading error growing per m travelled, "
+              'rad/m (reset at each episode start)', low=-1.0, high=1.0),
+        Param('odom_drift_scale', 0.0, "Odometry's distance error: it reports the distance "
+              'travelled times (1 + this)', low=-0.5, high=0.5),
+    ]

@@ -30,8 +30,8 @@ class KinematicSimNode(SimNodeBase):
         return KinematicSim(v['world'], KP.kinematic_config(v), KP.lidar_config(v),
                             seed=v['seed'])
 
-    def step_core(self, commands: np.ndarray):
-        return self.sim.step(float(commands[0, 0]), float(commands[0, 1]))
+    def step_core(self, commands: np.ndarray, duration=None):
+        return self.sim.step(float(commands[0, 0]), float(commands[0, 1]), duration)
 
     def reset_core(self, index: int, **request):
         return self.sim.reset(**request)

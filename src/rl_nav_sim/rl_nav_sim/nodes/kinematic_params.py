@@ -6,8 +6,9 @@ from __future__ import annotations
 from rl_nav_common.param_table import Param, check_values
 from rl_nav_sim.kinematic.ray_lidar import RayLidarConfig
 from rl_nav_sim.kinematic.simulator import KinematicConfig
-from rl_nav_sim.nodes.common_params import (config_from, episode_params, frame_params,
-                                            lidar_params, map_params, stepping_params)
+from rl_nav_sim.nodes.common_params import (command_param, config_from, episode_params,
+                                            frame_params, lidar_params, map_params,
+                                            perturbation_params, stepping_params)
 
 K, L = KinematicConfig(), RayLidarConfig()
 
@@ -25,11 +26,13 @@ PARAMS = [
           high=1.0),
     *lidar_params(L, min_beams=2),
     *map_params(),
+    *perturbation_params(),
     Param('lidar_x_offset', L.x_offset, 'Laser position ahead of the base origin, m (also '
           'the base -> laser transform)', low=-1.0, high=1.0),
     Param('sensor_qos', 'reliable', "QoS of scan and odom: 'reliable' (depth 10) or "
           "'best_effort' (ROS sensor-data QoS, as many drivers publish)",
           choices=('reliable', 'best_effort')),
+    command_param(),
     Param('publish_contact', False, 'Also publish rl_nav_msgs/Contact on `contact` (an '
           'optional part of the contract; without it the agent detects collisions from '
           'the scan)'),

@@ -6,7 +6,7 @@ Per robot (relative names; with several robots under their namespace):
              map (nav_msgs/OccupancyGrid, transient local: the room's static obstacles, in
              the odometry frame; at start and at resets while subscribed; publish_map),
              contact (rl_nav_msgs/Contact) when the node offers it
-  subscribes cmd_vel (geometry_msgs/Twist, or TwistStamped with cmd_vel_stamped)
+  subscribes cmd_vel (geometry_msgs/Twist, or TwistStamped with cmd_vel_type twist_stamped)
   serves     reset (rl_nav_msgs/ResetEpisode)
 and /clock (rosgraph_msgs/Clock), /tf and /tf_static when tf2_msgs is installed.
 
@@ -14,7 +14,10 @@ The node owns time: every message is stamped from the core's step counter and /c
 published once per step. In lockstep mode a step happens as soon as every robot has sent a
 command since the last step (or lockstep_timeout wall seconds have passed); in realtime
 mode on a steady-clock timer. A watchdog replaces a command older than cmd_timeout (sim s)
-by zero velocity; a non-finite command stops the robot. Nothing sleeps.
+by zero velocity; a non-finite command stops the robot. Nothing sleeps. With any of the
+perturbation parameters set (rl_nav_sim/perturbation.py), commands reach the core late,
+slipping or rate-limited, and scans and odometry are published as a real robot's sensors
+would report them; the contact topic stays the truth.
 
 A subclass builds its core (`make_core`) and says how to step it, reset it and read one
 robot's state from an observation; everything else is here.
@@ -22,7 +25,6 @@ robot's state from an observation; everything else is here.
 
 from __future__ import annotations
 
-import array
 import math
 
 import numpy as np
@@ -42,9 +44,11 @@ from rl_nav_msgs.msg import Contact
 from rl_nav_msgs.srv import ResetEpisode
 from rl_nav_sim.environment.episode import ResetError, ResetResult
 from rl_nav_sim.environment.occupancy import occupancy_grid
+from rl_nav_sim.perturbation import PerturbationConfig, Perturber
 from rl_nav_sim.environment.world import WorldError
-from rl_nav_sim.nodes.sim_messages import (TFMessage, fill_odometry, pose_stamped,
-                                           robot_messages, transform)
+from rl_nav_sim.nodes.sim_messages import (TFMessage, fill_reset_response, fill_robot_messages,
+                                           occupancy_msg, pose_stamped, robot_messages,
+                                           transform)
 
 
 GROSS = 10.0                  # a command this many times the limits gets a warning
@@ -64,43 +68,61 @@ class SimRobot:
         self.map_pub = None
         self.map_world = None         # the world whose grid map_pub last sent
 
+    def connect(self, node: 'SimNodeBase', v: dict, contact: bool):
+        """The robot's publishers, command subscription and reset service on node."""
+        sensor = sensor_qos(v['sensor_qos'])
+        self.scan_pub = node._publisher(LaserScan, self.ns + 'scan', sensor)
+        self.odom_pub = node._publisher(Odometry, self.ns + 'odom', sensor)
+        if contact:
+            self.contact_pub = node._publisher(Contact, self.ns + 'contact', sensor)
+        self.goal_pub = node._publisher(PoseStamped, self.ns + 'goal_pose', LATCHED)
+        if v['publish_map']:
+            self.map_pub = node._publisher(OccupancyGrid, self.ns + 'map', LATCHED)
+        node.create_subscription(TwistStamped if v['cmd_vel_type'] == 'twist_stamped' else Twist,
+                                 self.ns + 'cmd_vel', lambda m: node._on_cmd(self, m), COMMAND)
+        node.create_service(ResetEpisode, self.ns + 'reset',
+                            lambda q, s: node._on_reset(self, q, s))
+
 
 class SimNodeBase(Node):
+    """The node both simulators share. A subclass's parameter table must hold REQUIRED (the
+    stepping, episode, frame, map and velocity parameters of common_params.py); the names
+    of OPTIONAL it may leave out, and then the default given here applies."""
     contact_topic = True              # publish rl_nav_msgs/Contact
+    REQUIRED = ('control_period', 'cmd_timeout', 'mode', 'lockstep_timeout', 'real_time_factor',
+                'publish_map', 'map_resolution', 'max_linear_velocity', 'max_angular_velocity')
+    OPTIONAL = {'robot_prefix': 'robot_', 'publish_tf': True, 'sensor_qos': 'reliable',
+                'cmd_vel_type': 'twist', 'lidar_x_offset': 0.0}
 
     def __init__(self, name: str, table):
+        missing = [n for n in self.REQUIRED if n not in {p.name for p in table}]
+        if missing:
+            raise TypeError(f'{type(self).__name__}: its parameter table lacks {missing}, '
+                            'which SimNodeBase needs')
         super().__init__(name)
         # No per-publisher QoS-event handlers: each is one more entity the executor waits on
         # every step; subscribers still report incompatible QoS on their side.
         self._pub_events = PublisherEventCallbacks(use_default_callbacks=False)
-        self.v = v = declare_table(self, table)
+        self.v = v = {**self.OPTIONAL, **declare_table(self, table)}
         self.complaints = Complaints(self.get_logger())
         self.sim = self.make_core(v)
+        perturbation = PerturbationConfig.from_values(v)
+        self.perturber = (Perturber(perturbation, self.robot_count(), v['control_period'],
+                                    np.random.default_rng([v.get('seed', 0), 3]))
+                          if perturbation.active() else None)
         self.period_ns = int(round(v['control_period'] * 1e9))
         self.cmd_timeout_ns = int(round(v['cmd_timeout'] * 1e9))
         self.lockstep = v['mode'] == 'lockstep'
         n = self.robot_count()
-        prefix = v.get('robot_prefix', 'robot_')
+        prefix = v['robot_prefix']
         self.robots = [SimRobot(i, f'{prefix}{i}/' if n > 1 else '') for i in range(n)]
         self.clock_pub = self._publisher(ClockMsg, '/clock', SENSOR)
         self.tf_pub = self.tf_static_pub = None
-        if v.get('publish_tf', True) and TFMessage is not None:
+        if v['publish_tf'] and TFMessage is not None:
             self.tf_pub = self._publisher(TFMessage, '/tf', SENSOR)
             self.tf_static_pub = self._publisher(TFMessage, '/tf_static', LATCHED)
-        sensor = sensor_qos(v.get('sensor_qos', 'reliable'))
-        twist_type = TwistStamped if v.get('cmd_vel_stamped', False) else Twist
         for r in self.robots:
-            r.scan_pub = self._publisher(LaserScan, r.ns + 'scan', sensor)
-            r.odom_pub = self._publisher(Odometry, r.ns + 'odom', sensor)
-            if self.contact_topic:
-                r.contact_pub = self._publisher(Contact, r.ns + 'contact', sensor)
-            r.goal_pub = self._publisher(PoseStamped, r.ns + 'goal_pose', LATCHED)
-            if v.get('publish_map', False):
-                r.map_pub = self._publisher(OccupancyGrid, r.ns + 'map', LATCHED)
-            self.create_subscription(twist_type, r.ns + 'cmd_vel',
-                                     lambda m, r=r: self._on_cmd(r, m), COMMAND)
-            self.create_service(ResetEpisode, r.ns + 'reset',
-                                lambda q, s, r=r: self._on_reset(r, q, s))
+            r.connect(self, v, self.contact_topic)
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._last_step_wall = self.steady.now().nanoseconds
         if self.lockstep:
@@ -117,7 +139,8 @@ class SimNodeBase(Node):
             self._publish_map(r, always=True)
         self._publish(obs)
         self.get_logger().info(
-            f"{self.describe()}; tf {'on' if self.tf_pub else 'off (tf2_msgs not installed)'}")
+            f"{self.describe()}; tf {'on' if self.tf_pub else 'off (tf2_msgs not installed)'}"
+            + (f'; perturbed: {perturbation.active()}' if self.perturber else ''))
 
     # ---- what a simulator node defines ------------------------------------------------
     def make_core(self, v: dict):
@@ -126,8 +149,9 @@ class SimNodeBase(Node):
     def robot_count(self) -> int:
         return 1
 
-    def step_core(self, commands: np.ndarray):
-        """Advance one step with (robots, 2) commands (v, w); the new observation."""
+    def step_core(self, commands: np.ndarray, duration: float | None = None):
+        """Advance one step with (robots, 2) commands (v, w); the new observation.
+        duration: how long the robots move (a jittered period), None: control_period."""
         raise NotImplementedError
 
     def reset_core(self, index: int, **request) -> ResetResult:
@@ -164,12 +188,12 @@ class SimNodeBase(Node):
                 f'{robot.ns}cmd_vel: rejected non-finite command (v={v}, w={w}); robot '
                 f'stopped ({robot.rejected} rejected so far)', throttle_duration_sec=2.0)
             v, w = 0.0, 0.0
-        elif (abs(v) > GROSS * self.v.get('max_linear_velocity', math.inf)
-              or abs(w) > GROSS * self.v.get('max_angular_velocity', math.inf)):
+        elif (abs(v) > GROSS * self.v['max_linear_velocity']
+              or abs(w) > GROSS * self.v['max_angular_velocity']):
             self.complaints.warn((robot.ns, 'gross'), (
                 f'{robot.ns}cmd_vel: (v={v:g}, w={w:g}) is far beyond the limits '
-                f"({self.v.get('max_linear_velocity')} m/s, "
-                f"{self.v.get('max_angular_velocity')} rad/s): clamped to them"))
+                f"({self.v['max_linear_velocity']} m/s, "
+                f"{self.v['max_angular_velocity']} rad/s): clamped to them"))
         robot.command = (v, w)
         robot.last_command_ns = self.sim_time_ns()
         robot.fresh = True
@@ -188,7 +212,10 @@ class SimNodeBase(Node):
             if r.last_command_ns is not None and now - r.last_command_ns <= self.cmd_timeout_ns:
                 commands[r.index] = r.command
             r.fresh = False
-        obs = self.step_core(commands)
+        if self.perturber is None:
+            obs = self.step_core(commands)
+        else:
+            obs = self.step_core(self.perturber.commands(commands), self.perturber.duration())
         self._last_step_wall = self.steady.now().nanoseconds
         self._publish(obs)
 
@@ -206,17 +233,10 @@ class SimNodeBase(Node):
             self.get_logger().warning(f'{robot.ns}reset refused: {exc}')
             return response
         robot.command, robot.fresh, robot.last_command_ns = (0.0, 0.0), False, None
-        stamp = self._stamp()
-        response.success = True
-        response.message = (f"episode {result.episode_id} in '{result.world}' "
-                            f'(seed {result.seed})')
-        response.episode_id = result.episode_id
-        response.seed = result.seed
-        response.stamp = stamp
-        odom = self._frame(robot, 'odom_frame')
-        response.start_pose = pose_stamped(odom, result.start[:2], result.start[2], stamp)
-        response.goal_pose = pose_stamped(odom, result.goal, 0.0, stamp)
+        fill_reset_response(response, result, self._frame(robot, 'odom_frame'), self._stamp())
         obs = self.sim.observe()
+        if self.perturber is not None:           # nothing in flight, odometry exact again
+            self.perturber.reset(robot.index, self.robot_state(obs, robot.index)[1])
         self._publish_goal(robot, obs)
         self._publish_map(robot)
         self._publish(obs, only=robot)           # first observation of the episode
@@ -241,16 +261,8 @@ class SimNodeBase(Node):
             return
         resolution = self.v['map_resolution']
         cells, origin = occupancy_grid(world, resolution)
-        msg = OccupancyGrid()
-        msg.header.frame_id = self._frame(robot, 'odom_frame')
-        msg.header.stamp = self._stamp()
-        msg.info.map_load_time = msg.header.stamp
-        msg.info.resolution = float(resolution)
-        msg.info.height, msg.info.width = cells.shape
-        msg.info.origin.position.x, msg.info.origin.position.y = origin
-        msg.info.origin.orientation.w = 1.0
-        msg.data = array.array('b', cells.tobytes())
-        robot.map_pub.publish(msg)
+        robot.map_pub.publish(occupancy_msg(cells, origin, resolution,
+                                            self._frame(robot, 'odom_frame'), self._stamp()))
         robot.map_world = world
 
     def _messages(self, robot: SimRobot):
@@ -266,32 +278,28 @@ class SimNodeBase(Node):
             self.clock_pub.publish(ClockMsg(clock=stamp))
         transforms = []
         for r in (self.robots if only is None else [only]):
-            ranges, (x, y, theta), (v, w), touch, _ = self.robot_state(obs, r.index)
-            scan, odom, contact = self._messages(r)
-            scan.header.stamp = stamp
-            scan.ranges = array.array('f', np.asarray(ranges, np.float32).tobytes())
+            ranges, pose, twist, touch, _ = self.robot_state(obs, r.index)
+            if self.perturber is not None:       # what the robot's sensors report
+                lidar = self.sim.lidar_cfg
+                ranges = self.perturber.scan(r.index, ranges, lidar.angle_min,
+                                             lidar.angle_increment)
+                pose, twist = self.perturber.odometry(r.index, pose, twist)
+            scan, odom, contact = fill_robot_messages(self._messages(r), stamp, ranges, pose,
+                                                      twist, touch)
             r.scan_pub.publish(scan)
-
-            fill_odometry(odom, stamp, (x, y, theta), (v, w))
             r.odom_pub.publish(odom)
-
             if r.contact_pub is not None:
-                contact.header.stamp = stamp
-                contact.in_contact = bool(touch[0])
-                contact.contact_count = int(touch[1])
-                contact.clearance = float(touch[2])
                 r.contact_pub.publish(contact)
-
             if self.tf_pub is not None:
-                transforms.append(transform(odom.header.frame_id, odom.child_frame_id,
-                                            (x, y, theta), stamp))
+                transforms.append(transform(odom.header.frame_id, odom.child_frame_id, pose,
+                                            stamp))
         if transforms:
             self.tf_pub.publish(TFMessage(transforms=transforms))
 
     def _publish_static_tf(self):
         if self.tf_static_pub is None:
             return
-        offset = (self.v.get('lidar_x_offset', 0.0), 0.0, 0.0)
+        offset = (self.v['lidar_x_offset'], 0.0, 0.0)
         self.tf_static_pub.publish(TFMessage(transforms=[
             transform(self._frame(r, 'base_frame'), self._frame(r, 'laser_frame'), offset,
                       self._stamp()) for r in self.robots]))

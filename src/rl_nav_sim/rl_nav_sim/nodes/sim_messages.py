@@ -3,10 +3,13 @@ geometry); sim_base.py fills and publishes them."""
 
 from __future__ import annotations
 
+import array
 import math
 
+import numpy as np
+
 from geometry_msgs.msg import PoseStamped
-from nav_msgs.msg import Odometry
+from nav_msgs.msg import OccupancyGrid, Odometry
 from sensor_msgs.msg import LaserScan
 
 from rl_nav_msgs.msg import Contact
@@ -62,3 +65,43 @@ def transform(parent: str, child: str, pose, stamp):
     q = yaw_quaternion(float(pose[2]))
     tf.transform.rotation.z, tf.transform.rotation.w = q[2], q[3]
     return tf
+
+
+def occupancy_msg(cells, origin, resolution: float, frame: str, stamp) -> OccupancyGrid:
+    """A room's occupancy grid (environment/occupancy.py's cells, rows from origin up)."""
+    msg = OccupancyGrid()
+    msg.header.frame_id = frame
+    msg.header.stamp = stamp
+    msg.info.map_load_time = stamp
+    msg.info.resolution = float(resolution)
+    msg.info.height, msg.info.width = cells.shape
+    msg.info.origin.position.x, msg.info.origin.position.y = origin
+    msg.info.origin.orientation.w = 1.0
+    msg.data = array.array('b', cells.tobytes())
+    return msg
+
+
+def fill_reset_response(response, result, frame: str, stamp):
+    """A ResetEpisode response for an accepted reset (environment/episode.py's result)."""
+    response.success = True
+    response.message = f"episode {result.episode_id} in '{result.world}' (seed {result.seed})"
+    response.episode_id = result.episode_id
+    response.seed = result.seed
+    response.stamp = stamp
+    response.start_pose = pose_stamped(frame, result.start[:2], result.start[2], stamp)
+    response.goal_pose = pose_stamped(frame, result.goal, 0.0, stamp)
+    return response
+
+
+def fill_robot_messages(msgs, stamp, ranges, pose, twist, touch):
+    """robot_messages' (scan, odom, contact) filled for one step: the ranges, the pose
+    (x, y, theta) and twist (v, w), and touch (in_contact, contact_count, clearance)."""
+    scan, odom, contact = msgs
+    scan.header.stamp = stamp
+    scan.ranges = array.array('f', np.asarray(ranges, np.float32).tobytes())
+    fill_odometry(odom, stamp, pose, twist)
+    contact.header.stamp = stamp
+    contact.in_contact = bool(touch[0])
+    contact.contact_count = int(touch[1])
+    contact.clearance = float(touch[2])
+    return msgs

@@ -24,8 +24,8 @@ class SimNode(SimNodeBase):
     def robot_count(self) -> int:
         return self.v['n_robots']
 
-    def step_core(self, commands):
-        return self.sim.step(commands)
+    def step_core(self, commands, duration=None):
+        return self.sim.step(commands, duration)
 
     def reset_core(self, index: int, **request):
         return self.sim.reset(index, **request)
@@ -35,7 +35,7 @@ class SimNode(SimNodeBase):
                 (obs.contact[i], obs.contact_count[i], obs.clearance[i]), obs.goals[i])
 
     def world_of(self, i: int):
-        return self.sim.arenas[self.sim.arena_of[i]].world
+        return self.sim.world_of(i)
 
     def describe(self) -> str:
         v = self.v

@@ -97,6 +97,10 @@ class Simulator:
         return self.step_count * self.config.control_period
 
     # ---- worlds ---------------------------------------------------------------------
+    def world_of(self, i: int) -> World:
+        """The world robot i is in now."""
+        return self.arenas[self.arena_of[i]].world
+
     def _make_world(self, spec, seed: int) -> World:
         if isinstance(spec, World):
             return spec
@@ -166,11 +170,13 @@ class Simulator:
         return ResetResult(int(self.episode_ids[i]), seed, s, g, self.time, arena.world.name)
 
     # ---- stepping -------------------------------------------------------------------
-    def step(self, commands) -> Observation:
+    def step(self, commands, duration: float | None = None) -> Observation:
         """Advance one control period with commands (R, 2): v (m/s), w (rad/s) per robot.
 
         Non-finite commands stop their robot (the node warns about them); others are
         clamped to the robot's limits and reached under its acceleration limits.
+        duration: the physics runs this long instead (a jittered period, perturbation.py);
+        the clock still advances one control period.
         """
         cmd = np.asarray(commands, dtype=float).reshape(self.n, 2).tolist()
         cfg = self.robot_cfg
@@ -179,7 +185,8 @@ class Simulator:
             if not (math.isfinite(v) and math.isfinite(w)):
                 v = w = 0.0
             targets.append(clamp_command(cfg, v, w))
-        dt = self.config.control_period / self.config.substeps
+        dt = (self.config.control_period if duration is None else duration) / \
+            self.config.substeps
         state = self._drive_state
         for arena in self.arenas:
             arena.touching[:] = False

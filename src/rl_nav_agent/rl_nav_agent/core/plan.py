@@ -1,0 +1,143 @@
+"""A global plan for the mapless policy: planned on a map's occupancy grid, followed by a
+subgoal a lookahead distance along it.
+
+    planner = GridPlanner(cells, origin, map_resolution, robot_radius)
+    problem = planner.set_goal((x, y))       # None, or why there is no plan to that goal
+    points = planner.plan((x, y))            # (n, 2) from the cell under the robot to the goal
+
+    follower = PlanFollower(lookahead=1.5, timeout_ns=3_000_000_000)
+    follower.take(points, stamp_ns)
+    steer = follower.subgoal(pose, goal, now_ns)   # None: stale, for another goal, or left
+
+Pure NumPy: planner_node runs the first on the map message, the agent the second on the
+plan message; the in-process task (rl_nav_tools/learning/nav_task.py) runs both the same way.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rl_nav_common.grid_paths import cost_field, descend, grid_clearance
+
+OCCUPIED_AT = 50           # map values from this up are obstacles; -1 (unknown) is free
+END_TOLERANCE = 0.3        # m: a plan ends within this of the goal it is for
+MAX_DEVIATION = 1.0        # m: a robot farther than this from its plan is not following it
+
+
+class GridPlanner:
+    """Shortest paths on an occupancy grid (nav_msgs/OccupancyGrid's layout: cells[row j,
+    column i], the cell at origin + ((i, j) + 0.5) * resolution) for a disc robot, at
+    `resolution` (the map's cells are max-pooled up to it), keeping `preferred_clearance`
+    where the room allows. The cost field is computed once per goal: plans from any start
+    to it are then a descent (cheap)."""
+
+    def __init__(self, cells: np.ndarray, origin, map_resolution: float, radius: float,
+                 resolution: float = 0.1, margin: float = 0.06,
+                 preferred_clearance: float = 0.45, clearance_weight: float = 3.0):
+        cells = np.asarray(cells)
+        if cells.ndim != 2 or cells.size == 0:
+            raise ValueError(f'map cells must be a non-empty 2-D grid, got shape {cells.shape}')
+        if not (map_resolution > 0 and math.isfinite(map_resolution)):
+            raise ValueError(f'map resolution must be a positive number, got {map_resolution}')
+        factor = max(int(round(resolution / map_resolution)), 1)
+        self.resolution = factor * map_resolution
+        self.origin = (float(origin[0]), float(origin[1]))
+        occupied = cells.T >= OCCUPIED_AT                       # [column i, row j]
+        pad = (-np.array(occupied.shape)) % factor
+        occupied = np.pad(occupied, ((0, pad[0]), (0, pad[1])), constant_values=True)
+        occupied = occupied.reshape(occupied.shape[0] // factor, factor,
+                                    occupied.shape[1] // factor, factor).any(axis=(1, 3))
+        self.shape = occupied.shape
+        need = radius + margin
+        # clearance from cell centre to the nearest occupied cell's edge (half a cell nearer
+        # than its centre), capped where it no longer matters
+        reach = max(preferred_clearance, need) + self.resolution
+        self.clearance = grid_clearance(occupied, self.resolution, reach) - self.resolution / 2
+        self.base_free = self.clearance >= need
+        shortfall = np.clip((preferred_clearance - self.clearance) / preferred_clearance, 0, 1)
+        self.cell_cost = 1.0 + clearance_weight * shortfall
+        self.field = None
+        self.goal = None
+
+    def cell(self, xy) -> tuple[int, int] | None:
+        """The cell containing xy, None outside the grid."""
+        i = math.floor((xy[0] - self.origin[0]) / self.resolution)
+        j = math.floor((xy[1] - self.origin[1]) / self.resolution)
+        if 0 <= i < self.shape[0] and 0 <= j < self.shape[1]:
+            return i, j
+        return None
+
+    def centre(self, cell) -> tuple[float, float]:
+        return (self.origin[0] + (cell[0] + 0.5) * self.resolution,
+                self.origin[1] + (cell[1] + 0.5) * self.resolution)
+
+    def set_goal(self, goal) -> str | None:
+        """Compute the cost field to goal; returns None, or why no plan can reach it."""
+        self.goal, self.field = (float(goal[0]), float(goal[1])), None
+        cell = self.cell(self.goal)
+        if cell is None:
+            return f'goal ({goal[0]:.2f}, {goal[1]:.2f}) is outside the map'
+        if self.clearance[cell] <= 0:
+            return f'goal ({goal[0]:.2f}, {goal[1]:.2f}) is inside an obstacle'
+        free = self.base_free.copy()
+        free[cell] = True                  # the goal counts even if it grazes the margin
+        self.field = cost_field(free, self.cell_cost, cell, self.resolution)
+        return None
+
+    def plan(self, start) -> np.ndarray:
+        """(n, 2) cell centres from start to the goal, ending at the goal itself; empty when
+        there is no goal, start is off the map or no free path joins them."""
+        here = self.cell(start) if self.field is not None else None
+        if here is None:
+            return np.zeros((0, 2))
+        cells = descend(self.field, here, self.field.size, self.resolution)
+        if not cells or self.field[cells[-1]] != 0.0:
+            return np.zeros((0, 2))
+        points = np.array([self.centre(c) for c in cells])
+        points[-1] = self.goal
+        return points
+
+
+def lookahead_point(points: np.ndarray, xy, lookahead: float) -> tuple[tuple, float]:
+    """(the point `lookahead` m along the path beyond its point nearest to xy, or its end;
+    the distance from xy to that nearest point)."""
+    d = np.hypot(points[:, 0] - xy[0], points[:, 1] - xy[1])
+    k = int(np.argmin(d))
+    ahead = np.cumsum(np.hypot(*np.diff(points[k:], axis=0).T)) if k + 1 < len(points) \
+        else np.zeros(0)
+    beyond = int(np.searchsorted(ahead, lookahead))
+    j = min(k + beyond + 1, len(points) - 1) if len(ahead) else k
+    return (float(points[j, 0]), float(points[j, 1])), float(d[k])
+
+
+@dataclass
+class PlanFollower:
+    """The subgoal along the last plan received, while that plan is usable: no older than
+    timeout_ns (step time; 0: any age), ending at the current goal, and the robot within
+    MAX_DEVIATION of it. lookahead 0: plans are ignored."""
+    lookahead: float
+    timeout_ns: int
+    points: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    stamp_ns: int = -1
+
+    def take(self, points, stamp_ns: int):
+        self.points = np.asarray(points, float).reshape(-1, 2)
+        self.stamp_ns = int(stamp_ns)
+
+    def clear(self):
+        self.points, self.stamp_ns = np.zeros((0, 2)), -1
+
+    def usable(self, goal, now_ns: int) -> bool:
+        return (self.lookahead > 0 and len(self.points) > 0
+                and (self.timeout_ns <= 0 or now_ns - self.stamp_ns <= self.timeout_ns)
+                and goal is not None and math.hypot(self.points[-1, 0] - goal[0],
+                                                    self.points[-1, 1] - goal[1]) <= END_TOLERANCE)
+
+    def subgoal(self, pose, goal, now_ns: int) -> tuple | None:
+        if not self.usable(goal, now_ns):
+            return None
+        point, off = lookahead_point(self.points, pose, self.lookahead)
+        return point if off <= MAX_DEVIATION else None

@@ -1,0 +1,140 @@
+"""Training and evaluating a learner on the navigation task in one process (nav_task.py):
+the trainer's own learner, the agent's own policy and task code, no topics. For learning
+tests, sample-efficiency studies and benchmarks; wall-clock figures come from make demo.
+"""
+
+from __future__ import annotations
+
+import copy
+import time
+
+import numpy as np
+import torch
+
+from rl_nav_agent.core import outcomes
+from rl_nav_agent.core.observation import ObservationConfig
+from rl_nav_agent.core.policy import Policy
+from rl_nav_agent.core.task import TaskConfig
+from rl_nav_agent.training.learner import ON_POLICY, LearnerConfig, make_learner
+from rl_nav_common.episodes import eval_seeds
+from rl_nav_tools.learning.nav_task import NavTask
+
+PUBLISH_EVERY = 200     # env steps between policy versions, as the trainer publishes
+
+
+def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = ObservationConfig(),
+             world: str = 'random_obstacles', task_cfg: TaskConfig = TaskConfig(),
+             deterministic: bool = True, seeds=None, **task) -> dict:
+    """Success and collision rates of the policy (its mean action, or with deterministic
+    False its sampled actions, seeded) on the first `episodes` held-out seeds (or on
+    `seeds`, e.g. rl_nav_common.episodes.validation_seeds). task: NavTask's other options
+    (plan_lookahead, perturbation, core, robot, lidar). A goal is reached when the robot
+    judges it so, by its odometry, as on a robot; with a perturbation, goal_error_m is the
+    mean true distance from the goal where it did (drifting odometry puts it elsewhere)."""
+    env = NavTask(world, seed=12345, obs_cfg=obs_cfg, task_cfg=task_cfg, **task)
+    if not deterministic:     # its own sampler: evaluating leaves training's draws alone
+        policy = copy.copy(policy)
+        policy.generator = torch.Generator().manual_seed(12345)
+    counts = {outcomes.GOAL: 0, outcomes.COLLISION: 0, outcomes.TIMEOUT: 0}
+    chosen = eval_seeds(episodes) if seeds is None else list(seeds)[:episodes]
+    if not chosen:
+        raise ValueError('evaluate: no episodes to run')
+    errors = []
+    for seed in chosen:
+        obs, done = env.reset(seed), False
+        while not done:
+            action = policy.act(obs, deterministic=deterministic)[0]
+            obs, _, term, trunc, outcome = env.step(action)
+            done = term or trunc
+        if outcome == outcomes.GOAL:
+            errors.append(env.true_goal_distance())
+        counts[outcome] += 1
+    result = {'success': counts[outcomes.GOAL] / len(chosen),
+              'collision': counts[outcomes.COLLISION] / len(chosen)}
+    if env.perturber is not None:
+        result['goal_error_m'] = round(float(np.mean(errors)), 4) if errors else None
+    return result
+
+
+def _evaluation_point(policy: Policy, step: int, learner, t0: float, eval_episodes: int,
+                      obs_cfg, world, task_cfg, stochastic_eval: bool) -> dict:
+    point = {'steps': step, 'updates': learner.updates,
+             'wall_s': round(time.monotonic() - t0, 1),
+             **evaluate(policy, eval_episodes, obs_cfg, world, task_cfg)}
+    if stochastic_eval:
+        sampled = evaluate(policy, eval_episodes, obs_cfg, world, task_cfg, deterministic=False)
+        point.update({'stochastic_' + k: v for k, v in sampled.items()})
+    return point
+
+
+def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = ObservationConfig(),
+          seed: int = 0, on_point=None, eval_every: int = 0, eval_episodes: int = 50,
+          world: str = 'random_obstacles', noise: float = 0.1, demonstrations=(),
+          task_cfg: TaskConfig = TaskConfig(), stochastic_eval: bool = False):
+    """Train a learner for `steps` environment steps; returns (policy, curve), curve the
+    evaluations every eval_every steps and at the end (on_point(point) each).
+    demonstrations: Transition-like records given to an off-policy learner first
+    (demo_fraction > 0: as demonstrations, else into the replay buffer). On-policy learners
+    go through train_on_policy. stochastic_eval: each point also has the sampled policy's
+    rates (stochastic_success, stochastic_collision)."""
+    if cfg.algorithm in ON_POLICY:
+        return train_on_policy(cfg, steps, obs_cfg, seed, on_point, eval_every, eval_episodes,
+                               world, task_cfg, stochastic_eval)
+    env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
+    learner = make_learner(cfg, env.obs_dim, 2)
+    if demonstrations:
+        learner.demonstrate(demonstrations, into_replay=cfg.demo_fraction <= 0)
+    policy = Policy(env.obs_dim, 2, seed=seed)
+    rng = np.random.default_rng([seed, 3])
+    obs, t0, curve = env.reset(), time.monotonic(), []
+    for step in range(1, steps + 1):
+        actions, logps, raws = policy.step(obs[None], True, noise, rng)
+        logp, raw = float(logps[0]), raws[0]
+        nxt, reward, term, trunc, _ = env.step(actions[0])
+        tr = env.transitions[0]
+        learner.add('robot', step, obs, raw, reward, nxt, term, trunc, policy.version, logp,
+                    (tr.episode_id, tr.pose, tr.next_pose, tr.goal, obs_cfg.layout,
+                     task_cfg.reward_layout) if cfg.her_k else None)
+        obs = env.reset() if (term or trunc) else nxt
+        learner.update(learner.updates_due())
+        if step % PUBLISH_EVERY == 0 and learner.updates:
+            policy.load(learner.new_policy_version())
+        if (eval_every and step % eval_every == 0) or step == steps:
+            policy.load(learner.new_policy_version())
+            point = _evaluation_point(policy, step, learner, t0, eval_episodes, obs_cfg, world,
+                                      task_cfg, stochastic_eval)
+            curve.append(point)
+            if on_point:
+                on_point(point)
+    return policy, curve
+
+
+def train_on_policy(cfg: LearnerConfig, steps: int,
+                    obs_cfg: ObservationConfig = ObservationConfig(), seed: int = 0,
+                    on_point=None, eval_every: int = 0, eval_episodes: int = 50,
+                    world: str = 'random_obstacles', task_cfg: TaskConfig = TaskConfig(),
+                    stochastic_eval: bool = False):
+    """train() for PPO, A2C, REINFORCE, TRPO and Q-Prop, with the trainer's version
+    protocol: the policy acts with the latest version, the learner takes only that
+    version's transitions, and each update publishes the next version."""
+    env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
+    learner = make_learner(cfg, env.obs_dim, 2)
+    policy = Policy(env.obs_dim, 2, seed=seed)
+    policy.load(learner.new_policy_version())
+    obs, t0, curve = env.reset(), time.monotonic(), []
+    for step in range(1, steps + 1):
+        actions, logps, raws = policy.step(obs[None], True)
+        logp, raw = float(logps[0]), raws[0]
+        nxt, reward, term, trunc, _ = env.step(actions[0])
+        learner.add('robot', step, obs, raw, reward, nxt, term, trunc, policy.version, logp)
+        obs = env.reset() if (term or trunc) else nxt
+        if learner.updates_due():
+            learner.update(1)
+            policy.load(learner.new_policy_version())
+        if (eval_every and step % eval_every == 0) or step == steps:
+            point = _evaluation_point(policy, step, learner, t0, eval_episodes, obs_cfg, world,
+                                      task_cfg, stochastic_eval)
+            curve.append(point)
+            if on_point:
+                on_point(point)
+    return policy, curve

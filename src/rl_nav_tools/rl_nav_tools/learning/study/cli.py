@@ -1,0 +1,134 @@
+"""study (make study, STUDY=quick): the reference study on the navigation task, in the core.
+
+    study --preset quick --out runs/study
+
+1. For each algorithm, an Optuna search of its main hyper-parameters (dense reward, no
+   HER; TPE, median pruning; stored in <out>/optuna/<algorithm>.db, so running again
+   resumes it), the best written to <out>/tuned/<algorithm>.yaml for
+   `trainer_node --ros-args --params-file`.
+2. Every variant (each algorithm with the dense and the sparse reward; SAC, TD3 and DDPG
+   also with HER) trained with its algorithm's tuned parameters, for each seed, for a fixed
+   budget, evaluated on held-out seeds along the way (the final policy at the end).
+3. <out>/study.md (the table and the tuned parameters), <out>/study.json (every curve),
+   <out>/curves_<algorithm>.png (success over steps, the spread over seeds shaded).
+Runs go to --workers processes (one torch thread each).
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import json
+import multiprocessing
+import pathlib
+import sys
+import time
+
+from rl_nav_agent.training.learner import ALGORITHMS
+
+PRESETS = {
+    # what make test runs: two algorithms, one seed, a few hundred updates
+    'tiny': {'algorithms': ['sac', 'ppo'], 'rewards': ['dense'], 'seeds': 1, 'steps': 1200,
+             'evals': 2, 'eval_episodes': 3, 'trials': 2, 'search_steps': 600,
+             'search_evals': 2, 'base': {'learning_starts': 200, 'n_steps': 256,
+                                         'batch_size': 64, 'hidden': [32, 32]}},
+    # make study STUDY=quick: within 30 minutes on two cores, also on a day the VM runs at
+    # 0.7 of its speed (16,000 steps and 6,000-step searches at [128, 128] took 32.8 min on
+    # such a day). [64, 64] costs 0.7 of [128, 128] per update; in the core, given 1.4x the
+    # updates, it learned as well (docs/EXPERIMENTS.md)
+    'quick': {'algorithms': list(ALGORITHMS), 'rewards': ['dense', 'sparse'], 'seeds': 2,
+              'steps': 14_000, 'evals': 4, 'eval_episodes': 20, 'trials': 4,
+              'search_steps': 5_000, 'search_evals': 2,
+              'base': {'learning_starts': 1000, 'n_steps': 512, 'hidden': [64, 64]}},
+    # make study STUDY=full: hours
+    'full': {'algorithms': list(ALGORITHMS), 'rewards': ['dense', 'sparse'], 'seeds': 3,
+             'steps': 100_000, 'evals': 10, 'eval_episodes': 50, 'trials': 20,
+             'search_steps': 30_000, 'search_evals': 3, 'base': {}},
+}
+
+
+def _tune(job):
+    from rl_nav_tools.learning.study.search import tune
+    algorithm, storage, preset = job
+    return tune(algorithm, storage, preset['trials'], preset['search_steps'],
+                preset['search_evals'], preset['eval_episodes'], base=preset['base'])
+
+
+def _run(job):
+    from rl_nav_tools.learning.study.runs import run
+    variant, seed, preset, tuned = job
+    every = max(preset['steps'] // preset['evals'], 1)
+    t0 = time.monotonic()
+    curve = run(variant, seed, preset['steps'], every, preset['eval_episodes'], tuned)
+    return variant, seed, curve, time.monotonic() - t0
+
+
+def main(argv=None) -> int:
+    from rl_nav_tools.learning.study.report import markdown, plot_curves, summarize
+    from rl_nav_tools.learning.study.runs import BASE, variants
+    from rl_nav_tools.learning.study.search import write_params_yaml
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--preset', choices=sorted(PRESETS), default='quick')
+    ap.add_argument('--out', default='runs/study')
+    ap.add_argument('--workers', type=int, default=2)
+    ap.add_argument('--algorithms', default='', help='comma-separated subset')
+    args = ap.parse_args(sys.argv[1:] if argv is None else argv)
+    preset = dict(PRESETS[args.preset])
+    if args.algorithms:
+        unknown = set(args.algorithms.split(',')) - set(ALGORITHMS)
+        if unknown:
+            ap.error(f"unknown algorithm(s) {sorted(unknown)}; known: {', '.join(ALGORITHMS)}")
+        preset['algorithms'] = args.algorithms.split(',')
+    out = pathlib.Path(args.out)
+    (out / 'optuna').mkdir(parents=True, exist_ok=True)
+    (out / 'tuned').mkdir(exist_ok=True)
+    t0 = time.monotonic()
+    pool = concurrent.futures.ProcessPoolExecutor(   # fresh interpreters: no torch state
+        max_workers=args.workers, mp_context=multiprocessing.get_context('spawn'))
+    with pool:
+        searches = list(pool.map(_tune, [(a, out / 'optuna' / f'{a}.db', preset)
+                                         for a in preset['algorithms']]))
+        tuned = {}
+        for s in searches:   # the run settings that differ from the defaults, and the found
+            tuned[s['algorithm']] = write_params_yaml(
+                out / 'tuned' / f"{s['algorithm']}.yaml", s['algorithm'],
+                {**BASE, **preset['base'], **s['params']})
+            print(f"study: tuned {s['algorithm']}: {s['params']} (score {s['value']}, "
+                  f"{s['trials']} trials, {s['pruned']} pruned)", flush=True)
+        jobs = [(v, seed, preset, {k: x for k, x in tuned[v.algorithm].items()
+                                   if k != 'algorithm'})
+                for v in variants(preset['algorithms'], preset['rewards'])
+                for seed in range(preset['seeds'])]
+        results, wall = {}, {}
+        for variant, seed, curve, took in pool.map(_run, jobs):
+            results.setdefault(variant.name, []).append(curve)
+            wall[f'{variant.name} seed {seed}'] = round(took, 1)
+            print(f"study: {variant.name} seed {seed}: final success "
+                  f"{curve[-1]['success']:.2f}, collision {curve[-1]['collision']:.2f} "
+                  f'({took:.0f} s)', flush=True)
+    rows = summarize(results)
+    table = markdown(rows, preset['steps'])
+    for algorithm in preset['algorithms']:
+        mine = {n: c for n, c in results.items() if n.split(' ')[0].split('+')[0] == algorithm}
+        plot_curves(mine, out / f'curves_{algorithm}.png',
+                    f'{algorithm}: held-out success, {preset["seeds"]} seed(s)')
+    tuned_md = '\n'.join(f'- {a}: `{json.dumps(p)}` (`tuned/{a}.yaml`)'
+                         for a, p in tuned.items())
+    ran = time.monotonic() - t0
+    (out / 'study.md').write_text(
+        f"# Study ({args.preset}: {preset['steps']:,} steps, {preset['seeds']} seed(s), "
+        f"{preset['eval_episodes']} held-out episodes per evaluation; {ran / 60:.1f} min)\n\n"
+        + table + '\n## Tuned parameters\n\n' + tuned_md + '\n')
+    (out / 'study.json').write_text(json.dumps(
+        {'preset': args.preset, 'settings': preset, 'rows': rows, 'searches': searches,
+         'tuned': tuned, 'curves': results, 'wall_s': wall, 'ran_s': round(ran, 1)},
+        indent=1))
+    print(table)
+    print(f'study: {ran / 60:.1f} min; {out}/study.md, {out}/study.json, '
+          f'{out}/curves_*.png, {out}/tuned/*.yaml')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,87 @@
+"""One run of the study: a variant (algorithm, HER or not, dense or sparse reward) trained
+in the core for a fixed budget with the trainer's own parameter table, evaluated on held-out
+seeds along the way. Parameters are trainer_node's names, so that what the search finds is
+what `trainer_node --params-file` loads."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+
+from rl_nav_agent.nodes.agent_params import PARAMS as AGENT, observation_config, task_config
+from rl_nav_agent.nodes.trainer_params import PARAMS as TRAINER, learner_config
+from rl_nav_agent.training.learner import ALGORITHMS, OFF_POLICY
+from rl_nav_common.param_table import check_values, defaults
+from rl_nav_tools.learning.core_training import train
+
+
+@dataclass(frozen=True)
+class Variant:
+    algorithm: str
+    her: bool = False
+    reward: str = 'dense'
+
+    @property
+    def name(self) -> str:
+        return f"{self.algorithm}{'+her' if self.her else ''} ({self.reward})"
+
+
+def variants(algorithms=ALGORITHMS, rewards=('dense', 'sparse')) -> list[Variant]:
+    """Every algorithm with each reward, and the off-policy ones with HER as well."""
+    out = []
+    for reward in rewards:
+        for algorithm in algorithms:
+            out.append(Variant(algorithm, False, reward))
+            if algorithm in OFF_POLICY:
+                out.append(Variant(algorithm, True, reward))
+    return out
+
+
+# what a run changes from the trainer's defaults, whatever is tuned: the core trains one
+# robot, so the update ratio and rollout sizes of make demo's many-robot runs are scaled
+BASE = {'hidden': [128, 128], 'updates_per_step': 0.42, 'learning_starts': 2000,
+        'n_steps': 1024, 'minibatch_size': 64, 'batch_size': 256}
+
+
+# the sparse reward's collision penalty in the study: with -1 a step and the default 10, a
+# crash in the first ten steps costs less than any episode that reaches a goal later, and
+# at the quick budget most sparse runs learned exactly that (80-100 % collisions). 100 is
+# the discounted cost of never arriving (1 / (1 - gamma) at gamma 0.99): a crash is never
+# cheaper than wandering on.
+SPARSE_COLLISION_PENALTY = 100.0
+
+
+def trainer_params(variant: Variant, tuned: dict | None = None, seed: int = 0) -> dict:
+    """trainer_node's full parameter table for a variant (checked like the node checks)."""
+    p = defaults(TRAINER)
+    p.update(BASE, **(tuned or {}))
+    p.update(algorithm=variant.algorithm, her=variant.her, seed=seed)
+    if variant.her:
+        p['n_step'] = 1                 # relabelled transitions are one-step
+    check_values(p, TRAINER)
+    return p
+
+
+def agent_params(variant: Variant) -> dict:
+    """agent_node's parameter table for a variant: its reward (HER relabels with the
+    layouts the agent's transitions carry)."""
+    agent = defaults(AGENT)
+    agent.update(reward=variant.reward)
+    if variant.reward == 'sparse':
+        agent['collision_penalty'] = SPARSE_COLLISION_PENALTY
+    check_values(agent, AGENT)
+    return agent
+
+
+def run(variant: Variant, seed: int, steps: int, eval_every: int, eval_episodes: int,
+        tuned: dict | None = None, on_point=None) -> list[dict]:
+    """The evaluation curve: [{'steps', 'success', 'collision', ...}] every eval_every
+    steps and at the end (the final policy)."""
+    torch.set_num_threads(1)
+    p = trainer_params(variant, tuned, seed)
+    agent = agent_params(variant)
+    _, curve = train(learner_config(p), steps, observation_config(agent), seed=seed,
+                     eval_every=eval_every, eval_episodes=eval_episodes,
+                     task_cfg=task_config(agent), on_point=on_point)
+    return curve

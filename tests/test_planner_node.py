@@ -1,0 +1,60 @@
+"""map -> planner_node -> plan -> agent_node -> cmd_vel over DDS: on held-out seeds of the
+large maze where the shipped policy alone times out (tests/test_plan_following.py shows
+that in the core), the stack with sim_node's map reaches every goal; the planner's plans
+are in the map's frame and end at the goal, and it refuses goals in another frame or inside
+an obstacle with the reason."""
+
+import pytest
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Path
+from rosharness import RosProcess, wait_for
+
+from rl_nav_common.qos import LATCHED, STREAM
+from rl_nav_msgs.msg import EpisodeResult
+
+pytestmark = pytest.mark.ros
+SEEDS = [1000002, 1000004]        # the policy alone times out on both (1,500 steps)
+# docs/DEPLOY.md's plan commands (tests/test_deploy_doc.py checks the page against these)
+SIM_ARGS = ['-p', 'world:=maze_large']
+AGENT_ARGS = ['-p', 'policy_file:=policies/sac_random_obstacles.npz', '-p', 'max_steps:=1500']
+
+
+def test_the_agent_follows_the_planners_plan_to_goals_it_cannot_find_alone(ros_probe):
+    node = ros_probe.node
+    plans, results, goals = [], [], []
+    node.create_subscription(Path, 'plan', plans.append, LATCHED)
+    node.create_subscription(EpisodeResult, 'episode_results', results.append, STREAM)
+    node.create_subscription(PoseStamped, 'goal_pose', goals.append, LATCHED)
+    sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=SIM_ARGS)
+    planner = RosProcess('rl_nav_agent', 'planner_node')
+    agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+        *AGENT_ARGS, '-p', f'episode_seeds:={SEEDS}', '-p', f'episodes:={len(SEEDS)}'])
+    try:
+        wait_for(lambda: len(results) >= len(SEEDS), 600.0,
+                 message=f'{len(SEEDS)} episodes\n{agent.output()[-2000:]}\n'
+                 f'{planner.output()[-2000:]}')
+        assert [r.world_seed for r in results] == SEEDS
+        assert all(r.outcome == EpisodeResult.OUTCOME_GOAL_REACHED for r in results), \
+            [(r.world_seed, r.outcome, r.steps) for r in results]
+        made = [p for p in plans if p.poses]
+        assert len(made) >= 10, len(plans)        # remade every second on the way
+        assert {p.header.frame_id for p in made} == {'odom'}
+        last = made[-1].poses[-1].pose.position
+        goal = goals[-1].pose.position
+        assert (last.x, last.y) == pytest.approx((goal.x, goal.y), abs=1e-6)
+        # goals it cannot plan for: in another frame, and in the room's outer wall
+        pub = node.create_publisher(PoseStamped, 'goal_pose', LATCHED)
+        for frame, x, why in (('map', 3.0, "frame 'map' is not the map's 'odom'"),
+                              ('odom', -0.05, 'is inside an obstacle: no plan')):
+            msg = PoseStamped()
+            msg.header.frame_id = frame
+            msg.pose.position.x, msg.pose.position.y = x, 1.0
+            pub.publish(msg)
+            wait_for(lambda: why in planner.output(), 30.0,
+                     message=f'{why!r}\n{planner.output()[-2000:]}')
+        wait_for(lambda: plans and not plans[-1].poses, 10.0,
+                 message='an empty plan: the agent steers for the goal itself')
+    finally:
+        for proc in (agent, planner, sim):
+            proc.stop()
+    assert 'Traceback' not in planner.output() + agent.output(), planner.output()[-3000:]
