@@ -27,9 +27,14 @@ def test_the_agent_follows_the_planners_plan_to_goals_it_cannot_find_alone(ros_p
     node.create_subscription(PoseStamped, 'goal_pose', goals.append, LATCHED)
     sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=SIM_ARGS)
     planner = RosProcess('rl_nav_agent', 'planner_node')
-    agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
-        *AGENT_ARGS, '-p', f'episode_seeds:={SEEDS}', '-p', f'episodes:={len(SEEDS)}'])
+    agent = None
     try:
+        # the stack's order, as docs/DEPLOY.md starts it: the planner is up before the agent
+        # drives (a plan made on any episode's map, from its first odometry, on any core)
+        wait_for(lambda: 'planning on' in planner.output(), 60.0,
+                 message=f'the planner starting\n{planner.output()[-2000:]}')
+        agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+            *AGENT_ARGS, '-p', f'episode_seeds:={SEEDS}', '-p', f'episodes:={len(SEEDS)}'])
         wait_for(lambda: len(results) >= len(SEEDS), 600.0,
                  message=f'{len(SEEDS)} episodes\n{agent.output()[-2000:]}\n'
                  f'{planner.output()[-2000:]}')
@@ -40,6 +45,7 @@ def test_the_agent_follows_the_planners_plan_to_goals_it_cannot_find_alone(ros_p
         assert len(made) >= 10, len(plans)        # remade every second on the way
         assert {p.header.frame_id for p in made} == {'odom'}
         last = made[-1].poses[-1].pose.position
+        wait_for(lambda: goals, 10.0, message='the latched goal_pose')
         goal = goals[-1].pose.position
         assert (last.x, last.y) == pytest.approx((goal.x, goal.y), abs=1e-6)
         # goals it cannot plan for: in another frame, and in the room's outer wall
@@ -56,5 +62,6 @@ def test_the_agent_follows_the_planners_plan_to_goals_it_cannot_find_alone(ros_p
                  message='an empty plan: the agent steers for the goal itself')
     finally:
         for proc in (agent, planner, sim):
-            proc.stop()
+            if proc is not None:
+                proc.stop()
     assert 'Traceback' not in planner.output() + agent.output(), planner.output()[-3000:]

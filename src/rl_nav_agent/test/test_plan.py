@@ -81,6 +81,10 @@ def test_the_follower_uses_fresh_plans_to_its_goal_that_it_is_near():
     assert follower.subgoal((0.0, 0.0), (5.0, 0.0), 3_500_000_000) is None    # stale
     assert follower.subgoal((0.0, 0.0), (5.0, 2.0), 2_000_000_000) is None    # other goal
     assert follower.subgoal((2.0, 1.5), (5.0, 0.0), 2_000_000_000) is None    # left it
+    # made before this episode began: from the last episode's pose, or on its map
+    assert follower.subgoal((0.0, 0.0), (5.0, 0.0), 2_000_000_000, 1_500_000_000) is None
+    assert follower.subgoal((0.0, 0.0), (5.0, 0.0), 2_000_000_000, 1_000_000_000) \
+        == pytest.approx((1.0, 0.0))
     ageless = PlanFollower(lookahead=1.0, timeout_ns=0)
     ageless.take(path, 0)
     assert ageless.subgoal((0.0, 0.0), (5.0, 0.0), 10**15) == pytest.approx((1.0, 0.0))

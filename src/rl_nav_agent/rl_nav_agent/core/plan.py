@@ -7,7 +7,8 @@ subgoal a lookahead distance along it.
 
     follower = PlanFollower(lookahead=1.5, timeout_ns=3_000_000_000)
     follower.take(points, stamp_ns)
-    steer = follower.subgoal(pose, goal, now_ns)   # None: stale, for another goal, or left
+    steer = follower.subgoal(pose, goal, now_ns, since_ns)   # None: stale, made before
+    #                               the episode began (since_ns), for another goal, or left
 
 Pure NumPy: planner_node runs the first on the map message, the agent the second on the
 plan message; the in-process task (rl_nav_tools/learning/nav_task.py) runs both the same way.
@@ -115,8 +116,9 @@ def lookahead_point(points: np.ndarray, xy, lookahead: float) -> tuple[tuple, fl
 
 @dataclass
 class PlanFollower:
-    """The subgoal along the last plan received, while that plan is usable: no older than
-    timeout_ns (step time; 0: any age), ending at the current goal, and the robot within
+    """The subgoal along the last plan received, while that plan is usable: made since the
+    episode began (a plan of the previous episode's pose, or of its map, is not), no older
+    than timeout_ns (step time; 0: any age), ending at the current goal, and the robot within
     MAX_DEVIATION of it. lookahead 0: plans are ignored."""
     lookahead: float
     timeout_ns: int
@@ -130,14 +132,14 @@ class PlanFollower:
     def clear(self):
         self.points, self.stamp_ns = np.zeros((0, 2)), -1
 
-    def usable(self, goal, now_ns: int) -> bool:
-        return (self.lookahead > 0 and len(self.points) > 0
+    def usable(self, goal, now_ns: int, since_ns: int = 0) -> bool:
+        return (self.lookahead > 0 and len(self.points) > 0 and self.stamp_ns >= since_ns
                 and (self.timeout_ns <= 0 or now_ns - self.stamp_ns <= self.timeout_ns)
                 and goal is not None and math.hypot(self.points[-1, 0] - goal[0],
                                                     self.points[-1, 1] - goal[1]) <= END_TOLERANCE)
 
-    def subgoal(self, pose, goal, now_ns: int) -> tuple | None:
-        if not self.usable(goal, now_ns):
+    def subgoal(self, pose, goal, now_ns: int, since_ns: int = 0) -> tuple | None:
+        if not self.usable(goal, now_ns, since_ns):
             return None
         point, off = lookahead_point(self.points, pose, self.lookahead)
         return point if off <= MAX_DEVIATION else None

@@ -153,7 +153,7 @@ class RobotSession:
             # a step of the previous episode with the reset's stamp (the simulator stepped
             # on its lockstep timeout before the reset): the episode has not begun yet
             return None
-        steer = self.follower.subgoal(step.pose, ep.goal, t)     # None: steer for the goal
+        steer = self.follower.subgoal(step.pose, ep.goal, t, ep.start_ns or 0)  # None: the goal
         obs, distance = ep.observe(step.scan, step.pose, t, steer)
         self.trajectory.append(step.pose)
         closed = ep.close_step(obs, distance, step.contact)

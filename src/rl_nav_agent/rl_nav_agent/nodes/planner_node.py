@@ -7,7 +7,8 @@
 
 map -> planner_node -> plan -> agent_node (plan_lookahead) -> cmd_vel: the shape of a Nav2
 stack, with the learned policy as the local controller. A new map or goal recomputes the
-cost field (core/plan.py's GridPlanner) and plans from the next odometry; every
+cost field (core/plan.py's GridPlanner) and plans from the next odometry (the plan is
+stamped with it: the agent takes no plan made before its episode began); every
 replan_period of odometry time the plan is made again from where the robot is. When no
 plan can be made (the goal outside the map or in an obstacle, no free path), the reason is
 logged and an empty plan published, so the agent steers for the goal itself. Goals must
@@ -64,8 +65,7 @@ class PlannerNode(Node):
         self.frame = ''              # the last map's frame: goals and plans are in it
         self.goal = None
         self.ready = False           # a cost field to the goal on this map
-        self.last_plan_ns = None
-        self.pose = None             # (x, y) of the last odometry, and its stamp
+        self.last_plan_ns = None     # odometry stamp of the last plan
         self.plan_pub = self.create_publisher(Path, 'plan', LATCHED)
         self.create_subscription(OccupancyGrid, 'map', self._on_map, LATCHED)
         self.create_subscription(PoseStamped, 'goal_pose', self._on_goal, LATCHED)
@@ -103,7 +103,7 @@ class PlannerNode(Node):
         self._prepare()
 
     def _prepare(self):
-        """A cost field for the current map and goal, then a plan from the last pose."""
+        """A cost field for the current map and goal; the plan follows from the next odometry."""
         self.ready = False
         if self.planner is None or self.goal is None:
             return
@@ -113,20 +113,17 @@ class PlannerNode(Node):
             self._publish(np.zeros((0, 2)), 0)
             return
         self.ready = True
-        if self.pose is not None:
-            self._plan(*self.pose)
-        self.last_plan_ns = None     # and again from the next odometry: after a reset the
-        #                              last pose was the previous episode's
+        self.last_plan_ns = None     # plan from the next odometry, not from the last pose:
+        #                              after a reset that was the previous episode's
 
     def _on_odom(self, msg: Odometry):
         position = msg.pose.pose.position
         if not (math.isfinite(position.x) and math.isfinite(position.y)):
             return
-        self.pose = ((position.x, position.y), stamp_ns(msg.header.stamp))
-        t = self.pose[1]
+        t = stamp_ns(msg.header.stamp)
         if self.ready and (self.last_plan_ns is None or t < self.last_plan_ns
                            or t - self.last_plan_ns >= self.p['replan_period'] * 1e9):
-            self._plan(*self.pose)
+            self._plan((position.x, position.y), t)
 
     def _plan(self, xy, t: int):
         points = self.planner.plan(xy)

@@ -75,8 +75,8 @@ def config_from(cls, values: dict, prefix: str = '', **names):
 def map_params() -> list[Param]:
     return [
         Param('publish_map', True, 'Publish each robot\'s room as nav_msgs/OccupancyGrid on '
-              'map (transient local; at start, and at resets while someone subscribes), for '
-              'viewers such as viz_node'),
+              'map (transient local; at start and at each reset that changes the room), for '
+              'planner_node and viewers such as viz_node'),
         Param('map_resolution', 0.05, 'Cell size of the map, m', low=0.01, high=1.0),
     ]
 

@@ -4,7 +4,7 @@ Per robot (relative names; with several robots under their namespace):
   publishes  scan (sensor_msgs/LaserScan), odom (nav_msgs/Odometry),
              goal_pose (geometry_msgs/PoseStamped, reliable + transient local),
              map (nav_msgs/OccupancyGrid, transient local: the room's static obstacles, in
-             the odometry frame; at start and at resets while subscribed; publish_map),
+             the odometry frame; at start and at each reset that changes the room; publish_map),
              contact (rl_nav_msgs/Contact) when the node offers it
   subscribes cmd_vel (geometry_msgs/Twist, or TwistStamped with cmd_vel_type twist_stamped)
   serves     reset (rl_nav_msgs/ResetEpisode)
@@ -135,8 +135,8 @@ class SimNodeBase(Node):
         self._publish_static_tf()
         obs = self.sim.observe()
         for r in self.robots:
+            self._publish_map(r)
             self._publish_goal(r)
-            self._publish_map(r, always=True)
         self._publish(obs)
         self.get_logger().info(
             f"{self.describe()}; tf {'on' if self.tf_pub else 'off (tf2_msgs not installed)'}"
@@ -237,8 +237,8 @@ class SimNodeBase(Node):
         obs = self.sim.observe()
         if self.perturber is not None:           # nothing in flight, odometry exact again
             self.perturber.reset(robot.index, self.robot_state(obs, robot.index)[1])
-        self._publish_goal(robot, obs)
-        self._publish_map(robot)
+        self._publish_map(robot)                 # before the goal: a planner that sees the
+        self._publish_goal(robot, obs)           # new goal has the new map too, as a rule
         self._publish(obs, only=robot)           # first observation of the episode
         self._last_step_wall = self.steady.now().nanoseconds   # lockstep wait starts anew
         return response
@@ -252,12 +252,12 @@ class SimNodeBase(Node):
         robot.goal_pub.publish(pose_stamped(self._frame(robot, 'odom_frame'), goal, 0.0,
                                             self._stamp()))
 
-    def _publish_map(self, robot: SimRobot, always: bool = False):
-        """The robot's room as an occupancy grid, when its world changed and someone listens
-        (a late subscriber gets the last one sent: transient local)."""
+    def _publish_map(self, robot: SimRobot):
+        """The robot's room as an occupancy grid, whenever its world changed, listened to or
+        not: a subscriber that joins later gets the current one (transient local), never the
+        room of an earlier episode."""
         world = self.world_of(robot.index)
-        if robot.map_pub is None or world is robot.map_world or not (
-                always or robot.map_pub.get_subscription_count() > 0):
+        if robot.map_pub is None or world is robot.map_world:
             return
         resolution = self.v['map_resolution']
         cells, origin = occupancy_grid(world, resolution)
