@@ -8,7 +8,8 @@ import math
 import pytest
 
 from rl_nav_tools.run.demo import AGENT_DEFAULTS, agent_configs, agent_overrides, parse
-from rl_nav_tools.run.demo import ros_params, trained_overrides, trainer_overrides
+from rl_nav_tools.run.demo import RANDOMISATION, ros_params, sim_overrides, trained_overrides
+from rl_nav_tools.run.demo import trainer_overrides
 
 
 def test_agent_params_are_parsed_typed_and_passed_on():
@@ -74,6 +75,28 @@ def test_trainer_params_are_parsed_typed_checked_and_passed_on():
         trainer_overrides(['hidden:=[64, 64]'])
     with pytest.raises(SystemExit):
         parse(['--trainer-param', 'seed:=3'])
+
+
+def test_the_training_simulators_params_and_the_randomisation_preset():
+    assert parse([]).sim_overrides == {}              # a clean training simulator by default
+    args = parse(['--randomise', 'realistic', '--sim-param', 'command_latency:=2'])
+    assert args.sim_overrides == {**RANDOMISATION['realistic'], 'command_latency': 2}
+    assert args.sim_overrides['randomise_perturbations'] is True
+    # each simulator's own table: velocity_time_constant is kinematic_sim's alone
+    assert sim_overrides(['velocity_time_constant:=0.2'], 'kinematic_sim') == {
+        'velocity_time_constant': 0.2}
+    with pytest.raises(ValueError, match='sim_node parameter'):
+        sim_overrides(['velocity_time_constant:=0.2'], 'sim_node')
+    with pytest.raises(ValueError, match='maximum'):
+        sim_overrides(['lidar_dropout:=2'], 'sim_node')
+    with pytest.raises(ValueError, match='the demo sets it'):
+        sim_overrides(['world:=maze'], 'sim_node')
+    with pytest.raises(SystemExit):
+        parse(['--sim-param', 'seed:=3'])
+    # every preset value is one the simulators take
+    for sim in ('sim_node', 'kinematic_sim'):
+        items = [f'{k}:={str(v).lower()}' for k, v in RANDOMISATION['realistic'].items()]
+        assert sim_overrides(items, sim) == RANDOMISATION['realistic']
 
 
 def test_a_stop_rule_of_no_windows_is_refused_before_anything_starts(capsys):

@@ -30,6 +30,7 @@ SUMMARY = {
     'unseen_worlds': {'maze': {'episodes': 100, 'success_rate': 0.58,
                                'collision_rate': 0.03, 'timeout_rate': 0.39}},
     'demo_args': {'name': 'r', 'seed': 3, 'hidden': '128,128'},
+    'training_perturbation': {'randomise_perturbations': True, 'wheel_slip': 0.1},
     'robustness': {'episodes': 100, 'world': 'random_obstacles', 'realistic_levels_met': False,
                    'levels': {sim: {'clean': {'0': CLEAN}, 'wheel_slip': {'0': SLIP}}
                               for sim in ('sim_node', 'kinematic_sim')}},
@@ -56,6 +57,8 @@ def test_report_shows_the_summarys_figures_in_a_real_browser(tmp_path):
         assert key in keys, key
     assert 'rolling_success_reached_s.95%' not in keys      # not reached: shown as '-'
     assert any('not trained on' in h for h in headings) and 'Robustness' in headings
+    assert ('training simulator perturbed</td><td>randomise_perturbations True, wheel_slip 0.1'
+            ' (evaluations clean)') in (run / 'report.html').read_text()
 
 
 def test_report_of_a_run_without_cross_or_unseen_evaluation(tmp_path):
@@ -66,6 +69,7 @@ def test_report_of_a_run_without_cross_or_unseen_evaluation(tmp_path):
     write_report(run)
     text = (run / 'report.html').read_text()
     assert 'learning_curve.png missing' in text and 'not trained on' not in text
+    assert 'training simulator perturbed' not in text
     assert 'data-key="eval.success_rate"' in text and 'cross_eval' not in text
 
 

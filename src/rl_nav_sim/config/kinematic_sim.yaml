@@ -35,6 +35,7 @@
     wheel_slip: 0.0
     odom_drift_heading: 0.0
     odom_drift_scale: 0.0
+    randomise_perturbations: false
     lidar_x_offset: 0.0
     sensor_qos: "reliable"
     cmd_vel_type: "twist"

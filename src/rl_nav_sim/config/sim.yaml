@@ -42,6 +42,7 @@
     wheel_slip: 0.0
     odom_drift_heading: 0.0
     odom_drift_scale: 0.0
+    randomise_perturbations: false
     odom_frame: "odom"
     base_frame: "base_link"
     laser_frame: "laser"

@@ -5,7 +5,8 @@ by default.
 
     p = Perturber(PerturbationConfig(command_latency=1, lidar_dropout=0.05), n_robots=1,
                   period=0.1, rng=np.random.default_rng(0))
-    p.reset(i, pose)                         # at each episode start
+    p.reset(i, pose)                         # at each episode start (randomise_perturbations:
+    #                                          the episode's levels are drawn here)
     applied = p.commands(commands)           # (n, 2) v, w -> what the wheels get this step
     dt = p.duration()                        # how long this step really lasts, s
     ranges = p.scan(i, ranges, angle_min, angle_increment)   # what the lidar reports
@@ -25,6 +26,9 @@ from dataclasses import dataclass
 import numpy as np
 
 
+SIGNED = ('lidar_yaw_error', 'lidar_offset_error', 'odom_drift_heading', 'odom_drift_scale')
+
+
 @dataclass(frozen=True)
 class PerturbationConfig:
     lidar_noise_fraction: float = 0.0   # range noise std per m of range (Gaussian)
@@ -39,6 +43,31 @@ class PerturbationConfig:
     wheel_slip: float = 0.0             # each step the wheels give v, w x U(1 - slip, 1)
     odom_drift_heading: float = 0.0     # rad of odometry heading error per m travelled
     odom_drift_scale: float = 0.0       # odometry's distance = the true one x (1 + scale)
+    randomise_perturbations: bool = False   # domain randomisation: each episode draws each
+    #                                         level between none and the value above
+
+    def drawn(self, rng: np.random.Generator) -> 'PerturbationConfig':
+        """One episode's levels under domain randomisation: each perturbation at u x its
+        value, u ~ U(0, 1) drawn for each (U(-1, 1) for the signed mounting and drift
+        errors, so either sign comes); whole steps for the latencies; an acceleration limit
+        of value / u (none as u -> 0). period_jitter is drawn afresh every step anyway and
+        stays as it is."""
+        levels = {}
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if f.name in ('randomise_perturbations', 'period_jitter') or not any(
+                    np.atleast_1d(value)):
+                continue
+            if f.name in ('command_latency', 'odom_lag'):
+                levels[f.name] = int(rng.integers(0, int(value) + 1))
+            elif f.name == 'acceleration_limit':
+                levels[f.name] = value / max(float(rng.uniform(0.0, 1.0)), 1e-3)
+            elif f.name in SIGNED:
+                u = rng.uniform(-1.0, 1.0, np.shape(value))
+                levels[f.name] = tuple(u * value) if isinstance(value, tuple) else float(u * value)
+            else:
+                levels[f.name] = float(rng.uniform(0.0, 1.0)) * value
+        return dataclasses.replace(self, **levels)
 
     def __post_init__(self):
         for f in dataclasses.fields(self):
@@ -77,6 +106,8 @@ class Perturber:
     def __init__(self, cfg: PerturbationConfig, n_robots: int, period: float,
                  rng: np.random.Generator):
         self.cfg, self.n, self.period, self.rng = cfg, n_robots, period, rng
+        self.levels = [cfg.drawn(rng) if cfg.randomise_perturbations else cfg
+                       for _ in range(n_robots)]      # each robot's episode: cfg, or drawn
         self.queues = [collections.deque() for _ in range(n_robots)]
         self.applied = np.zeros((n_robots, 2))        # what the wheels got last step
         self.truth = [None] * n_robots                # last true pose seen by odometry
@@ -84,7 +115,10 @@ class Perturber:
         self.history = [collections.deque() for _ in range(n_robots)]   # for odom_lag
 
     def reset(self, i: int, pose):
-        """Robot i starts an episode at pose: nothing in flight, odometry exact again."""
+        """Robot i starts an episode at pose: nothing in flight, odometry exact again, and
+        with randomise_perturbations the episode's levels drawn."""
+        if self.cfg.randomise_perturbations:
+            self.levels[i] = self.cfg.drawn(self.rng)
         self.queues[i].clear()
         self.applied[i] = 0.0
         self.truth[i] = self.estimate[i] = tuple(float(v) for v in pose)
@@ -92,11 +126,10 @@ class Perturber:
 
     # ---- actuation ----------------------------------------------------------------------
     def commands(self, commands) -> np.ndarray:
-        c = self.cfg
         commands = np.asarray(commands, float).reshape(self.n, 2)
         out = np.empty_like(commands)
         for i in range(self.n):
-            q = self.queues[i]
+            c, q = self.levels[i], self.queues[i]
             q.append(commands[i].copy())
             # the command of command_latency steps ago; the robot stands until one arrives
             v, w = q.popleft() if len(q) > c.command_latency else (0.0, 0.0)
@@ -115,7 +148,7 @@ class Perturber:
 
     # ---- the lidar ----------------------------------------------------------------------
     def scan(self, i: int, ranges, angle_min: float, angle_increment: float) -> np.ndarray:
-        c = self.cfg
+        c = self.levels[i]
         r = np.array(ranges, np.float32)
         n = len(r)
         full = n * angle_increment >= 2 * math.pi - 1e-6
@@ -142,7 +175,7 @@ class Perturber:
 
     # ---- odometry -----------------------------------------------------------------------
     def odometry(self, i: int, pose, twist) -> tuple[tuple, tuple]:
-        c = self.cfg
+        c = self.levels[i]
         pose, twist = tuple(float(v) for v in pose), tuple(float(v) for v in twist)
         if self.truth[i] is None:
             self.reset(i, pose)

@@ -1,6 +1,7 @@
 """perturbation.py: each perturbation acts as described (and only when set), on its own and
 through the simulator cores."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -124,3 +125,36 @@ def test_odometry_lags_and_drifts_in_heading_and_scale():
     assert pose[1] > 0.02                               # the heading error bent the path
     back, _ = p.odometry(0, (0.9, 0.0, 0.0), (-0.1, 0.0))   # reversing 10 cm
     assert math.hypot(back[0] - pose[0], back[1] - pose[1]) == pytest.approx(0.11, abs=1e-3)
+
+
+def test_domain_randomisation_draws_each_episodes_levels_within_the_values():
+    cfg = PerturbationConfig(lidar_dropout=0.05, lidar_yaw_error=0.035, command_latency=1,
+                             acceleration_limit=1.0, wheel_slip=0.1, period_jitter=0.1,
+                             randomise_perturbations=True)
+    rng = np.random.default_rng(0)
+    draws = [cfg.drawn(rng) for _ in range(400)]
+    dropout = np.array([d.lidar_dropout for d in draws])
+    yaw = np.array([d.lidar_yaw_error for d in draws])
+    assert 0 <= dropout.min() < 0.01 and 0.04 < dropout.max() <= 0.05
+    assert -0.035 <= yaw.min() < -0.03 and 0.03 < yaw.max() <= 0.035     # either sign
+    assert {d.command_latency for d in draws} == {0, 1}
+    assert min(d.acceleration_limit for d in draws) >= 1.0
+    assert np.median([d.acceleration_limit for d in draws]) == pytest.approx(2.0, rel=0.3)
+    assert all(d.period_jitter == 0.1 and d.odom_lag == 0 and d.odom_drift_heading == 0
+               for d in draws)                       # drawn every step / not set: unchanged
+    # each robot's reset draws its own episode's levels; the commands obey them
+    p = Perturber(cfg, 2, 0.1, np.random.default_rng(1))
+    latencies = set()
+    for episode in range(20):
+        for i in range(2):
+            p.reset(i, (0.0, 0.0, 0.0))
+        assert p.levels[0] != p.levels[1]
+        first = p.commands([[0.4, 0.0], [0.4, 0.0]])[:, 0]
+        for i in range(2):
+            assert (first[i] == 0.0) == (p.levels[i].command_latency == 1)
+            latencies.add(p.levels[i].command_latency)
+    assert latencies == {0, 1}
+    fixed = Perturber(dataclasses.replace(cfg, randomise_perturbations=False), 1, 0.1,
+                      np.random.default_rng(1))
+    fixed.reset(0, (0.0, 0.0, 0.0))
+    assert fixed.levels[0].command_latency == 1 and fixed.levels[0].lidar_dropout == 0.05

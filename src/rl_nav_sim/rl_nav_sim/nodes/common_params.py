@@ -116,4 +116,7 @@ def perturbation_params() -> list[Param]:
               'rad/m (reset at each episode start)', low=-1.0, high=1.0),
         Param('odom_drift_scale', 0.0, "Odometry's distance error: it reports the distance "
               'travelled times (1 + this)', low=-0.5, high=0.5),
+        Param('randomise_perturbations', False, 'Domain randomisation for training: each '
+              'episode draws every perturbation above between none and its value (either '
+              'sign for the mounting and drift errors; docs/ROBUSTNESS.md)'),
     ]

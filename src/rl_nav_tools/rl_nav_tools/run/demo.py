@@ -53,6 +53,15 @@ THRESHOLDS = (0.8, 0.9, 0.95)     # rolling success marks whose first time summa
 # the clock, the demonstrations it made)
 DEMO_OWNED_TRAINER_PARAMS = frozenset({'run_dir', 'seed', 'hidden', 'learning_starts',
                                        'use_sim_time', 'demonstration_bags'})
+DEMO_OWNED_SIM_PARAMS = frozenset({'world', 'seed', 'publish_contact'})
+# --randomise realistic: the training simulator's domain randomisation (docs/ROBUSTNESS.md),
+# each episode's levels drawn between none and these (rl_nav_sim/perturbation.py): about
+# the "realistic" levels of the robustness table, where a simulator parameter can carry
+# them. The evaluations run a clean simulator.
+RANDOMISATION = {'realistic': {
+    'randomise_perturbations': True, 'lidar_noise_fraction': 0.02, 'lidar_dropout': 0.05,
+    'lidar_yaw_error': 0.035, 'command_latency': 1, 'acceleration_limit': 1.0,
+    'wheel_slip': 0.1, 'period_jitter': 0.1}}
 
 
 def parse(argv):
@@ -109,6 +118,15 @@ def parse(argv):
                     help='a trainer_node parameter, e.g. demo_fraction:=0.5 (repeatable; '
                     'recorded in summary.json); not those the demo sets: '
                     f"{', '.join(sorted(DEMO_OWNED_TRAINER_PARAMS))}")
+    ap.add_argument('--sim-param', action='append', default=[], metavar='NAME:=VALUE',
+                    help='a parameter of the training simulator (--sim), e.g. '
+                    'command_latency:=1 (repeatable; recorded in summary.json); every '
+                    f"evaluation runs a clean one. Not those the demo sets: "
+                    f"{', '.join(sorted(DEMO_OWNED_SIM_PARAMS))}")
+    ap.add_argument('--randomise', default='none', choices=('none', *RANDOMISATION),
+                    help='domain randomisation in the training simulator: realistic = '
+                    + ', '.join(f'{k}:={v}' for k, v in RANDOMISATION['realistic'].items())
+                    + ' (--sim-param overrides any of them)')
     ap.add_argument('--progress-every', type=float, default=5.0, help='seconds')
     ap.add_argument('--trainer-start-timeout', type=float, default=120.0,
                     help='seconds to wait for the trainer to subscribe to transitions '
@@ -131,6 +149,8 @@ def parse(argv):
     try:
         args.agent_overrides = {**AGENT_DEFAULTS, **agent_overrides(args.agent_param)}
         args.trainer_overrides = trainer_overrides(args.trainer_param)
+        args.sim_overrides = {**RANDOMISATION.get(args.randomise, {}),
+                              **sim_overrides(args.sim_param, args.sim)}
     except ValueError as exc:
         ap.error(str(exc))
     return args
@@ -157,7 +177,8 @@ def param_overrides(items, params, node: str) -> dict:
     import yaml
     from rl_nav_common.param_table import check_value, defaults
     known, entries = defaults(params), {q.name: q for q in params}
-    flag = '--agent-param' if node == 'agent_node' else '--trainer-param'
+    flag = {'agent_node': '--agent-param', 'trainer_node': '--trainer-param'}.get(
+        node, '--sim-param')
     out = {}
     for item in items:
         name, sep, text = item.partition(':=')
@@ -191,6 +212,30 @@ def trainer_overrides(items) -> dict:
                          f"{'it' if len(owned) == 1 else 'them'} (see --help: --seed, "
                          '--hidden, --learning-starts, --demonstrations)')
     return out
+
+
+def sim_overrides(items, simulator: str) -> dict:
+    """param_overrides of the training simulator's parameters, less those the demo sets."""
+    if simulator == 'sim_node':
+        from rl_nav_sim.nodes.sim_params import PARAMS
+    else:
+        from rl_nav_sim.nodes.kinematic_params import PARAMS
+    out = param_overrides(items, PARAMS, simulator)
+    owned = sorted(set(out) & DEMO_OWNED_SIM_PARAMS)
+    if owned:
+        raise ValueError(f"--sim-param {', '.join(owned)}: the demo sets "
+                         f"{'it' if len(owned) == 1 else 'them'} (--world, --seed)")
+    return out
+
+
+def start_sim(launcher, simulator: str, args, overrides: dict | None = None):
+    """(Re)start the simulator process 'sim': the run's world and seed, the contact topic
+    where the simulator needs it to report collisions, and `overrides` (training only)."""
+    if launcher.running('sim'):
+        launcher.stop('sim')
+    launcher.start('sim', 'rl_nav_sim', simulator, ros_args=[
+        '-p', f'world:={args.world}', '-p', f'seed:={args.seed}', *CONTACT_ARGS[simulator],
+        *ros_params(overrides or {})], nice=args.nice)
 
 
 def agent_configs(overrides: dict):
@@ -281,10 +326,7 @@ CONTACT_ARGS = {'sim_node': [], 'kinematic_sim': ['-p', 'publish_contact:=true']
 def cross_evaluate(launcher, simulator: str, args, run: pathlib.Path) -> dict:
     """Swap the simulator for `simulator` and evaluate the checkpoint there, on the same
     held-out seeds (both simulators build the same room, start and goal from a seed)."""
-    launcher.stop('sim')
-    launcher.start('sim', 'rl_nav_sim', simulator, ros_args=[
-        '-p', f'world:={args.world}', '-p', f'seed:={args.seed}', *CONTACT_ARGS[simulator]],
-        nice=args.nice)
+    start_sim(launcher, simulator, args)
     result, _ = run_evaluation(run / 'checkpoint.pt', args.eval_episodes,
                                timeout=max(300.0, args.eval_episodes * 10.0),
                                overrides=args.agent_overrides, args=[])
@@ -450,7 +492,12 @@ def main(argv=None):
                         'target_success': args.target_success,
                         'target_collision': args.target_collision,
                         'hold_windows': args.hold_windows,
-                        'validate_episodes': args.validate_episodes})
+                        'validate_episodes': args.validate_episodes,
+                        'training_sim_params': args.sim_overrides})
+        from rl_nav_sim.perturbation import PerturbationConfig
+        perturbation = PerturbationConfig.from_values(args.sim_overrides).active()
+        if perturbation:
+            summary['training_perturbation'] = perturbation
     print(f'demo: run folder {run}, ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}, ' + (
         'evaluation only' if args.eval_only else
         f'budget {args.budget:.0f} s, target {args.target_success:.0%} success and '
@@ -459,9 +506,8 @@ def main(argv=None):
         flush=True)
     code = 1
     try:
-        launcher.start('sim', 'rl_nav_sim', args.sim, ros_args=[
-            '-p', f'world:={args.world}', '-p', f'seed:={args.seed}', *CONTACT_ARGS[args.sim]],
-            nice=args.nice)
+        training = not args.eval_only
+        start_sim(launcher, args.sim, args, args.sim_overrides if training else None)
         if args.eval_only:
             if not (run / 'checkpoint.pt').exists():
                 raise SystemExit(f'demo --eval-only: no {run}/checkpoint.pt to evaluate')
@@ -469,6 +515,8 @@ def main(argv=None):
                   'seeds (no training)', flush=True)
         else:
             train(launcher, monitor, args, run, summary)
+            if args.sim_overrides:      # evaluated in a clean simulator
+                start_sim(launcher, args.sim, args)
         bag = run / 'eval_bag'
         if bag.exists():
             import shutil

@@ -91,6 +91,10 @@ def _configuration(summary: dict) -> str:
     if demos:
         rows.append(('demonstrations', f"{demos.get('episodes')} expert episodes "
                      f"({demos.get('transitions')} transitions)"))
+    if summary.get('training_perturbation'):     # domain randomisation, or a fixed one
+        rows.append(('training simulator perturbed', ', '.join(
+            f'{k} {v}' for k, v in summary['training_perturbation'].items())
+            + ' (evaluations clean)'))
     args = summary.get('demo_args') or {}
     for k in ('hidden', 'learning_starts', 'window', 'eval_episodes', 'unseen_episodes',
               'demo_noise', 'nice'):
