@@ -1,5 +1,6 @@
-"""make demo's program, shortened: trains through the real nodes, evaluates in the training
-simulator and in the other one, and can re-evaluate a run folder without training."""
+"""make demo's program, shortened: trains through the real nodes (in a randomised
+simulator), evaluates in a clean one of the same kind and in the other one, and can
+re-evaluate a run folder without training."""
 
 import json
 
@@ -18,10 +19,17 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
              '--eval-episodes', '2', '--learning-starts', '200', '--hidden', '32,32',
              '--window', '10', '--progress-every', '2', '--demonstrations', '3',
              '--unseen-episodes', '2']
-    demo = RosProcess('rl_nav_tools', 'demo', args=short)
+    # trained in a randomised simulator, evaluated in clean ones
+    demo = RosProcess('rl_nav_tools', 'demo', args=[*short, '--randomise', 'realistic'])
     assert demo.wait(timeout=400) == 0, demo.output()[-3000:]
     run = tmp_path / 'short'
     summary = json.loads((run / 'summary.json').read_text())
+    assert summary['training_perturbation']['randomise_perturbations'] is True
+    assert summary['training_sim_params']['command_latency'] == 1
+    starts = [line for line in (run / 'logs' / 'sim.log').read_text().splitlines()
+              if 'simulating' in line or 'kinematic simulator in' in line]
+    assert len(starts) == 3 and "perturbed: {'lidar_noise_fraction'" in starts[0], starts
+    assert not any('perturbed' in line for line in starts[1:]), starts   # clean evaluations
     assert summary['simulator'] == 'sim_node' and summary['env_steps'] > 200
     assert summary['gradient_steps'] > 0
     assert summary['demonstrations']['episodes'] == 3       # made inside the budget
