@@ -4,7 +4,9 @@
 Loads each run's checkpoint.pt (the published policy, as `evaluate` does) and evaluates
 it, deterministic and unchanged, on the first --episodes held-out seeds of each world in
 the simulator core (rl_nav_tools/learning/nav_task.py: sim_node's physics and lidar, the agent's
-observation and episode code). Prints one JSON line per (run, world) and a markdown table.
+observation and episode code). Prints one JSON line per (run, world), a markdown table,
+and a table of the collisions by kind (still obstacle, moving obstacle, struck from
+behind, struck while stopped).
 
     python benchmarks/unseen_worlds.py runs/d200s0 runs/d200s1 runs/d200s2
     python benchmarks/unseen_worlds.py policies/sac_random_obstacles.npz   # a policy file
@@ -21,6 +23,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 for package in ('rl_nav_tools', 'rl_nav_agent', 'rl_nav_sim', 'rl_nav_common'):
     sys.path.insert(0, str(ROOT / 'src' / package))
 
+from rl_nav_tools.learning.collisions import KINDS  # noqa: E402
 from rl_nav_tools.learning.core_training import evaluate  # noqa: E402
 from rl_nav_tools.run.robustness import load_run  # noqa: E402
 from rl_nav_sim.environment.world import FAMILIES  # noqa: E402
@@ -49,6 +52,13 @@ def main():
         print(f'| {run} | ' + ' | '.join(
             f"{results[w]['success']:.0%} / {results[w]['collision']:.0%}" for w in worlds)
             + ' |')
+    print('\ncollisions by kind (rl_nav_tools/learning/collisions.py), episodes:')
+    print('\n| run | world | ' + ' | '.join(KINDS) + ' |')
+    print('| --- | --- |' + ' --- |' * len(KINDS))
+    for run, results in rows.items():
+        for w in worlds:
+            kinds = results[w]['collision_kinds']
+            print(f'| {run} | {w} | ' + ' | '.join(str(kinds[k]) for k in KINDS) + ' |')
     return 0
 
 

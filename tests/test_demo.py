@@ -51,6 +51,8 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
     assert set(summary['unseen_worlds']) == {'maze', 'warehouse', 'moving_obstacles', 'office',
                                              'forest', 'crowd'}
     assert all(w['episodes'] == 2 for w in summary['unseen_worlds'].values())
+    assert all(sum(w['collision_kinds'].values()) == round(w['collision_rate'] * 2)
+               for w in summary['unseen_worlds'].values())
     assert summary['examples'] and all((run / 'trajectories' / e['file']).stat().st_size
                                        for e in summary['examples'])
     assert summary['demo_args']['seed'] == 0

@@ -35,8 +35,8 @@ def test_a_plan_takes_the_shipped_policy_to_goals_it_times_out_on_alone(shipped)
     alone = evaluate(policy, len(SEEDS), obs_cfg, 'maze_large', task, seeds=SEEDS)
     along = evaluate(policy, len(SEEDS), obs_cfg, 'maze_large', task, seeds=SEEDS,
                      plan_lookahead=1.5)
-    assert alone == {'success': 0.0, 'collision': 0.0}, alone            # timeouts
-    assert along == {'success': 1.0, 'collision': 0.0}, along
+    assert (alone['success'], alone['collision']) == (0.0, 0.0), alone    # timeouts
+    assert (along['success'], along['collision']) == (1.0, 0.0), along
 
 
 @pytest.mark.parametrize('world', ['maze_large', 'office_large'])

@@ -28,7 +28,10 @@ SUMMARY = {
                    'collision_rate': 0.21, 'timeout_rate': 0.07, 'spl': 0.69,
                    'mean_steps': 134.05},
     'unseen_worlds': {'maze': {'episodes': 100, 'success_rate': 0.58,
-                               'collision_rate': 0.03, 'timeout_rate': 0.39}},
+                               'collision_rate': 0.03, 'timeout_rate': 0.39,
+                               'collision_kinds': {'still obstacle': 2, 'moving obstacle': 0,
+                                                   'struck from behind': 0,
+                                                   'struck while stopped': 1}}},
     'demo_args': {'name': 'r', 'seed': 3, 'hidden': '128,128'},
     'training_perturbation': {'randomise_perturbations': True, 'wheel_slip': 0.1},
     'robustness': {'episodes': 100, 'world': 'random_obstacles', 'realistic_levels_met': False,
@@ -57,8 +60,10 @@ def test_report_shows_the_summarys_figures_in_a_real_browser(tmp_path):
         assert key in keys, key
     assert 'rolling_success_reached_s.95%' not in keys      # not reached: shown as '-'
     assert any('not trained on' in h for h in headings) and 'Robustness' in headings
+    page = (run / 'report.html').read_text()
     assert ('training simulator perturbed</td><td>randomise_perturbations True, wheel_slip 0.1'
-            ' (evaluations clean)') in (run / 'report.html').read_text()
+            ' (evaluations clean)') in page
+    assert '<td>still obstacle 2, struck while stopped 1</td>' in page
 
 
 def test_report_of_a_run_without_cross_or_unseen_evaluation(tmp_path):

@@ -136,6 +136,10 @@ class KinematicSim:
         self._movers = [(np.asarray(m.waypoints, dtype=float), m.speed, m.radius)
                         for m in world.moving]
 
+    def moving_circles(self) -> np.ndarray:
+        """(M, 3) x, y, r of the moving obstacles where they are at this step."""
+        return self.circles_now()[len(self._circles):]
+
     def circles_now(self) -> np.ndarray:
         """Static circles plus the moving obstacles where they are at this step."""
         if not self._movers:

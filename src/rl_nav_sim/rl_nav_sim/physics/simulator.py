@@ -204,6 +204,10 @@ class Simulator:
         self.contact_count += contact
         return self.observe()
 
+    def moving_circles(self, i: int) -> np.ndarray:
+        """(M, 3) x, y, r of the moving obstacles in robot i's arena, now."""
+        return self.arenas[self.arena_of[i]].moving_circles()
+
     def observe(self) -> Observation:
         """The current state of every robot, with a fresh scan."""
         poses = np.empty((self.n, 3))

@@ -17,6 +17,7 @@ from rl_nav_agent.core.policy import Policy
 from rl_nav_agent.core.task import TaskConfig
 from rl_nav_agent.training.learner import ON_POLICY, LearnerConfig, make_learner
 from rl_nav_common.episodes import eval_seeds
+from rl_nav_tools.learning.collisions import KINDS
 from rl_nav_tools.learning.nav_task import NavTask
 
 PUBLISH_EVERY = 200     # env steps between policy versions, as the trainer publishes
@@ -30,7 +31,8 @@ def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = Observa
     `seeds`, e.g. rl_nav_common.episodes.validation_seeds). task: NavTask's other options
     (plan_lookahead, perturbation, core, robot, lidar). A goal is reached when the robot
     judges it so, by its odometry, as on a robot; with a perturbation, goal_error_m is the
-    mean true distance from the goal where it did (drifting odometry puts it elsewhere)."""
+    mean true distance from the goal where it did (drifting odometry puts it elsewhere).
+    collision_kinds: how many collisions of each kind (collisions.py)."""
     env = NavTask(world, seed=12345, obs_cfg=obs_cfg, task_cfg=task_cfg, **task)
     if not deterministic:     # its own sampler: evaluating leaves training's draws alone
         policy = copy.copy(policy)
@@ -39,7 +41,7 @@ def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = Observa
     chosen = eval_seeds(episodes) if seeds is None else list(seeds)[:episodes]
     if not chosen:
         raise ValueError('evaluate: no episodes to run')
-    errors = []
+    errors, kinds = [], dict.fromkeys(KINDS, 0)
     for seed in chosen:
         obs, done = env.reset(seed), False
         while not done:
@@ -48,9 +50,12 @@ def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = Observa
             done = term or trunc
         if outcome == outcomes.GOAL:
             errors.append(env.true_goal_distance())
+        elif outcome == outcomes.COLLISION:
+            kinds[env.collision_kind()] += 1
         counts[outcome] += 1
     result = {'success': counts[outcomes.GOAL] / len(chosen),
-              'collision': counts[outcomes.COLLISION] / len(chosen)}
+              'collision': counts[outcomes.COLLISION] / len(chosen),
+              'collision_kinds': kinds}
     if env.perturber is not None:
         result['goal_error_m'] = round(float(np.mean(errors)), 4) if errors else None
     return result

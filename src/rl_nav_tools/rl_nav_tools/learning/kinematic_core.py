@@ -42,6 +42,9 @@ class KinematicCore:
     def world_of(self, i: int):
         return self.sim.world
 
+    def moving_circles(self, i: int) -> np.ndarray:
+        return self.sim.moving_circles()
+
     def step(self, commands, duration: float | None = None) -> CoreObservation:
         c = np.asarray(commands, float).reshape(1, 2)
         return self._wrap(self.sim.step(float(c[0, 0]), float(c[0, 1]), duration))

@@ -33,6 +33,7 @@ from rl_nav_sim.environment.occupancy import occupancy_grid
 from rl_nav_sim.kinematic.ray_lidar import RayLidarConfig
 from rl_nav_sim.kinematic.simulator import KinematicConfig
 from rl_nav_sim.perturbation import PerturbationConfig, Perturber
+from rl_nav_tools.learning.collisions import collision_kind
 from rl_nav_sim.physics.lidar import LidarConfig
 from rl_nav_sim.physics.robot import RobotConfig
 from rl_nav_sim.physics.simulator import SimConfig, Simulator
@@ -153,6 +154,17 @@ class NavTask:
             out[1][i], out[2][i], out[3][i] = step.reward, step.terminated, step.truncated
             out[4].append(step.outcome)
         return np.stack(out[0]), out[1], out[2], out[3], out[4]
+
+    def collision_kind(self, i: int = 0) -> str:
+        """What robot i's collision was (collisions.py), by its true pose now and its
+        speed over the step before the contact."""
+        o = self.sim.observe()
+        track = self.trajectories[i]
+        before = track[-3:-1] if len(track) >= 3 else track[-2:]
+        speed = (math.hypot(before[1][0] - before[0][0], before[1][1] - before[0][1])
+                 / self.sim.config.control_period if len(before) == 2 else 0.0)
+        return collision_kind(o.poses[i], speed, self.sim.moving_circles(i),
+                              self.sim.robot_cfg.radius)
 
     def true_goal_distance(self, i: int = 0) -> float:
         """Robot i's distance to its goal by its true pose (its odometry may drift)."""

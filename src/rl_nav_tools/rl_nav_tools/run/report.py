@@ -148,13 +148,19 @@ def _unseen(summary: dict) -> str:
     worlds = summary.get('unseen_worlds') or {}
     if not worlds:
         return ''
+
+    def kinds(w: str) -> str:
+        found = (worlds[w].get('collision_kinds') or {}).items()
+        return html.escape(', '.join(f'{k} {n}' for k, n in found if n) or '-')
     rows = ''.join(f'<tr><td>{html.escape(w)}</td>'
                    + cell(summary, f'unseen_worlds.{w}.episodes', 'int')
                    + ''.join(cell(summary, f'unseen_worlds.{w}.{rate}') for rate, _ in RATES)
-                   + '</tr>' for w in worlds)
+                   + f'<td>{kinds(w)}</td></tr>' for w in worlds)
     return ('<h2>World families not trained on</h2><p>Same policy, simulator core, '
-            'held-out seeds.</p><table><tr><th>world</th><th>episodes</th><th>success</th>'
-            '<th>collision</th><th>timeout</th></tr>' + rows + '</table>')
+            'held-out seeds; collisions by kind: what the robot hit and how '
+            '(learning/collisions.py).</p><table><tr><th>world</th><th>episodes</th>'
+            '<th>success</th><th>collision</th><th>timeout</th><th>collisions by kind</th>'
+            '</tr>' + rows + '</table>')
 
 
 def _robustness(run: pathlib.Path, summary: dict) -> str:
