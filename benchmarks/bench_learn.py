@@ -29,6 +29,7 @@ sys.path.insert(0, str(ROOT / 'src' / 'rl_nav_agent'))
 
 from rl_nav_agent.training.learner import ON_POLICY, LearnerConfig, make_learner  # noqa: E402
 from rl_nav_agent.core.policy import Policy  # noqa: E402
+from rl_nav_tools.learning.core_training import learn  # noqa: E402
 from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer  # noqa: E402
 from rl_nav_agent.algorithms.sac import SAC, SACConfig  # noqa: E402
 
@@ -129,7 +130,7 @@ BUDGETS = {'sac': 20_000, 'td3': 20_000, 'ddpg': 20_000, 'ppo': 100_000, 'trpo':
 # TRPO on both sides (rl-zoo's Pendulum-v1 settings, without gSDE, which rl_nav lacks):
 # rollouts of 1024, gamma 0.9, GAE 0.95, max KL 0.01, 10 CG iterations, damping 0.1, line
 # search 10 x 0.8, value function 20 passes of minibatches of 128 at lr 1e-3
-TRPO = {'n_steps': 1024, 'gamma': 0.9, 'epochs': 20, 'minibatch_size': 128, 'lr': 1e-3}
+TRPO = {'n_steps': 1024, 'gamma': 0.9, 'epochs': 20, 'minibatch_size': 128, 'learning_rate': 1e-3}
 
 
 def evaluate_gym(env, act, episodes=10, seed=10_000):
@@ -151,7 +152,7 @@ def ours_pendulum(algorithm, seed, obs_norm=True):
     on_policy = algorithm in ON_POLICY
     settings = dict(hidden=(64, 64) if on_policy else (256, 256),
                     learning_starts=1000 if not on_policy else 0, seed=seed,
-                    lr=1e-3 if not on_policy else 3e-4, n_steps=1024, epochs=10,
+                    learning_rate=1e-3 if not on_policy else 3e-4, n_steps=1024, epochs=10,
                     minibatch_size=64, gamma=0.98 if not on_policy else 0.9)
     settings.update(TRPO if algorithm in ('trpo', 'qprop') else {})
     cfg = LearnerConfig(algorithm=algorithm, **settings)
@@ -164,20 +165,12 @@ def ours_pendulum(algorithm, seed, obs_norm=True):
     rng = np.random.default_rng(seed)
     obs, _ = env.reset(seed=seed)
     for step in range(BUDGETS[algorithm]):
-        a, logp, raw = policy.act(obs.astype(np.float32))
-        if algorithm in ('td3', 'ddpg') and policy.actor is not None:
-            raw = a = np.clip(a + rng.normal(0, 0.1, 1), -1, 1).astype(np.float32)
-        nxt, r, term, trunc, _ = env.step(np.clip(a, -1, 1) * scale)
-        learner.add('p', step, obs, raw, r, nxt, term, trunc, policy.version, logp)
+        actions, logps, raws = policy.step(obs.astype(np.float32)[None], True, 0.1, rng)
+        nxt, r, term, trunc, _ = env.step(np.clip(actions[0], -1, 1) * scale)
+        learner.add('p', step, obs, raws[0], r, nxt, term, trunc, policy.version,
+                    float(logps[0]))
         obs = env.reset()[0] if (term or trunc) else nxt
-        if on_policy:
-            if learner.updates_due():
-                learner.update(1)
-                policy.load(learner.new_policy_version())
-        else:
-            learner.update(learner.updates_due())
-            if step % 250 == 0 and learner.updates:
-                policy.load(learner.new_policy_version())
+        learn(learner, policy, step, on_policy, publish_every=250)
     policy.load(learner.new_policy_version())
     return evaluate_gym(env, lambda o: np.clip(policy.act(o.astype(np.float32), True)[0],
                                                -1, 1) * scale)
@@ -223,7 +216,7 @@ def main():
                     help="name:=value for the end-to-end trainer (repeatable)")
     ap.add_argument('--agent-param', action='append', default=[],
                     help="name:=value for the end-to-end agent (repeatable), e.g. "
-                    'transition_batch:=32')
+                    'scan_history:=1')
     args = ap.parse_args()
     torch.set_num_threads(1)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'

@@ -47,7 +47,8 @@ def main():
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--sectors', type=int, default=20, help='lidar sectors in the observation')
     ap.add_argument('--fov', type=float, default=ObservationConfig().fov,
-                    help='arc the sectors cover, rad, centred ahead (agent sector_fov)')
+                    help='arc the sectors cover, rad, centred ahead (ObservationConfig.fov; '
+                    'agent_node has the front 270 degrees)')
     ap.add_argument('--passage-radius', type=float,
                     default=ObservationConfig().passage_radius,
                     help="append each sector's passage for a disc of this radius, m "

@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from rl_nav_tools.run.demo import AGENT_DEFAULTS, agent_configs, agent_overrides, parse
+from rl_nav_tools.run.demo import agent_configs, agent_overrides, parse
 from rl_nav_tools.run.demo import RANDOMISATION, ros_params, sim_overrides, trained_overrides
 from rl_nav_tools.run.demo import trainer_overrides
 
@@ -16,24 +16,24 @@ def test_agent_params_are_parsed_typed_and_passed_on():
     args = parse(['--agent-param', 'scan_history:=1',
                   '--agent-param', 'max_linear_velocity:=0.25',
                   '--agent-param', 'max_steps:=300'])
-    assert args.agent_overrides == {**AGENT_DEFAULTS, 'scan_history': 1,
-                                    'max_linear_velocity': 0.25, 'max_steps': 300}
+    assert args.agent_overrides == {'scan_history': 1, 'max_linear_velocity': 0.25,
+                                    'max_steps': 300}
     obs_cfg, task_cfg = agent_configs(args.agent_overrides)
     assert obs_cfg.scan_history == 1 and obs_cfg.dim == 65    # 20 sectors x 2, 5, 20 passages
     assert task_cfg.max_linear_velocity == 0.25 and task_cfg.max_steps == 300
     assert ros_params(args.agent_overrides) == [
-        '-p', f'sector_fov:={1.5 * math.pi!r}', '-p', 'scan_history:=1',
+        '-p', 'scan_history:=1',
         '-p', 'max_linear_velocity:=0.25', '-p', 'max_steps:=300']
-    assert agent_configs({})[0].dim == 45 and parse([]).agent_overrides == AGENT_DEFAULTS
+    assert agent_configs({})[0].dim == 45 and parse([]).agent_overrides == {}
     off = parse(['--agent-param', 'passage_radius:=0'])               # the layout before
     assert agent_configs(off.agent_overrides)[0].dim == 25
     assert agent_configs({})[0].passage_radius == 0.2
 
 
-def test_the_demo_sees_the_front_270_degrees_unless_told_otherwise():
+def test_the_demo_sees_the_front_270_degrees():
     assert agent_configs(parse([]).agent_overrides)[0].fov == pytest.approx(1.5 * math.pi)
-    full = parse(['--agent-param', 'sector_fov:=6.283185307179586'])
-    assert agent_configs(full.agent_overrides)[0].fov == pytest.approx(2 * math.pi)
+    with pytest.raises(SystemExit):                     # measured and not kept: gone
+        parse(['--agent-param', 'sector_fov:=6.283185307179586'])
 
 
 def test_eval_only_uses_the_observation_the_run_was_trained_with():
@@ -41,9 +41,16 @@ def test_eval_only_uses_the_observation_the_run_was_trained_with():
     tf_run = {'demo_args': {'agent_overrides': {'scan_history': 2}}}
     assert trained_overrides(parse(['--eval-only']), old_run) == {}
     assert trained_overrides(parse(['--eval-only']), tf_run) == {'scan_history': 2}
-    given = parse(['--eval-only', '--agent-param', 'sector_fov:=3.0'])
-    assert trained_overrides(given, tf_run) == {'sector_fov': 3.0}   # what was asked for
-    assert trained_overrides(parse(['--eval-only']), {}) == AGENT_DEFAULTS   # no summary
+    given = parse(['--eval-only', '--agent-param', 'scan_history:=3'])
+    assert trained_overrides(given, tf_run) == {'scan_history': 3}   # what was asked for
+    assert trained_overrides(parse(['--eval-only']), {}) == {}       # no summary
+    # runs that recorded the arc, retired since: the arc agent_node always has evaluates
+    # unchanged; another arc cannot be evaluated as trained, and says so
+    arc = {'demo_args': {'agent_overrides': {'sector_fov': 1.5 * math.pi, 'scan_history': 1}}}
+    assert trained_overrides(parse(['--eval-only']), arc) == {'scan_history': 1}
+    full = {'demo_args': {'agent_overrides': {'sector_fov': 2 * math.pi}}}
+    with pytest.raises(ValueError, match='sector_fov, which agent_node no longer has'):
+        trained_overrides(parse(['--eval-only']), full)
 
 
 def test_an_unknown_or_mistyped_agent_param_is_refused_with_the_reason():

@@ -16,7 +16,7 @@ from rosharness import RosProcess, wait_for
 from rl_nav_msgs.msg import PolicyWeights, TrainingStats, Transition, TransitionBatch
 from rl_nav_agent.core.policy import Policy
 from rl_nav_agent.nodes.messages import msg_to_bundle
-from rl_nav_agent.training.learner import ALGORITHMS, ON_POLICY
+from rl_nav_agent.training.learner import ALGORITHMS, HER_K, ON_POLICY
 
 pytestmark = [pytest.mark.ros, pytest.mark.alone]
 
@@ -72,23 +72,23 @@ def test_every_algorithm_learns_over_topics_and_sends_weights_back(ros_probe, tm
         for a in ALGORITHMS]
     her = RosProcess('rl_nav_agent', 'trainer_node', ros_args=[
         '-r', '__ns:=/sac_her', '-p', f"run_dir:={tmp_path / 'sac_her'}", '-p', 'her:=true',
-        '-p', 'her_k:=2', '-p', 'n_step:=1', '-p', 'warn_period:=0.0', *SMALL])
+        '-p', 'n_step:=1', '-p', 'warn_period:=0.0', *SMALL])
     rng = np.random.default_rng(0)
     feeds = {a: Feed(ros_probe.node, a, rng) for a in ALGORITHMS}
     # the layouts of 20 sectors without passages (25 inputs) and the default reward
     her_feed = Feed(ros_probe.node, 'sac_her', rng,
                     ('s20r3.5g10f4.7124t0', 'dense:t0.3p1g10c10s0.01'))
     try:
-        # HER: each finished 50-step episode is stored again twice, relabelled
+        # HER: each finished 50-step episode is stored again HER_K times, relabelled
 
         def relabelled():
             her_feed.send()
             time.sleep(0.02)
             last = her_feed.stats[-1] if her_feed.stats else None
             return last is not None and last.env_steps >= 200 and \
-                last.buffer_size >= last.env_steps + 2 * 50 * (last.env_steps // 50 - 1)
+                last.buffer_size >= last.env_steps + HER_K * 50 * (last.env_steps // 50 - 1)
         wait_for(relabelled, 120.0, message='relabelled transitions in the HER replay buffer')
-        assert her_feed.stats[-1].buffer_size <= 3 * her_feed.stats[-1].env_steps
+        assert her_feed.stats[-1].buffer_size <= (1 + HER_K) * her_feed.stats[-1].env_steps
         wait_for(lambda: 'HER:' in her.output(), 10.0, message='the HER mismatch warning')
         assert 'is recomputed differently from what the agent sent' in her.output()
         assert 'not relabelled' not in her.output()

@@ -9,23 +9,24 @@ import multiprocessing
 
 import torch
 
+from rl_nav_agent.core.task import SPARSE_COLLISION_PENALTY
 from rl_nav_agent.nodes.trainer_params import PARAMS
 from rl_nav_agent.training.learner import LearnerConfig
 from rl_nav_common.param_table import defaults
 from rl_nav_tools.learning.core_training import train
-from rl_nav_tools.learning.study.runs import SPARSE_COLLISION_PENALTY
 
 DEFAULTS = defaults(PARAMS)
 # the HER test: the sparse task's collision penalty, the budget, and the floor; the lidar
 # sectors over the full circle, the observation it was measured with (with the default
 # since, the front 270 degrees, the same budget gave 14 % with HER and 4 % without: HER
 # still ahead, both below the floor)
-# (20,000 steps and a floor of 20 % until 2026-12-18; shortened for CI time: at 15,000
-# steps HER gave 24 %, SAC alone 0 %)
-HER_PENALTY, HER_STEPS, HER_FLOOR = SPARSE_COLLISION_PENALTY, 15_000, 0.1
+# (20,000 steps and a floor of 20 % until 2026-12-18, 15,000 until 2026-12-22; shortened
+# for CI time: at 10,000 and at 12,000 steps HER gives 12 %, SAC alone 4 %)
+HER_PENALTY, HER_STEPS, HER_FLOOR = SPARSE_COLLISION_PENALTY, 10_000, 0.1
 HER_FOV = 2 * math.pi
-# the default configuration's budget, steps (20,000 until 2026-12-18; shortened for CI time)
-DEFAULT_STEPS = 15_000
+# the default configuration's budget, steps (20,000 until 2026-12-18, 15,000 until
+# 2026-12-22; shortened for CI time: at 10,000, 60 % with demonstrations, 30 % without)
+DEFAULT_STEPS = 10_000
 
 
 def two_processes():
@@ -51,23 +52,22 @@ def demo_final_point(demos: int, steps: int = DEFAULT_STEPS) -> dict:
 
 def test_the_default_configuration_learns_and_demonstrations_lift_it():
     """The trainer's defaults (SAC, 5-step returns) at make demo's update-to-data ratio,
-    15k seeded steps, with and without make demo's demonstrations (200 expert episodes,
+    10k seeded steps, with and without make demo's demonstrations (200 expert episodes,
     the trainer's demo_fraction, 0.5), in two processes. Without them it must still reach
-    held-out goals (20 % when written; one-step TD, the previous default, about 0 % at
+    held-out goals (30 % when written; one-step TD, the previous default, about 0 % at
     20k: docs/EXPERIMENTS.md); with them it must reach a floor of 50 % and 10 points above
-    (72 % when written). At 20k steps, the budget before, they gave 42 % and 60 % (with
-    demo_fraction 0.25)."""
+    (60 % when written; 72 % and 20 % at 15k steps)."""
     with two_processes() as pool:
         with_demos, without = pool.map(demo_final_point, [200, 0])
-    assert without['updates'] > 5_000
+    assert without['updates'] > 3_000          # (10k - 2k learning_starts) x 0.42
     assert without['success'] >= 0.1, without
     assert with_demos['success'] >= 0.5 and \
         with_demos['success'] >= without['success'] + 0.1, (with_demos, without)
 
 
-def her_final_success(her_k: int, steps: int = HER_STEPS) -> float:
-    """Final held-out success of seeded SAC on the sparse-reward task, with HER (her_k
-    relabelled goals per transition) or without (0)."""
+def her_final_success(her: bool, steps: int = HER_STEPS) -> float:
+    """Final held-out success of seeded SAC on the sparse-reward task, with HER (HER_K
+    relabelled goals per transition) or without."""
     from rl_nav_agent.core.observation import ObservationConfig
     from rl_nav_agent.core.task import TaskConfig
     torch.set_num_threads(1)
@@ -76,7 +76,7 @@ def her_final_success(her_k: int, steps: int = HER_STEPS) -> float:
     cfg = LearnerConfig(algorithm='sac', hidden=(128, 128), batch_size=256,
                         updates_per_step=0.42, learning_starts=2000, seed=0, n_step=1,
                         gamma=DEFAULTS['gamma'], learning_rate=DEFAULTS['learning_rate'],
-                        tau=DEFAULTS['tau'], her_k=her_k)
+                        tau=DEFAULTS['tau'], her=her)
     _, curve = train(cfg, steps, obs, seed=0, eval_episodes=50, task_cfg=task)
     return curve[-1]['success']
 
@@ -84,11 +84,12 @@ def her_final_success(her_k: int, steps: int = HER_STEPS) -> float:
 def test_her_reaches_sparse_reward_goals_that_sac_alone_does_not():
     """The sparse reward of the HER study (0 at the goal, -1 a step, a collision penalty of
     100: with 10, crashing early beats wandering and neither run reaches a goal), one-step
-    returns as in the HER paper: at 15,000 seeded steps SAC with HER (future, k = 4) reaches
-    24 % held-out success, SAC alone 0 % (at 20,000: 36 % against 0 %; with the full-circle
-    sectors it was measured with, HER_FOV). (Measured too: at 30,000 steps 8 % against 0 %,
-    so HER's policy is far from stable; with 5-step returns SAC alone reaches 36 % and HER
-    28 % at 30,000 steps: docs/EXPERIMENTS.md.) The two runs go to two processes."""
+    returns as in the HER paper: at 10,000 seeded steps SAC with HER (future, k = 4)
+    reaches 12 % held-out success, SAC alone 4 % (at 15,000: 24 % against 0 %; at 20,000:
+    36 % against 0 %; with the full-circle sectors it was measured with, HER_FOV).
+    (Measured too: at 30,000 steps 8 % against 0 %, so HER's policy is far from stable;
+    with 5-step returns SAC alone reaches 36 % and HER 28 % at 30,000 steps:
+    docs/EXPERIMENTS.md.) The two runs go to two processes."""
     with two_processes() as pool:
-        with_her, without = pool.map(her_final_success, [4, 0])
+        with_her, without = pool.map(her_final_success, [True, False])
     assert with_her >= HER_FLOOR and without < HER_FLOOR, (with_her, without)

@@ -36,22 +36,17 @@ def test_the_page_would_notice_a_changed_description(monkeypatch):
     assert script.page() != before
 
 
-DERIVED = {'her_k'}   # not 1:1: her_k is 0 without `her`
-
-
 def test_every_learner_field_is_a_trainer_parameter_of_the_same_name():
     names = {p.name for p in trainer_params.PARAMS}
     fields = {f.name for f in dataclasses.fields(LearnerConfig)}
-    assert fields - DERIVED <= names, fields - DERIVED - names
+    assert fields <= names, fields - names
 
 
 def test_a_parameter_value_reaches_the_learner_config_by_its_name():
     values = defaults(trainer_params.PARAMS)
-    for name, value in (('learning_rate', 1e-3), ('n_step', 3), ('q_learning_rate', 5e-4),
+    for name, value in (('learning_rate', 1e-3), ('n_step', 3), ('q_updates', 50),
                         ('demo_fraction', 0.25), ('hidden', [64, 32])):
         cfg = trainer_params.learner_config({**values, name: value})
         got = getattr(cfg, name)
         assert (list(got) if name == 'hidden' else got) == value, name
-    assert trainer_params.learner_config({**values, 'her': False}).her_k == 0
-    her = trainer_params.learner_config({**values, 'her': True, 'her_k': 2})
-    assert her.her_k == 2
+    assert trainer_params.learner_config({**values, 'her': True}).her is True

@@ -38,15 +38,16 @@ def test_short_searches_still_get_tpe_trials():
 
 
 def test_sparse_variants_penalise_a_collision_more_than_never_arriving():
-    from rl_nav_agent.nodes.agent_params import PARAMS as AGENT
-    from rl_nav_tools.learning.study.runs import (SPARSE_COLLISION_PENALTY, Variant,
-                                                  agent_params, trainer_params)
-    dense = agent_params(Variant('sac', False, 'dense'))
-    sparse = agent_params(Variant('sac', True, 'sparse'))
-    assert dense['collision_penalty'] == defaults(AGENT)['collision_penalty']
+    from rl_nav_agent.core.task import SPARSE_COLLISION_PENALTY, TaskConfig
+    from rl_nav_agent.nodes.agent_params import task_config
+    from rl_nav_tools.learning.study.runs import Variant, agent_params, trainer_params
+    dense = task_config(agent_params(Variant('sac', False, 'dense')))
+    sparse = task_config(agent_params(Variant('sac', True, 'sparse')))
+    assert dense.collision_penalty == TaskConfig().collision_penalty and dense.reward == 'dense'
     # the agent's penalty (HER relabels with the reward layout its transitions carry), at
     # least the discounted cost of never arriving at the trainer's default discount
-    assert sparse['collision_penalty'] == SPARSE_COLLISION_PENALTY and sparse['reward'] == 'sparse'
+    assert sparse.collision_penalty == SPARSE_COLLISION_PENALTY and sparse.reward == 'sparse'
+    assert sparse.reward_layout.endswith('c100s0.01')
     assert SPARSE_COLLISION_PENALTY >= 1.0 / (1.0 - defaults(PARAMS)['gamma']) - 1e-6
     assert trainer_params(Variant('sac', True, 'sparse'))['n_step'] == 1
     assert trainer_params(Variant('sac', False, 'dense'))['n_step'] == defaults(PARAMS)['n_step']

@@ -25,10 +25,7 @@ def test_agent_and_trainer_train_in_the_kinematic_simulator_unchanged(ros_probe,
     listen = Listener(ros_probe)
     sim = RosProcess('rl_nav_sim', 'kinematic_sim')      # random_obstacles, no contact topic
     train = trainer(tmp_path / 'run')
-    # sectors over the full circle (the default is the front 270 degrees, the lidar's arc):
-    # the quarter behind, which this lidar cannot see, must read free (docs/CONTRACT.md)
-    agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
-        '-p', 'max_steps:=100', '-p', f'sector_fov:={2 * math.pi!r}'])
+    agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=['-p', 'max_steps:=100'])
     procs = [sim, train, agent]
     try:
         wait_for(lambda: listen.version_seen() >= 2 and len(listen.results) >= 5, 120.0,
@@ -40,8 +37,7 @@ def test_agent_and_trainer_train_in_the_kinematic_simulator_unchanged(ros_probe,
         t = listen.transitions[-1]
         # 216 beams over 270 deg -> 20 sectors (and their 20 passages)
         assert len(t.observation) == ObservationConfig().dim == 45
-        rear = [tr.observation[k] for tr in listen.transitions for k in (0, 19)]
-        assert all(v == 1.0 for v in rear), 'the rear sectors the lidar cannot see read free'
+        # (sectors a narrower lidar cannot see read free: test_observation_task.py)
     finally:
         codes = [p.stop() for p in reversed(procs)]
     assert codes == [0, 0, 0], [p.output()[-2000:] for p in procs]

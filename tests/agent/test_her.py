@@ -11,7 +11,7 @@ import pytest
 from rl_nav_agent.core.her import HerStep, HindsightRelabeller, agrees, configs, relabel
 from rl_nav_agent.core.observation import ObservationConfig, build_observation, goal_features
 from rl_nav_agent.core.task import TaskConfig, parse_reward_layout
-from rl_nav_agent.training.learner import LearnerConfig, make_learner
+from rl_nav_agent.training.learner import HER_K, LearnerConfig, make_learner
 from rl_nav_tools.learning.nav_task import NavTask
 
 OBS = ObservationConfig()
@@ -118,7 +118,7 @@ def test_the_relabeller_checks_itself_against_the_agents_transitions():
 
 
 def test_an_off_policy_learner_stores_k_relabelled_copies_per_transition():
-    cfg = LearnerConfig(algorithm='sac', hidden=(8,), her_k=2, n_step=1)
+    cfg = LearnerConfig(algorithm='sac', hidden=(8,), her=True, n_step=1)
     learner = make_learner(cfg, OBS.dim, 2)
     goal, poses = (4.0, 0.0), [(0.1 * t, 0.0, 0.0) for t in range(11)]
     layouts = (OBS.layout, SPARSE.reward_layout)
@@ -126,17 +126,18 @@ def test_an_off_policy_learner_stores_k_relabelled_copies_per_transition():
         s = step_toward(goal, poses[t], poses[t + 1], SPARSE)
         assert learner.add('robot_0', t, s.obs, s.act, s.reward, s.next_obs, False, t == 9,
                            0, math.nan, (3, s.pose, s.next_pose, s.goal, *layouts))
-    assert learner.env_steps == 10 and len(learner.buffer) == 10 + 2 * 10
+    assert learner.env_steps == 10 and len(learner.buffer) == 10 + HER_K * 10
     assert learner.her.mismatches == 0 and learner.her.unlabelled == 0
+    base = len(learner.buffer)
     # a transition without usable poses is learned from as it is, not relabelled
     s = step_toward(goal, poses[0], poses[1], SPARSE)
     learner.add('robot_1', 0, s.obs, s.act, s.reward, s.next_obs, False, True, 0, math.nan,
                 (0, (math.nan, 0.0, 0.0), s.next_pose, s.goal, *layouts))
-    assert len(learner.buffer) == 31
+    assert len(learner.buffer) == base + 1
     # ... and so is one without a reward layout (a bag from before the field), counted
     learner.add('robot_2', 0, s.obs, s.act, s.reward, s.next_obs, False, True, 0, math.nan,
                 (0, s.pose, s.next_pose, s.goal, OBS.layout, ''))
-    assert len(learner.buffer) == 32 and learner.her.unlabelled == 1
+    assert len(learner.buffer) == base + 2 and learner.her.unlabelled == 1
     assert learner.her.first_unlabelled == 'no reward_layout'
 
 

@@ -20,26 +20,17 @@
     warn_period: 5.0
     use_contact: "auto"
     sectors: 20
-    sector_fov: 4.71238898038469
     max_range: 3.5
-    max_goal_distance: 10.0
     scan_history: 0
     passage_radius: 0.2
     goal_tolerance: 0.3
-    progress_weight: 1.0
-    goal_reward: 10.0
-    collision_penalty: 10.0
-    step_cost: 0.01
     reward: "dense"
     max_steps: 400
     collision_distance: 0.2
     max_linear_velocity: 0.5
     max_angular_velocity: 2.0
     shield_radius: 0.0
-    shield_deceleration: 2.5
-    shield_reaction_time: 0.1
     footprint_margin: 0.0
-    transition_batch: 16
     transition_queue_depth: 1000
     transition_readers: 1
     exploration_noise: 0.1

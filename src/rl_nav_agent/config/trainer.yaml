@@ -21,9 +21,7 @@
     max_kl: 0.01
     qprop_eta: "conservative"
     q_updates: 500
-    q_learning_rate: 0.001
     her: false
-    her_k: 4
     publish_every: 200
     checkpoint_every: 2000
     checkpoint_period: 60.0
@@ -35,5 +33,4 @@
     torch_threads: 1
     warn_period: 5.0
     queue_depth: 1000
-    max_batch_bytes: 8000000
     tensorboard: true

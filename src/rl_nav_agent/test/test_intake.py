@@ -49,10 +49,10 @@ def transition(seq, obs_dim=4, layout=LAYOUT, reward=0.0, publisher='host/agent'
         truncated=False, policy_version=0, log_prob=0.0, observation_layout=layout)
 
 
-def intake(tmp_path, algorithm='sac', clock=None, her_k=0, **cfg):
+def intake(tmp_path, algorithm='sac', clock=None, her=False, **cfg):
     log, published = Log(), []
     learner = LearnerConfig(algorithm=algorithm, hidden=(8,), batch_size=4, learning_starts=4,
-                            n_step=1, n_steps=8, minibatch_size=4, epochs=1, her_k=her_k)
+                            n_step=1, n_steps=8, minibatch_size=4, epochs=1, her=her)
     settings = IntakeConfig(run_dir=str(tmp_path / 'run'), **cfg)
     core = Intake(learner, settings, log, Complaints(log, period=0.0), published.append,
                   clock=clock or Clock())
@@ -228,8 +228,9 @@ def test_her_relabels_with_the_layouts_a_transition_carries_and_says_when_it_can
     from but not relabelled, and ones whose layouts do not describe them are named."""
     from rl_nav_agent.core.observation import ObservationConfig
     from rl_nav_agent.core.task import TaskConfig
+    from rl_nav_agent.training.learner import HER_K
     obs_cfg, task = ObservationConfig(sectors=4, passage_radius=0.0), TaskConfig()
-    core, log, _ = intake(tmp_path, her_k=2)
+    core, log, _ = intake(tmp_path, her=True)
     core.start()
 
     def agent_step(seq, reward_layout, reward_delta=0.0, ends=False):
@@ -247,10 +248,10 @@ def test_her_relabels_with_the_layouts_a_transition_carries_and_says_when_it_can
 
     core.take([agent_step(0, task.reward_layout), agent_step(1, task.reward_layout, ends=True)])
     her = core.learner.her
-    assert her.relabelled == 4 and her.mismatches == 0 and her.unlabelled == 0
-    assert len(core.learner.buffer) == 2 + 4
+    assert her.relabelled == 2 * HER_K and her.mismatches == 0 and her.unlabelled == 0
+    assert len(core.learner.buffer) == 2 + 2 * HER_K      # HER_K future goals for each
     core.take([agent_step(2, ''), agent_step(3, '', ends=True)])
-    assert her.unlabelled == 2 and len(core.learner.buffer) == 6 + 2
+    assert her.unlabelled == 2 and len(core.learner.buffer) == 2 + 2 * HER_K + 2
     assert 'HER: 2 transition(s) so far learned from but not relabelled (no reward_layout)' \
         in log.text()
     core.take([agent_step(4, task.reward_layout, reward_delta=5.0, ends=True)])

@@ -51,6 +51,16 @@ def test_the_same_world_seen_by_different_lidars_gives_the_same_sectors():
     np.testing.assert_allclose(c, d, atol=0.02)
 
 
+def test_sectors_a_narrower_lidar_cannot_see_read_free():
+    """Sectors wider than the lidar (here the full circle over a 270-degree scan: the quarter
+    behind) read free, as docs/CONTRACT.md says; the ones it sees read the walls (moved
+    from the kinematic-simulator system test when the arc stopped being a parameter)."""
+    s = scan_sectors(*room_scan(216, math.radians(270)), 0.0, 10.0, CFG)
+    assert s[0] == 1.0                  # -180 to -135 degrees: no beam there
+    assert np.all(s[1:] < 0.9)          # the rest see walls (-135 and +135 are beams)
+    assert s[4] == pytest.approx(2.0 / 3.5, abs=1e-3)  # ahead: the wall at x = 4
+
+
 def test_rep117_values():
     ranges = np.array([np.inf, np.nan, -np.inf, 2.0, 50.0, 0.05, np.nan, np.nan])
     s = scan_sectors(ranges, -math.pi, 2 * math.pi / 8, 0.1, 10.0, CFG)

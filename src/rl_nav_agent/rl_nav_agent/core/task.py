@@ -26,6 +26,12 @@ from rl_nav_agent.core.outcomes import ABORTED, COLLISION, GOAL, TIMEOUT  # noqa
 
 
 REWARDS = ('dense', 'sparse')
+# the sparse reward's collision penalty: with -1 a step and the dense reward's 10, a crash in
+# the first ten steps costs less than any episode that reaches a goal later, and in the
+# study most sparse runs learned exactly that (80-100 % collisions). 100 is the discounted
+# cost of never arriving (1 / (1 - gamma) at gamma 0.99): a crash is never cheaper than
+# wandering on (docs/STUDY.md).
+SPARSE_COLLISION_PENALTY = 100.0
 
 
 @dataclass(frozen=True)
@@ -52,6 +58,15 @@ class TaskConfig:
         shield.validate(self.shield_radius, self.shield_deceleration, self.shield_reaction_time)
         if not (math.isfinite(self.footprint_margin) and self.footprint_margin >= 0):
             raise ValueError(f'footprint_margin must be >= 0 m, got {self.footprint_margin!r}')
+
+    @classmethod
+    def of_reward(cls, reward: str = 'dense', **fields) -> 'TaskConfig':
+        """A TaskConfig whose reward weights are those of its kind: the defaults for 'dense',
+        SPARSE_COLLISION_PENALTY for 'sparse' (what agent_node builds: its parameters name
+        the kind, not the weights)."""
+        if reward == 'sparse':
+            fields.setdefault('collision_penalty', SPARSE_COLLISION_PENALTY)
+        return cls(reward=reward, **fields)
 
     @property
     def reward_layout(self) -> str:

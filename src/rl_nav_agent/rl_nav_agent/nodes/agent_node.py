@@ -6,7 +6,7 @@ Per robot (namespace `<robot>/`, or the node's own when `robots` is ['']):
   publishes  cmd_vel (geometry_msgs/Twist, or TwistStamped)
   calls      reset (rl_nav_msgs/ResetEpisode) asynchronously at episode ends
 and for all robots: publishes transition_batches (rl_nav_msgs/TransitionBatch, reliable,
-depth 1000; or single rl_nav_msgs/Transition on transitions with transition_batch 1),
+depth 1000, nodes/transition_sender.py),
 episode_results (rl_nav_msgs/EpisodeResult); subscribes policy_weights (latched).
 
 The node converts messages and wires timers, subscriptions and the reset client; step
@@ -77,8 +77,7 @@ class AgentNode(Node):
         self.keep_records = KEEP_RECORDS
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)   # housekeeping: wall time
         group = ReentrantCallbackGroup()
-        self.sender = TransitionSender(self, p['transition_batch'],
-                                       p['transition_queue_depth'],
+        self.sender = TransitionSender(self, p['transition_queue_depth'],
                                        readers=p['transition_readers'])
         self.publisher_id = p['publisher_id'] or (socket.gethostname()
                                                   + self.get_fully_qualified_name())

@@ -3,6 +3,8 @@ core configs built from them."""
 
 from __future__ import annotations
 
+import dataclasses
+
 from rl_nav_common.param_table import Param
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.core.task import REWARDS, TaskConfig
@@ -58,10 +60,7 @@ PARAMS = [
     Param('use_contact', 'auto', "Collision signal: 'auto' (contact topic when published, "
           "else scan), 'contact', or 'scan'", choices=('auto', 'contact', 'scan')),
     Param('sectors', 20, 'Lidar sectors in the observation', low=1),
-    Param('sector_fov', ObservationConfig.fov, 'Arc covered by the sectors, centred '
-          'ahead, rad (the front 270 degrees; 2 pi = the full circle)', low=1e-3),
     Param('max_range', 3.5, 'Sector distances are divided by this, m', low=1e-3),
-    Param('max_goal_distance', 10.0, 'Goal distances are divided by this, m', low=1e-3),
     Param('scan_history', 0, "Append the sectors of this many previous steps to the "
           "observation, the newest first (sectors more inputs each; 0 = none)", low=0),
     Param('passage_radius', ObservationConfig.passage_radius, 'Append, for each sector, '
@@ -69,13 +68,9 @@ PARAMS = [
           'straight along a heading inside it, / max_range: gaps that min-pooling closes '
           '(sectors more inputs; 0 = none)', low=0.0),
     Param('goal_tolerance', 0.3, 'Goal reached within this distance, m', low=0.0),
-    Param('progress_weight', 1.0, 'Reward per m of progress toward the goal'),
-    Param('goal_reward', 10.0, 'Reward for reaching the goal'),
-    Param('collision_penalty', 10.0, 'Penalty for a collision'),
-    Param('step_cost', 0.01, 'Penalty per step'),
-    Param('reward', 'dense', "Reward: 'dense' (progress, goal reward, collision penalty, "
-          "step cost) or 'sparse' (0 at the goal, -1 otherwise, collision penalty kept: "
-          'for HER)', choices=REWARDS),
+    Param('reward', 'dense', "Reward: 'dense' (+1 per m of progress toward the goal, +10 "
+          "at the goal, -10 for a collision, -0.01 a step) or 'sparse' (0 at the goal, -1 a "
+          'step, -100 for a collision: for HER; core/task.py)', choices=REWARDS),
     Param('max_steps', 400, 'Steps before an episode is truncated', low=1),
     Param('collision_distance', 0.2, 'Scan fallback: a range below this is a collision, m',
           low=0.0),
@@ -83,16 +78,11 @@ PARAMS = [
     Param('max_angular_velocity', 2.0, '|w| at action +-1, rad/s', low=0.0),
     Param('shield_radius', 0.0, 'Safety shield: forward speed is cut so that a disc of '
           'this radius (the footprint plus a margin, m) around the scan origin stops short '
-          'of every scan point; 0 = off (the policy acts unfiltered)', low=0.0),
-    Param('shield_deceleration', 2.5, 'Braking the shield assumes, m/s^2', low=1e-3),
-    Param('shield_reaction_time', 0.1, 'Seconds the shield assumes pass before braking '
-          '(one control step)', low=0.0),
+          'of every scan point, braking at 2.5 m/s^2 after one 0.1 s control step; 0 = off '
+          '(the policy acts unfiltered)', low=0.0),
     Param('footprint_margin', 0.0, "How much the robot's footprint radius exceeds the one "
           'the policy was trained for, m: the policy sees every scan range this much '
           'shorter (docs/ROBUSTNESS.md; 0 = as trained)', low=0.0, high=1.0),
-    Param('transition_batch', 16, 'Transitions per TransitionBatch on transition_batches '
-          '(sent when full, at episode ends and every 0.5 s); 1 = single Transition '
-          'messages on transitions', low=1),
     Param('transition_queue_depth', 1000, 'Messages each transition and result publisher '
           'keeps for a trainer that has not acknowledged them (a slow or broken link); older '
           'ones are dropped and the trainer counts them as lost', low=1),
@@ -108,15 +98,17 @@ PARAMS = [
 ]
 
 
+def _named(config, p: dict) -> dict:
+    """The fields of a config dataclass that this table declares, from their parameters (the
+    others keep the dataclass's default: constants of the observation and the task)."""
+    return {f.name: p[f.name] for f in dataclasses.fields(config) if f.name in p}
+
+
 def observation_config(p: dict) -> ObservationConfig:
-    return ObservationConfig(p['sectors'], p['max_range'], p['max_goal_distance'],
-                             p['sector_fov'], p['scan_history'], p['passage_radius'])
+    return ObservationConfig(**_named(ObservationConfig, p))
 
 
 def task_config(p: dict) -> TaskConfig:
-    return TaskConfig(p['goal_tolerance'], p['progress_weight'], p['goal_reward'],
-                      p['collision_penalty'], p['step_cost'], p['max_steps'],
-                      p['collision_distance'], p['max_linear_velocity'],
-                      p['max_angular_velocity'], p['reward'], p['shield_radius'],
-                      p['shield_deceleration'], p['shield_reaction_time'],
-                      p['footprint_margin'])
+    """The task of these parameter values; the reward's weights are those of its kind
+    (TaskConfig.of_reward)."""
+    return TaskConfig.of_reward(**_named(TaskConfig, p))

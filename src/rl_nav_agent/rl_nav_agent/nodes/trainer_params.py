@@ -37,11 +37,10 @@ PARAMS = [
           "('aggressive')", choices=('conservative', 'aggressive')),
     Param('q_updates', 500, 'Q-Prop: critic minibatch updates (batch_size, from a '
           'buffer_size replay buffer) before each policy step', low=0),
-    Param('q_learning_rate', 1e-3, "Q-Prop: the critic's Adam learning rate", low=0.0),
-    Param('her', False, 'Off-policy: hindsight experience replay (future strategy); needs '
+    Param('her', False, 'Off-policy: hindsight experience replay (future strategy, 4 '
+          'relabelled goals per transition); needs '
           'transitions that carry pose, next_pose, goal and the observation and reward '
           'layouts they were made with (agent_node sends them)'),
-    Param('her_k', 4, 'HER: relabelled goals per transition', low=1),
     Param('publish_every', 200, 'Publish policy weights every this many updates', low=1),
     Param('checkpoint_every', 2_000, 'Write a checkpoint every this many updates', low=1),
     Param('checkpoint_period', 60.0, 'Also write one when this many seconds (wall) have '
@@ -66,9 +65,6 @@ PARAMS = [
     Param('queue_depth', 1000, 'Inbound queue: transition messages that may wait for the '
           "trainer (the subscriptions' history depth); a reliable publisher is held back "
           'beyond it', low=1),
-    Param('max_batch_bytes', 8_000_000, 'A TransitionBatch whose serialised size is over this '
-          'many bytes is dropped whole, and logged, before it is read (a huge one would '
-          'otherwise become Python objects first)', low=1024),
     Param('tensorboard', True, 'Also log the statistics to <run_dir>/tensorboard as '
           'TensorBoard scalars (losses/, charts/; tensorboard --logdir runs)'),
 ]
@@ -76,7 +72,6 @@ PARAMS = [
 
 def learner_config(p: dict) -> LearnerConfig:
     """The LearnerConfig of these parameter values: every field from the parameter of its
-    name (her_k 0 without her)."""
+    name."""
     named = {f.name: p[f.name] for f in dataclasses.fields(LearnerConfig) if f.name in p}
-    return LearnerConfig(**{**named, 'hidden': tuple(p['hidden']),
-                            'her_k': p['her_k'] if p['her'] else 0})
+    return LearnerConfig(**{**named, 'hidden': tuple(p['hidden'])})

@@ -1,5 +1,7 @@
 """Publishing the agent's transitions and episode results: transitions batched into
-TransitionBatch messages (or single Transitions with batch size 1).
+TransitionBatch messages of BATCH_SIZE (sent when full, at episode ends and on the agent's
+0.5 s flush timer). The trainer takes single rl_nav_msgs/Transition messages on
+`transitions` too, from agents of other makers (docs/CONTRACT.md); this one sends batches.
 
 The topics are volatile: what is published while no reader has matched is gone, and a
 trainer started after the agent (or restarted) would never see the first transitions, with
@@ -94,23 +96,25 @@ class HeldPublisher:
             Duration(seconds=max(deadline - time.monotonic(), 0.1)))
 
 
+# transitions per TransitionBatch: 16 at a few hundred steps a second is tens of messages a
+# second, where single ones were thousands (docs/EXPERIMENTS.md)
+BATCH_SIZE = 16
+
+
 class TransitionSender:
-    def __init__(self, node, batch_size: int, depth: int = STREAM.depth, readers: int = 1):
+    def __init__(self, node, depth: int = STREAM.depth, readers: int = 1,
+                 batch_size: int = BATCH_SIZE):
         """depth: messages kept per publisher for a subscriber that has not acknowledged
         them yet (a trainer behind a slow or broken link); older ones are dropped, and the
         trainer counts them from the gap in the sequence. readers: HeldPublisher's."""
         self.node, self.batch_size = node, batch_size
         qos = QoSProfile(depth=depth, reliability=STREAM.reliability)
-        self.transition_pub = HeldPublisher(node, Transition, 'transitions', qos, readers)
         self.batch_pub = HeldPublisher(node, TransitionBatch, 'transition_batches', qos,
                                        readers)
         self.result_pub = HeldPublisher(node, EpisodeResult, 'episode_results', qos, readers)
         self.batch = []
 
     def send(self, msg: Transition):
-        if self.batch_size <= 1:
-            self.transition_pub.publish(msg)
-            return
         self.batch.append(msg)
         if len(self.batch) >= self.batch_size:
             self.flush()
@@ -132,7 +136,7 @@ class TransitionSender:
         some subscriber did not acknowledge in time."""
         self.flush()
         deadline = time.monotonic() + timeout       # one bound for the three publishers
-        late = [pub.topic_name for pub in (self.result_pub, self.batch_pub, self.transition_pub)
+        late = [pub.topic_name for pub in (self.result_pub, self.batch_pub)
                 if not pub.wait_for_all_acked(max(deadline - time.monotonic(), 0.1))]
         if late:
             self.node.get_logger().warning(

@@ -43,17 +43,20 @@ from rl_nav_agent.training.validation import usable, why_unusable
 @dataclass(frozen=True)
 class IntakeConfig:
     """Field names are trainer_node's parameter names (trainer_params.intake_config), but for
-    the last two of the intake's own limits, which are not parameters: the node runs with
-    these defaults, unit tests set them small."""
+    the intake's own limits (max_batch_bytes and the last two), which are not parameters:
+    the node runs with these defaults, unit tests set them small."""
     run_dir: str = 'runs/default'
     resume: bool = True
     publish_every: int = 200
     checkpoint_every: int = 2_000
     checkpoint_period: float = 60.0
     max_intake_lag: float = 5.0
-    max_batch_bytes: int = 8_000_000
     warm_start_bags: tuple = ()
     demonstration_bags: tuple = ()
+    # a TransitionBatch of more serialised bytes is dropped whole, and logged, before it is
+    # read (a huge one would otherwise become Python objects first); 16 transitions of the
+    # default observation are about 10 kB
+    max_batch_bytes: int = 8_000_000
     max_updates_per_tick: int = 4       # a tick's updates; transitions are taken between
     max_batch_transitions: int = 4096   # a TransitionBatch with more is dropped whole
 

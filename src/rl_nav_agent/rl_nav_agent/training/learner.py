@@ -33,6 +33,10 @@ from rl_nav_agent.core.weights import PolicyBundle, export_actor
 from rl_nav_agent.training.publishers import SequenceTracker, stream_key
 from rl_nav_agent.training.validation import usable
 
+# HER's relabelled goals per transition (the future strategy, k = 4 as in the HER paper and
+# stable-baselines3's n_sampled_goal)
+HER_K = 4
+
 CHECKPOINT_FORMAT = 1
 OFF_POLICY = ('sac', 'td3', 'ddpg')
 ON_POLICY = ('ppo', 'a2c', 'reinforce', 'trpo', 'qprop')
@@ -42,8 +46,8 @@ ALGORITHMS = OFF_POLICY + ON_POLICY
 @dataclass(frozen=True)
 class LearnerConfig:
     """What a learner is made with. Field names are trainer_node's parameter names
-    (nodes/trainer_params.py builds it from them by name; a test holds the two together),
-    less `her` (her_k > 0 here). HER relabels with each transition's own observation and
+    (nodes/trainer_params.py builds it from them by name; a test holds the two together).
+    HER relabels with each transition's own observation and
     reward layouts (core/her.py), so no agent parameter is copied here."""
     algorithm: str = 'sac'
     buffer_size: int = 300_000
@@ -63,8 +67,7 @@ class LearnerConfig:
     max_kl: float = 0.01               # TRPO / Q-Prop trust region
     qprop_eta: str = 'conservative'    # Q-Prop control-variate variant
     q_updates: int = 500               # Q-Prop critic updates per rollout
-    q_learning_rate: float = 1e-3      # Q-Prop critic learning rate
-    her_k: int = 0                     # off-policy: HER relabelled goals per transition
+    her: bool = False                  # off-policy: HER, HER_K relabelled goals a transition
 
 
 def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
@@ -82,8 +85,7 @@ def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
         return cls(obs_dim, act_dim, PGConfig(
             hidden=hidden, lr=cfg.learning_rate, gamma=cfg.gamma, n_steps=cfg.n_steps,
             epochs=cfg.epochs, minibatch_size=cfg.minibatch_size, max_kl=cfg.max_kl,
-            qprop_eta=cfg.qprop_eta, q_lr=cfg.q_learning_rate,
-            q_updates=cfg.q_updates,
+            qprop_eta=cfg.qprop_eta, q_updates=cfg.q_updates,
             q_batch_size=cfg.batch_size, q_buffer_size=cfg.buffer_size, tau=cfg.tau),
             seed=cfg.seed)
     if cfg.algorithm == 'sac':
@@ -149,7 +151,7 @@ class LearnerBase:
 
     def hindsight(self, publisher, arrays, reward, terminated, truncated, episode_id, pose,
                   next_pose, goal):
-        """HER's relabelled copies (off-policy learners with her_k > 0)."""
+        """HER's relabelled copies (off-policy learners with her)."""
 
     def take(self, transitions) -> int:
         """add() each of a batch of rl_nav_msgs/Transition-like records (topics or bags);
@@ -158,7 +160,7 @@ class LearnerBase:
         for t in transitions:
             her = ((t.episode_id, t.pose, t.next_pose, t.goal,
                     getattr(t, 'observation_layout', ''), getattr(t, 'reward_layout', ''))
-                   if self.cfg.her_k and hasattr(t, 'goal') else None)
+                   if self.cfg.her and hasattr(t, 'goal') else None)
             rejected += not self.add(stream_key(getattr(t, 'publisher_id', ''), t.robot_id),
                                      t.sequence, t.observation, t.action,
                                      t.reward, t.next_observation, t.terminated,
@@ -242,7 +244,7 @@ class OffPolicyLearner(LearnerBase):
         self.demos = None               # ReplayBuffer of demonstrations, once given some
         self._rate = (time.monotonic(), 0)
         self.refill = 0                 # transitions collected again after resumes
-        self.her = HindsightRelabeller(cfg.her_k, cfg.seed) if cfg.her_k > 0 else None
+        self.her = HindsightRelabeller(HER_K, cfg.seed) if cfg.her else None
 
     def restore(self, state: dict):
         super().restore(state)

@@ -124,7 +124,7 @@ class Harness:
         run_dir = self.out / 'trainer'
         self.launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=ns + [
             '-p', 'use_reset:=false', '-p', 'goal_source:=topic', '-p', 'use_contact:=scan',
-            '-p', 'transition_batch:=8', '-p', f'warn_period:={WARN_PERIOD}'])
+            '-p', f'warn_period:={WARN_PERIOD}'])
         self.launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=ns + [
             '-p', f'run_dir:={run_dir}', '-p', 'learning_starts:=64', '-p', 'batch_size:=32',
             '-p', 'hidden:=[32,32]', '-p', 'publish_every:=50', '-p', 'checkpoint_every:=200',

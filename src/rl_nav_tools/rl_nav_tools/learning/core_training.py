@@ -72,71 +72,62 @@ def _evaluation_point(policy: Policy, step: int, learner, t0: float, eval_episod
     return point
 
 
+def learn(learner, policy: Policy, step: int, on_policy: bool,
+          publish_every: int = PUBLISH_EVERY, publish: bool = False):
+    """The learner's side of one environment step in the in-process loops (train() and
+    benchmarks/bench_learn.py): what trainer_node does between its topics. Off-policy
+    learners update as transitions come (updates_per_step) and the policy takes a new
+    version every publish_every steps (and now, with publish); on-policy ones update once a
+    rollout of the current version is full, and the policy takes each new version at once
+    (the version protocol)."""
+    if on_policy:
+        if learner.updates_due():
+            learner.update(1)
+            policy.load(learner.new_policy_version())
+    else:
+        learner.update(learner.updates_due())
+        if publish or (step % publish_every == 0 and learner.updates):
+            policy.load(learner.new_policy_version())
+
+
 def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = ObservationConfig(),
           seed: int = 0, on_point=None, eval_every: int = 0, eval_episodes: int = 50,
           world: str = 'random_obstacles', noise: float = 0.1, demonstrations=(),
           task_cfg: TaskConfig = TaskConfig(), stochastic_eval: bool = False):
     """Train a learner for `steps` environment steps; returns (policy, curve), curve the
     evaluations every eval_every steps and at the end (on_point(point) each).
+    The loop is agent_node's and trainer_node's without the topics: Policy.step acts
+    (with `noise` for TD3 and DDPG), the learner spine takes the transitions, learn()
+    updates (an off-policy policy also takes the latest version before each evaluation).
     demonstrations: Transition-like records given to an off-policy learner first
-    (demo_fraction > 0: as demonstrations, else into the replay buffer). On-policy learners
-    go through train_on_policy. stochastic_eval: each point also has the sampled policy's
-    rates (stochastic_success, stochastic_collision)."""
-    if cfg.algorithm in ON_POLICY:
-        return train_on_policy(cfg, steps, obs_cfg, seed, on_point, eval_every, eval_episodes,
-                               world, task_cfg, stochastic_eval)
+    (demo_fraction > 0: as demonstrations, else into the replay buffer). stochastic_eval:
+    each point also has the sampled policy's rates (stochastic_success,
+    stochastic_collision)."""
+    on_policy, demonstrations = cfg.algorithm in ON_POLICY, list(demonstrations)
+    if on_policy and demonstrations:
+        raise ValueError(f'train: demonstrations need an off-policy learner, not '
+                         f'{cfg.algorithm}')
     env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
     learner = make_learner(cfg, env.obs_dim, 2)
     if demonstrations:
         learner.demonstrate(demonstrations, into_replay=cfg.demo_fraction <= 0)
     policy = Policy(env.obs_dim, 2, seed=seed)
+    if on_policy:
+        policy.load(learner.new_policy_version())
     rng = np.random.default_rng([seed, 3])
     obs, t0, curve = env.reset(), time.monotonic(), []
     for step in range(1, steps + 1):
         actions, logps, raws = policy.step(obs[None], True, noise, rng)
-        logp, raw = float(logps[0]), raws[0]
         nxt, reward, term, trunc, _ = env.step(actions[0])
         tr = env.transitions[0]
-        learner.add('robot', step, obs, raw, reward, nxt, term, trunc, policy.version, logp,
-                    (tr.episode_id, tr.pose, tr.next_pose, tr.goal, obs_cfg.layout,
-                     task_cfg.reward_layout) if cfg.her_k else None)
+        learner.add('robot', step, obs, raws[0], reward, nxt, term, trunc, policy.version,
+                    float(logps[0]), (tr.episode_id, tr.pose, tr.next_pose, tr.goal,
+                                      obs_cfg.layout, task_cfg.reward_layout)
+                    if cfg.her else None)
         obs = env.reset() if (term or trunc) else nxt
-        learner.update(learner.updates_due())
-        if step % PUBLISH_EVERY == 0 and learner.updates:
-            policy.load(learner.new_policy_version())
-        if (eval_every and step % eval_every == 0) or step == steps:
-            policy.load(learner.new_policy_version())
-            point = _evaluation_point(policy, step, learner, t0, eval_episodes, obs_cfg, world,
-                                      task_cfg, stochastic_eval)
-            curve.append(point)
-            if on_point:
-                on_point(point)
-    return policy, curve
-
-
-def train_on_policy(cfg: LearnerConfig, steps: int,
-                    obs_cfg: ObservationConfig = ObservationConfig(), seed: int = 0,
-                    on_point=None, eval_every: int = 0, eval_episodes: int = 50,
-                    world: str = 'random_obstacles', task_cfg: TaskConfig = TaskConfig(),
-                    stochastic_eval: bool = False):
-    """train() for PPO, A2C, REINFORCE, TRPO and Q-Prop, with the trainer's version
-    protocol: the policy acts with the latest version, the learner takes only that
-    version's transitions, and each update publishes the next version."""
-    env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
-    learner = make_learner(cfg, env.obs_dim, 2)
-    policy = Policy(env.obs_dim, 2, seed=seed)
-    policy.load(learner.new_policy_version())
-    obs, t0, curve = env.reset(), time.monotonic(), []
-    for step in range(1, steps + 1):
-        actions, logps, raws = policy.step(obs[None], True)
-        logp, raw = float(logps[0]), raws[0]
-        nxt, reward, term, trunc, _ = env.step(actions[0])
-        learner.add('robot', step, obs, raw, reward, nxt, term, trunc, policy.version, logp)
-        obs = env.reset() if (term or trunc) else nxt
-        if learner.updates_due():
-            learner.update(1)
-            policy.load(learner.new_policy_version())
-        if (eval_every and step % eval_every == 0) or step == steps:
+        evaluating = (eval_every and step % eval_every == 0) or step == steps
+        learn(learner, policy, step, on_policy, publish=evaluating)
+        if evaluating:
             point = _evaluation_point(policy, step, learner, t0, eval_episodes, obs_cfg, world,
                                       task_cfg, stochastic_eval)
             curve.append(point)

@@ -41,13 +41,9 @@ from rl_nav_tools.run.stop_validation import ValidationGate
 
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 SIMULATORS = ('sim_node', 'kinematic_sim')
-# agent_node parameters the demo sets, and records in summary.json, unless --agent-param
-# does: the arc of the lidar sectors, agent_node's default (the front 270 degrees) written
-# out, so that a run says which arc it was trained with whatever the default is later
-# (before 2026-12-18 agent_node's default was the full circle; docs/MEASURED.md: three
-# seeds through ROS, 91.7 / 3.7 % success / collision in sim_node and 91.3 / 3.7 % in
-# kinematic_sim with 270 degrees, against 89.0 / 5.0 and 83.0 / 5.7 with the full circle)
-AGENT_DEFAULTS = {'sector_fov': ObservationConfig.fov}
+# agent_node parameters that runs before 2026-12-22 recorded in summary.json, and the value
+# agent_node now always has: such a run evaluates unchanged when it used that value
+RETIRED_AGENT_PARAMS = {'sector_fov': ObservationConfig.fov}
 THRESHOLDS = (0.8, 0.9, 0.95)     # rolling success marks whose first time summary.json gives
 # trainer_node parameters the demo sets from its own arguments (or must own: the run folder,
 # the clock, the demonstrations it made)
@@ -111,9 +107,8 @@ def parse(argv):
     ap.add_argument('--agent-param', action='append', default=[], metavar='NAME:=VALUE',
                     help="an agent_node parameter for training and every evaluation, e.g. "
                     "scan_history:=2 (repeatable); the demonstrations and the core's "
-                    'unseen-world evaluation use the same observation and task. The demo '
-                    f'sets {AGENT_DEFAULTS} unless given here; --eval-only takes the '
-                    "training run's (its summary.json) unless given here")
+                    'unseen-world evaluation use the same observation and task; --eval-only '
+                    "takes the training run's (its summary.json) unless given here")
     ap.add_argument('--trainer-param', action='append', default=[], metavar='NAME:=VALUE',
                     help='a trainer_node parameter, e.g. demo_fraction:=0.5 (repeatable; '
                     'recorded in summary.json); not those the demo sets: '
@@ -147,7 +142,7 @@ def parse(argv):
                  f'[0, {VALIDATION_EPISODES}] and --validate-wait ({args.validate_wait}) '
                  'at least 0')
     try:
-        args.agent_overrides = {**AGENT_DEFAULTS, **agent_overrides(args.agent_param)}
+        args.agent_overrides = agent_overrides(args.agent_param)
         args.trainer_overrides = trainer_overrides(args.trainer_param)
         args.sim_overrides = {**RANDOMISATION.get(args.randomise, {}),
                               **sim_overrides(args.sim_param, args.sim)}
@@ -167,8 +162,16 @@ def trained_overrides(args, summary: dict) -> dict:
 
 def summary_overrides(summary: dict) -> dict:
     """The agent parameters a run was trained with, from its summary.json (a run without
-    them used agent_node's defaults)."""
-    return dict(summary.get('demo_args', {}).get('agent_overrides', {}))
+    them used agent_node's defaults). ValueError for a run trained with a parameter value
+    that agent_node no longer offers: it cannot be evaluated as it was trained."""
+    given = dict(summary.get('demo_args', {}).get('agent_overrides', {}))
+    for name, fixed in RETIRED_AGENT_PARAMS.items():
+        if name in given and abs(float(given.pop(name)) - fixed) > 1e-9:
+            raise ValueError(
+                f'this run was trained with the agent parameter {name}, which agent_node no '
+                f'longer has (it is always {fixed:g} now): evaluate it at the commit it was '
+                'trained with (docs/EXPERIMENTS.md)')
+    return given
 
 
 def param_overrides(items, params, node: str) -> dict:
@@ -483,7 +486,10 @@ def main(argv=None):
         summary = json.loads((run / 'summary.json').read_text())
         for key in ('eval', 'cross_eval', 'unseen_worlds', 'examples'):   # redone now
             summary.pop(key, None)
-        args.agent_overrides = trained_overrides(args, summary)
+        try:
+            args.agent_overrides = trained_overrides(args, summary)
+        except ValueError as exc:
+            raise SystemExit(f'demo: {run}: {exc}') from None
     summary.update({'world': args.world, 'algorithm': 'sac', 'eval_simulator': args.sim,
                     'ros_domain_id': int(os.environ['ROS_DOMAIN_ID'])})
     summary['demo_args' if not args.eval_only else 'eval_args'] = vars(args)

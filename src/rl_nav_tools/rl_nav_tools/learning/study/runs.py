@@ -44,14 +44,6 @@ BASE = {'hidden': [128, 128], 'updates_per_step': 0.42, 'learning_starts': 2000,
         'n_steps': 1024, 'minibatch_size': 64, 'batch_size': 256}
 
 
-# the sparse reward's collision penalty in the study: with -1 a step and the default 10, a
-# crash in the first ten steps costs less than any episode that reaches a goal later, and
-# at the quick budget most sparse runs learned exactly that (80-100 % collisions). 100 is
-# the discounted cost of never arriving (1 / (1 - gamma) at gamma 0.99): a crash is never
-# cheaper than wandering on.
-SPARSE_COLLISION_PENALTY = 100.0
-
-
 def trainer_params(variant: Variant, tuned: dict | None = None, seed: int = 0) -> dict:
     """trainer_node's full parameter table for a variant (checked like the node checks)."""
     p = defaults(TRAINER)
@@ -68,8 +60,6 @@ def agent_params(variant: Variant) -> dict:
     layouts the agent's transitions carry)."""
     agent = defaults(AGENT)
     agent.update(reward=variant.reward)
-    if variant.reward == 'sparse':
-        agent['collision_penalty'] = SPARSE_COLLISION_PENALTY
     check_values(agent, AGENT)
     return agent
 
