@@ -11,7 +11,7 @@ SRC_FILES := $(shell find src -type f -not -path '*/__pycache__/*' -not -name '*
 ENV := source env.sh &&
 PYTEST_ARGS ?=
 
-.PHONY: help setup build test lint demo conformance robustness bench-sim bench-learn bench-skill bench-scale fuzz soak chaos study clean distclean
+.PHONY: help setup build test lint demo conformance robustness leave-one-out bench-sim bench-learn bench-skill bench-scale fuzz soak chaos study clean distclean
 
 help:
 	@echo "make demo   - set up, train SAC through the ROS nodes, evaluate (runs/<name>/)"
@@ -23,6 +23,8 @@ help:
 	@echo "                without SIM: both rl_nav_sim simulators)"
 	@echo "make robustness RUN=runs/demo - success at each level of sensor noise, delay and"
 	@echo "               dynamics, both simulators (ROBUST_ARGS=\"--episodes 20 --jobs 2\")"
+	@echo "make leave-one-out - train on the mix less each family in turn, table of the left-out"
+	@echo "               family's success (LOO_ARGS=\"--families maze,crowd --seed 1\")"
 	@echo "make bench-sim - simulator throughput figures (one JSON line)"
 	@echo "make bench-learn - learner figures vs stable-baselines3 (one JSON line)"
 	@echo "make bench-skill - wall seconds to 80/90/95 % success: rl_nav via ROS vs SB3 SAC"
@@ -69,6 +71,10 @@ RUN ?= runs/demo
 ROBUST_ARGS ?= --jobs 2
 robustness: setup
 	$(ENV) ros_ws/install/rl_nav_tools/lib/rl_nav_tools/robustness $(RUN) $(ROBUST_ARGS)
+
+LOO_ARGS ?=
+leave-one-out: setup
+	$(ENV) python benchmarks/leave_one_out.py $(LOO_ARGS)
 
 bench-sim: setup
 	$(ENV) python benchmarks/bench_sim.py

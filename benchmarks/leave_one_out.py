@@ -1,0 +1,129 @@
+#!/usr/bin/env python3
+"""Leave one world family out (issue #30, point 5): for each family in turn, make demo
+trains on the mix of all the other families and the held-out seeds of every family are
+evaluated; the table shows how the policy does on the family it never saw.
+
+Each run is `make demo` at its defaults (--world <the mix less one family>, --seed,
+--fresh) in <runs>/loo_<family>_s<seed>/, whose world.yaml is the mix it trained on and
+whose unseen_worlds.json has every family (the demo evaluates them all after a mix).
+The families and their weights are worlds/mixed.yaml's and warehouse's (weight 1), the
+left-out one removed. Runs that finished are not run again (--rerun to redo them).
+Prints the table (markdown) and writes <runs>/leave_one_out_s<seed>.json.
+
+    make leave-one-out                                  # every family, seed 0 (~1.5 h)
+    make leave-one-out LOO_ARGS="--families maze,crowd --seed 1"
+    python benchmarks/leave_one_out.py --table-only     # the table of the runs there are
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+for package in ('rl_nav_sim', 'rl_nav_common'):
+    sys.path.insert(0, str(ROOT / 'src' / package))
+
+import yaml  # noqa: E402
+
+from rl_nav_sim.environment.world import FAMILIES, builtin_worlds_dir  # noqa: E402
+
+TARGET = 0.85          # the issue's target: success on the family left out
+
+
+def base_mix() -> dict:
+    """{family: weight} of the full mix: worlds/mixed.yaml's, and every family it leaves
+    out (warehouse) at weight 1."""
+    mixed = yaml.safe_load((builtin_worlds_dir() / 'mixed.yaml').read_text())['mix']
+    return {f: float(mixed.get(f, 1.0)) for f in FAMILIES}
+
+
+def mix_without(left_out: str, mix: dict | None = None) -> dict:
+    """The world description (as mixed.yaml has it) of the mix less one family."""
+    mix = base_mix() if mix is None else mix
+    if left_out not in mix:
+        raise ValueError(f'{left_out!r} is not a family of the mix ({", ".join(mix)})')
+    return {'name': f'mixed_without_{left_out}',
+            'mix': {f: w for f, w in mix.items() if f != left_out}}
+
+
+def run_name(left_out: str, seed: int) -> str:
+    return f'loo_{left_out}_s{seed}'
+
+
+def row(left_out: str, unseen: dict) -> dict:
+    """A table row from a run's unseen_worlds.json: the left-out family's rates, and the
+    mean success and collision over the families it trained on."""
+    if left_out not in unseen:
+        raise ValueError(f'the run has no evaluation of {left_out}, the family it left out')
+    trained = [v for f, v in unseen.items() if f != left_out]
+    out = unseen[left_out]
+    return {'left_out': left_out, 'episodes': out['episodes'],
+            'success': out['success_rate'], 'collision': out['collision_rate'],
+            'timeout': out['timeout_rate'],
+            'trained_success': sum(v['success_rate'] for v in trained) / len(trained),
+            'trained_collision': sum(v['collision_rate'] for v in trained) / len(trained),
+            'meets_target': out['success_rate'] >= TARGET}
+
+
+def table(rows: list[dict], seed: int) -> str:
+    lines = [f'| left out (seed {seed}) | success | collision | timeout | '
+             'the trained families: success, collision (mean) | >= 85 % |',
+             '| --- | --- | --- | --- | --- | --- |']
+    for r in rows:
+        lines.append(f"| {r['left_out']} | {r['success']:.0%} | {r['collision']:.0%} | "
+                     f"{r['timeout']:.0%} | {r['trained_success']:.0%}, "
+                     f"{r['trained_collision']:.0%} | {'yes' if r['meets_target'] else 'no'} |")
+    return '\n'.join(lines)
+
+
+def train(run: pathlib.Path, left_out: str, seed: int, runs: pathlib.Path, demo_args):
+    """make demo on the mix less `left_out`, into `run`."""
+    run.mkdir(parents=True, exist_ok=True)
+    world = run / 'world.yaml'
+    world.write_text(yaml.safe_dump(mix_without(left_out), sort_keys=False))
+    demo = ROOT / 'ros_ws' / 'install' / 'rl_nav_tools' / 'lib' / 'rl_nav_tools' / 'demo'
+    cmd = [str(demo), '--runs', str(runs), '--name', run.name, '--world', str(world),
+           '--seed', str(seed), '--fresh', *demo_args]
+    print('leave_one_out:', ' '.join(cmd), flush=True)
+    subprocess.run(cmd, check=True)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--families', default=','.join(FAMILIES),
+                    help='the families to leave out in turn (comma-separated)')
+    ap.add_argument('--seed', type=int, default=0)
+    ap.add_argument('--runs', default='runs')
+    ap.add_argument('--rerun', action='store_true', help='train again where a run finished')
+    ap.add_argument('--table-only', action='store_true', help='no training: the table of '
+                    'the runs that finished')
+    ap.add_argument('demo_args', nargs='*', help="make demo's other arguments (after --)")
+    args = ap.parse_args(argv)
+    runs = pathlib.Path(args.runs)
+    families = [f for f in args.families.split(',') if f]
+    unknown = sorted(set(families) - set(FAMILIES))
+    if unknown:
+        ap.error(f"unknown families {unknown} (known: {', '.join(FAMILIES)})")
+    rows = []
+    for family in families:
+        run = runs / run_name(family, args.seed)
+        done = (run / 'unseen_worlds.json').exists() and (run / 'world.yaml').exists()
+        if not args.table_only and (args.rerun or not done):
+            train(run, family, args.seed, runs, args.demo_args)
+        if (run / 'unseen_worlds.json').exists():
+            rows.append(row(family, json.loads((run / 'unseen_worlds.json').read_text())))
+    if not rows:
+        print('leave_one_out: no finished runs', file=sys.stderr)
+        return 1
+    print(table(rows, args.seed))
+    (runs / f'leave_one_out_s{args.seed}.json').write_text(json.dumps(
+        {'seed': args.seed, 'target_success': TARGET, 'rows': rows}, indent=2))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,68 @@
+"""benchmarks/leave_one_out.py (make leave-one-out): the mixes it trains on leave exactly one
+family out (checked by drawing seeds through the simulator's own world loader), and its
+table comes from the runs' unseen_worlds.json. The runs themselves are make demo's
+(tests/test_demo.py); the table's figures are in docs/MEASURED.md."""
+
+import json
+import pathlib
+import sys
+
+import pytest
+import yaml
+
+from rl_nav_sim.environment.world import FAMILIES, world_from_dict
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / 'benchmarks'))
+import leave_one_out as loo  # noqa: E402
+
+
+@pytest.mark.parametrize('left_out', FAMILIES)
+def test_each_mix_draws_every_family_but_the_one_left_out(left_out):
+    world = loo.mix_without(left_out)
+    assert set(world['mix']) == set(FAMILIES) - {left_out}
+    # through the simulator's loader, as the demo's world.yaml is read
+    drawn = {world_from_dict(yaml.safe_load(yaml.safe_dump(world)), seed=seed).name
+             for seed in range(100)}
+    assert drawn == set(FAMILIES) - {left_out}, drawn
+
+
+def test_the_full_mix_is_mixed_yaml_with_the_family_it_leaves_out():
+    mix = loo.base_mix()
+    assert set(mix) == set(FAMILIES) and mix['random_obstacles'] == 2.0
+    assert mix['warehouse'] == 1.0                     # not in mixed.yaml
+    with pytest.raises(ValueError, match='not a family'):
+        loo.mix_without('moon', mix)
+
+
+def unseen(rates: dict) -> dict:
+    return {f: {'episodes': 100, 'success_rate': s, 'collision_rate': c,
+                'timeout_rate': round(1 - s - c, 6), 'collision_kinds': {}}
+            for f, (s, c) in rates.items()}
+
+
+def test_the_table_of_finished_runs(tmp_path, capsys):
+    rates = {f: (0.9, 0.05) for f in FAMILIES}
+    rates['maze'] = (0.7, 0.0)
+    for family in ('maze', 'crowd'):
+        run = tmp_path / loo.run_name(family, 3)
+        run.mkdir()
+        (run / 'world.yaml').write_text(yaml.safe_dump(loo.mix_without(family)))
+        (run / 'unseen_worlds.json').write_text(json.dumps(unseen(rates)))
+    assert loo.main(['--runs', str(tmp_path), '--seed', '3', '--table-only',
+                     '--families', 'maze,crowd,forest']) == 0     # forest: not run yet
+    printed = capsys.readouterr().out
+    assert '| maze | 70% | 0% | 30% | 90%, 5% | no |' in printed
+    assert '| crowd | 90% | 5% | 5% | 87%, 4% | yes |' in printed
+    out = json.loads((tmp_path / 'leave_one_out_s3.json').read_text())
+    assert [r['left_out'] for r in out['rows']] == ['maze', 'crowd']
+    assert out['rows'][0]['trained_success'] == pytest.approx(0.9)
+
+
+def test_bad_arguments_are_refused(tmp_path, capsys):
+    with pytest.raises(SystemExit):
+        loo.main(['--families', 'maze,moon', '--runs', str(tmp_path)])
+    assert "unknown families ['moon']" in capsys.readouterr().err
+    assert loo.main(['--runs', str(tmp_path), '--table-only']) == 1
+    with pytest.raises(ValueError, match='no evaluation of maze'):
+        loo.row('maze', unseen({'crowd': (1.0, 0.0)}))
