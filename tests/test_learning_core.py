@@ -93,3 +93,13 @@ def test_her_reaches_sparse_reward_goals_that_sac_alone_does_not():
     with two_processes() as pool:
         with_her, without = pool.map(her_final_success, [True, False])
     assert with_her >= HER_FLOOR and without < HER_FLOOR, (with_her, without)
+
+
+if __name__ == '__main__':      # the figures the floors were set from, at a budget:
+    import sys                  # python tests/test_learning_core.py [steps]
+    budget = int(sys.argv[1]) if len(sys.argv) > 1 else DEFAULT_STEPS
+    with two_processes() as pool:
+        demo = pool.map(demo_final_point, [200, 0], [budget] * 2)
+        her = pool.map(her_final_success, [True, False], [budget] * 2)
+    print(f'{budget} steps: with demonstrations {demo[0]["success"]:.0%}, without '
+          f'{demo[1]["success"]:.0%}; HER {her[0]:.0%}, SAC alone {her[1]:.0%}')
