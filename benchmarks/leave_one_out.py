@@ -63,7 +63,7 @@ def row(left_out: str, unseen: dict) -> dict:
     out = unseen[left_out]
     return {'left_out': left_out, 'episodes': out['episodes'],
             'success': out['success_rate'], 'collision': out['collision_rate'],
-            'timeout': out['timeout_rate'],
+            'timeout': max(out['timeout_rate'], 0.0) + 0.0,     # runs that wrote -0.0
             'trained_success': sum(v['success_rate'] for v in trained) / len(trained),
             'trained_collision': sum(v['collision_rate'] for v in trained) / len(trained),
             'meets_target': out['success_rate'] >= TARGET}

@@ -43,7 +43,7 @@ def unseen(rates: dict) -> dict:
 
 def test_the_table_of_finished_runs(tmp_path, capsys):
     rates = {f: (0.9, 0.05) for f in FAMILIES}
-    rates['maze'] = (0.7, 0.0)
+    rates['maze'], rates['crowd'] = (0.7, 0.0), (0.67, 0.33)
     for family in ('maze', 'crowd'):
         run = tmp_path / loo.run_name(family, 3)
         run.mkdir()
@@ -52,11 +52,12 @@ def test_the_table_of_finished_runs(tmp_path, capsys):
     assert loo.main(['--runs', str(tmp_path), '--seed', '3', '--table-only',
                      '--families', 'maze,crowd,forest']) == 0     # forest: not run yet
     printed = capsys.readouterr().out
-    assert '| maze | 70% | 0% | 30% | 90%, 5% | no |' in printed
-    assert '| crowd | 90% | 5% | 5% | 87%, 4% | yes |' in printed
+    assert '| maze | 70% | 0% | 30% | 86%, 10% | no |' in printed
+    # 1 - 0.67 - 0.33 rounds to -0.0 (as runs before 2026-12-22 wrote it): shown as 0%
+    assert '| crowd | 67% | 33% | 0% | 87%, 4% | no |' in printed
     out = json.loads((tmp_path / 'leave_one_out_s3.json').read_text())
     assert [r['left_out'] for r in out['rows']] == ['maze', 'crowd']
-    assert out['rows'][0]['trained_success'] == pytest.approx(0.9)
+    assert out['rows'][0]['trained_success'] == pytest.approx((5 * 0.9 + 0.67) / 6)
 
 
 def test_bad_arguments_are_refused(tmp_path, capsys):

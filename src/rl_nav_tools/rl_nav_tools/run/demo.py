@@ -579,8 +579,8 @@ def evaluate_unseen(run: pathlib.Path, args, summary: dict):
         r = evaluate(policy, args.unseen_episodes, obs_cfg, world, task_cfg)
         results[world] = {'episodes': args.unseen_episodes, 'success_rate': r['success'],
                           'collision_rate': r['collision'],
-                          'timeout_rate': max(round(1.0 - r['success'] - r['collision'], 6),
-                                              0.0),
+                          'timeout_rate': round(max(1.0 - r['success'] - r['collision'],
+                                                    0.0), 6),     # never -0.0
                           'collision_kinds': r['collision_kinds']}
         print(f"demo: unseen world {world}: {r['success']:.0%} success, "
               f"{r['collision']:.0%} collision ({args.unseen_episodes} episodes, core)",
