@@ -99,7 +99,7 @@ if __name__ == '__main__':      # the figures the floors were set from, at a bud
     import sys                  # python tests/test_learning_core.py [steps]
     budget = int(sys.argv[1]) if len(sys.argv) > 1 else DEFAULT_STEPS
     with two_processes() as pool:
-        demo = pool.map(demo_final_point, [200, 0], [budget] * 2)
-        her = pool.map(her_final_success, [True, False], [budget] * 2)
+        demo = list(pool.map(demo_final_point, [200, 0], [budget] * 2))
+        her = list(pool.map(her_final_success, [True, False], [budget] * 2))
     print(f'{budget} steps: with demonstrations {demo[0]["success"]:.0%}, without '
           f'{demo[1]["success"]:.0%}; HER {her[0]:.0%}, SAC alone {her[1]:.0%}')
