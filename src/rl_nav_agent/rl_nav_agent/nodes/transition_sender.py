@@ -1,7 +1,7 @@
 """Publishing the agent's transitions and episode results: transitions batched into
 TransitionBatch messages of BATCH_SIZE (sent when full, at episode ends and on the agent's
 0.5 s flush timer). The trainer takes single rl_nav_msgs/Transition messages on
-`transitions` too, from agents of other makers (docs/CONTRACT.md); this one sends batches.
+`transitions` too, from other publishers; this one sends batches.
 
 The topics are volatile: what is published while no reader has matched is gone, and a
 trainer started after the agent (or restarted) would never see the first transitions, with
@@ -96,18 +96,17 @@ class HeldPublisher:
             Duration(seconds=max(deadline - time.monotonic(), 0.1)))
 
 
-# transitions per TransitionBatch: 16 at a few hundred steps a second is tens of messages a
-# second, where single ones were thousands (docs/EXPERIMENTS.md)
+# transitions per TransitionBatch: at a few hundred steps a second, tens of messages a second
+# instead of hundreds
 BATCH_SIZE = 16
 
 
 class TransitionSender:
-    def __init__(self, node, depth: int = STREAM.depth, readers: int = 1,
-                 batch_size: int = BATCH_SIZE):
+    def __init__(self, node, depth: int = STREAM.depth, readers: int = 1):
         """depth: messages kept per publisher for a subscriber that has not acknowledged
         them yet (a trainer behind a slow or broken link); older ones are dropped, and the
         trainer counts them from the gap in the sequence. readers: HeldPublisher's."""
-        self.node, self.batch_size = node, batch_size
+        self.node = node
         qos = QoSProfile(depth=depth, reliability=STREAM.reliability)
         self.batch_pub = HeldPublisher(node, TransitionBatch, 'transition_batches', qos,
                                        readers)
@@ -116,7 +115,7 @@ class TransitionSender:
 
     def send(self, msg: Transition):
         self.batch.append(msg)
-        if len(self.batch) >= self.batch_size:
+        if len(self.batch) >= BATCH_SIZE:
             self.flush()
 
     def flush(self):
