@@ -11,7 +11,7 @@ SRC_FILES := $(shell find src -type f -not -path '*/__pycache__/*' -not -name '*
 ENV := source env.sh &&
 PYTEST_ARGS ?=
 
-.PHONY: help setup build test lint demo conformance robustness leave-one-out bench-sim bench-learn bench-skill bench-scale fuzz soak chaos study clean distclean
+.PHONY: help setup build test lint demo conformance robustness leave-one-out fetch-reach bench-sim bench-learn bench-skill bench-scale fuzz soak chaos study clean distclean
 
 help:
 	@echo "make demo   - set up, train SAC through the ROS nodes, evaluate (runs/<name>/)"
@@ -27,6 +27,8 @@ help:
 	@echo "               family's success (LOO_ARGS=\"--families maze,crowd --seed 1\")"
 	@echo "make bench-sim - simulator throughput figures (one JSON line)"
 	@echo "make bench-learn - learner figures vs stable-baselines3 (one JSON line)"
+	@echo "make fetch-reach - FetchReach (MuJoCo): rl_nav's SAC/TD3/DDPG + HER against SB3's,"
+	@echo "               3 seeds, 20,000 steps (FETCH_ARGS=\"--sides ours --her both\")"
 	@echo "make bench-skill - wall seconds to 80/90/95 % success: rl_nav via ROS vs SB3 SAC"
 	@echo "make bench-scale - 1..3 actor hosts and a learner host (network namespaces; root)"
 	@echo "make fuzz   - hostile messages to every node input (REPEAT=20); runs/fuzz/fuzz_report.json"
@@ -75,6 +77,10 @@ robustness: setup
 LOO_ARGS ?=
 leave-one-out: setup
 	$(ENV) python benchmarks/leave_one_out.py $(LOO_ARGS)
+
+FETCH_ARGS ?=
+fetch-reach: setup
+	$(ENV) python benchmarks/fetch_reach.py $(FETCH_ARGS)
 
 bench-sim: setup
 	$(ENV) python benchmarks/bench_sim.py

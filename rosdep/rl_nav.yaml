@@ -87,3 +87,10 @@ python3-onnxruntime-pip:
   ubuntu:
     pip:
       packages: [onnxruntime]
+python3-gymnasium-robotics-pip:
+  debian:
+    pip:
+      packages: [gymnasium-robotics, mujoco]
+  ubuntu:
+    pip:
+      packages: [gymnasium-robotics, mujoco]

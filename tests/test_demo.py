@@ -53,6 +53,11 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
     assert all(w['episodes'] == 2 for w in summary['unseen_worlds'].values())
     assert all(sum(w['collision_kinds'].values()) == round(w['collision_rate'] * 2)
                for w in summary['unseen_worlds'].values())
+    for w in summary['unseen_worlds'].values():        # a picture of a failure per family
+        assert (w['failure'] is None) == (w['success_rate'] == 1.0), w
+        if w['failure']:
+            assert w['failure']['outcome'] in ('collision', 'timeout')
+            assert (run / 'trajectories' / w['failure']['file']).stat().st_size > 0
     assert summary['examples'] and all((run / 'trajectories' / e['file']).stat().st_size
                                        for e in summary['examples'])
     assert summary['demo_args']['seed'] == 0

@@ -107,7 +107,8 @@ PYTHON_KEYS = {'numpy': 'python3-numpy', 'yaml': 'python3-yaml', 'PIL': 'python3
                'gymnasium': 'python3-gymnasium-pip', 'foxglove': 'python3-foxglove-sdk-pip',
                'rosbags': 'python3-rosbags-pip', 'websockets': 'python3-websockets-pip',
                'optuna': 'python3-optuna-pip', 'pymunk': 'python3-pymunk-pip',
-               'tensorboard': 'python3-tensorboard-pip', 'onnx': 'python3-onnx-pip'}
+               'tensorboard': 'python3-tensorboard-pip', 'onnx': 'python3-onnx-pip',
+               'gymnasium_robotics': 'python3-gymnasium-robotics-pip'}
 
 
 def runtime_modules(package_dir):

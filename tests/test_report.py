@@ -9,6 +9,7 @@ from pagecheck import check_page
 
 from rl_nav_agent.training.metrics import MetricsLog, plot_learning_curve
 from rl_nav_tools.run.report import main as report_main
+from rl_nav_tools.run.rendering import render_record
 from rl_nav_tools.run.report import write_report
 
 CLEAN = {'value': 0.0, 'unit': '', 'success_rate': 0.97, 'collision_rate': 0.01,
@@ -31,7 +32,9 @@ SUMMARY = {
                                'collision_rate': 0.03, 'timeout_rate': 0.39,
                                'collision_kinds': {'still obstacle': 2, 'moving obstacle': 0,
                                                    'struck from behind': 0,
-                                                   'struck while stopped': 1}}},
+                                                   'struck while stopped': 1},
+                               'failure': {'seed': 1_000_004, 'outcome': 'timeout',
+                                           'file': 'unseen_maze_timeout_1000004.png'}}},
     'demo_args': {'name': 'r', 'seed': 3, 'hidden': '128,128'},
     'training_perturbation': {'randomise_perturbations': True, 'wheel_slip': 0.1},
     'robustness': {'episodes': 100, 'world': 'random_obstacles', 'realistic_levels_met': False,
@@ -51,6 +54,8 @@ def test_report_shows_the_summarys_figures_in_a_real_browser(tmp_path):
     log.close()
     plot_learning_curve(run / 'metrics.csv', run / 'learning_curve.png',
                         [(5000, 0.89, 0.07, 'sim_node')])
+    render_record('maze', 1_000_004, [(0.5, 0.5, 0.0), (1.0, 0.8, 0.3)], (3.0, 3.0),
+                  run / 'trajectories' / 'unseen_maze_timeout_1000004.png')
     write_report(run)
     keys, headings = check_page(run, SUMMARY, tmp_path / 'report.png')
     for key in ('eval.success_rate', 'eval.collision_rate', 'cross_eval.success_rate',
@@ -64,6 +69,10 @@ def test_report_shows_the_summarys_figures_in_a_real_browser(tmp_path):
     assert ('training simulator perturbed</td><td>randomise_perturbations True, wheel_slip 0.1'
             ' (evaluations clean)') in page
     assert '<td>still obstacle 2, struck while stopped 1</td>' in page
+    # a picture of the first failure of each family, embedded
+    assert '<h3>The first failure in each family</h3>' in page
+    assert '<figcaption>maze: timeout, seed 1000004</figcaption>' in page
+    assert 'alt="maze: timeout seed 1000004" src="data:image/png;base64,' in page
 
 
 def test_report_of_a_run_without_cross_or_unseen_evaluation(tmp_path):

@@ -18,6 +18,7 @@
   <exec_depend>rl_nav_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-gymnasium-pip</exec_depend>
+  <exec_depend>python3-gymnasium-robotics-pip</exec_depend>
   <exec_depend>python3-foxglove-sdk-pip</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-torch-pip</exec_depend>

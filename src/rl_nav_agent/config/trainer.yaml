@@ -22,6 +22,7 @@
     qprop_eta: "conservative"
     q_updates: 500
     her: false
+    normalize_observations: false
     publish_every: 200
     checkpoint_every: 2000
     checkpoint_period: 60.0

@@ -201,3 +201,41 @@ def test_bag_replay_skips_non_finite_transitions(tmp_path):
     assert fill_replay_buffer(buf, [tmp_path / 'rec']) == 4
     assert np.all(np.isfinite(buf.rew[:4])) and np.all(np.isfinite(buf.next_obs[:4]))
     np.testing.assert_array_equal(buf.obs[:4, 0], [0, 1, 3, 5])
+
+
+def test_scaled_observations_train_on_running_statistics_and_travel_with_the_weights(
+        tmp_path):
+    """normalize_observations: raw observations in the buffer, minibatches scaled by the
+    running mean and variance of those taken, the same statistics in the published actor
+    (so an agent scales as the learner did) and in the checkpoint."""
+    from rl_nav_agent.core.policy import Policy
+    from rl_nav_agent.training.checkpoint import load_checkpoint, save_checkpoint
+    cfg = LearnerConfig(normalize_observations=True, learning_starts=10, batch_size=64,
+                        hidden=(16, 16), n_step=1)
+    learner = make_learner(cfg, 3, 2)
+    rng = np.random.default_rng(0)
+    offset, scale = np.array([100.0, -5.0, 0.0]), np.array([10.0, 0.1, 1.0])
+    for seq in range(400):
+        obs = offset + scale * rng.standard_normal(3)
+        learner.add('r', seq, obs, np.zeros(2), 0.0, obs, False)
+    assert np.allclose(learner.buffer.obs[:400].mean(0), offset, atol=2.0)   # raw
+    rms = learner.obs_rms
+    assert np.allclose(rms.mean, offset, atol=2.0) and np.allclose(
+        np.sqrt(rms.var), scale, rtol=0.15)
+    batch = learner.minibatch()
+    for key in ('obs', 'next_obs'):
+        assert batch[key].mean(0).abs().max() < 0.5 and batch[key].std(0).sub(1).abs().max() < 0.3
+    bundle = learner.new_policy_version()
+    assert np.allclose(bundle.obs_mean, rms.mean) and np.allclose(bundle.obs_var, rms.var)
+    policy = Policy(3, 2, backend='numpy')
+    policy.load(bundle)
+    raw = offset + scale * np.array([1.0, -1.0, 0.5])
+    assert np.allclose(policy.normalise(raw), rms.normalise(raw), atol=1e-5)
+    save_checkpoint(tmp_path / 'c.pt', learner.state())
+    state = load_checkpoint(tmp_path / 'c.pt')
+    resumed = make_learner(cfg, 3, 2)
+    resumed.restore(state)
+    assert np.allclose(resumed.obs_rms.mean, rms.mean) and resumed.obs_rms.count == rms.count
+    assert np.allclose(OffPolicyLearner.policy_from_state(state).obs_mean, rms.mean)
+    plain = make_learner(LearnerConfig(learning_starts=10, hidden=(16, 16)), 3, 2)
+    assert plain.obs_rms is None and plain.new_policy_version().obs_mean is None

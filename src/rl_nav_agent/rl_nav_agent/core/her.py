@@ -91,23 +91,68 @@ def configs(observation_layout: str, reward_layout: str):
     return parse_layout(observation_layout), parse_reward_layout(reward_layout)
 
 
+class NavigationGoals:
+    """What HER relabels with in navigation: a transition's hindsight record is (episode id,
+    pose, next pose, goal, observation layout, reward layout) as rl_nav_msgs/Transition
+    carries it; the goal a relabelled copy aims at is the position a later step reached."""
+
+    def step(self, arrays, reward: float, terminated: bool, record):
+        """(episode id, HerStep) of a transition; None when its poses or goal are unusable
+        (nothing to relabel with); ValueError naming a missing or bad layout."""
+        episode_id, pose, next_pose, goal, observation_layout, reward_layout = record
+        pose, next_pose, goal = (np.asarray(v, np.float64) for v in (pose, next_pose, goal))
+        if not (pose.shape == next_pose.shape == (3,) and goal.shape == (2,)
+                and np.all(np.isfinite(pose)) and np.all(np.isfinite(next_pose))
+                and np.all(np.isfinite(goal))):
+            return None
+        obs_cfg, task = configs(str(observation_layout), str(reward_layout))
+        obs, act, next_obs = arrays
+        return int(episode_id), HerStep(obs, act, reward, next_obs, terminated, tuple(pose),
+                                        tuple(next_pose), tuple(goal), obs_cfg, task)
+
+    @staticmethod
+    def relabel(step: HerStep, future: HerStep):
+        """(obs, act, reward, next_obs, terminated) of step toward where `future` ended."""
+        obs, nxt, reward, terminated = relabel(step, future.next_pose[:2])
+        return obs, step.act, reward, nxt, terminated
+
+    check = staticmethod(agrees)
+
+
 class HindsightRelabeller:
     """Collects each publisher's current episode; returns its relabelled transitions when
-    it ends (a terminated or truncated step, or a step of a newer episode)."""
+    it ends (a terminated or truncated step, or a step of a newer episode). `goals` is what
+    a transition's hindsight record means and how a copy is relabelled (NavigationGoals, or
+    rl_nav_tools/learning/goal_task.py's for a gymnasium goal environment): its step(),
+    relabel(step, future) and check(step) (None, or what the original goal's recomputation
+    finds different from what was sent)."""
 
-    def __init__(self, k: int, seed: int = 0, max_episode_steps: int = 10_000):
+    def __init__(self, k: int, seed: int = 0, max_episode_steps: int = 10_000, goals=None):
         self.k = k
+        self.goals = NavigationGoals() if goals is None else goals
         self.rng = np.random.default_rng([seed, 7])
         self.max_episode_steps = max_episode_steps
-        self.open = {}                  # publisher -> (episode id, [HerStep])
+        self.open = {}                  # publisher -> (episode id, [steps])
         self.mismatches = 0
         self.first_mismatch = None
         self.relabelled = 0
         self.unlabelled = 0             # transitions without usable layouts: kept, not relabelled
         self.first_unlabelled = None    # why, for the first of them
 
-    def add(self, publisher: str, episode_id: int, step: HerStep,
-            ends: bool) -> list[tuple]:
+    def take(self, publisher: str, arrays, reward: float, terminated: bool, ends: bool,
+             record) -> list[tuple]:
+        """add() a transition by its hindsight record (goals.step makes the step)."""
+        try:
+            made = self.goals.step(arrays, reward, terminated, record)
+        except ValueError as exc:       # a bag from before reward_layout, or a bad one
+            self.unlabelled += 1
+            self.first_unlabelled = self.first_unlabelled or str(exc)
+            return []
+        if made is None:
+            return []                   # nothing to relabel with: the original only
+        return self.add(publisher, made[0], made[1], ends)
+
+    def add(self, publisher: str, episode_id: int, step, ends: bool) -> list[tuple]:
         """Relabelled (obs, act, reward, next_obs, terminated) tuples, [] until an episode
         of this publisher ends."""
         out = []
@@ -124,17 +169,16 @@ class HindsightRelabeller:
             out += self.relabel_episode(self.open.pop(publisher)[1])
         return out
 
-    def check(self, step: HerStep):
-        why = agrees(step)
+    def check(self, step):
+        why = self.goals.check(step)
         if why is not None:
             self.mismatches += 1
             self.first_mismatch = self.first_mismatch or why
 
-    def relabel_episode(self, steps: list[HerStep]) -> list[tuple]:
+    def relabel_episode(self, steps: list) -> list[tuple]:
         n, out = len(steps), []
         for t, step in enumerate(steps):
             for future in self.rng.integers(t, n, size=self.k):
-                obs, nxt, reward, terminated = relabel(step, steps[future].next_pose[:2])
-                out.append((obs, step.act, reward, nxt, terminated))
+                out.append(self.goals.relabel(step, steps[future]))
         self.relabelled += len(out)
         return out

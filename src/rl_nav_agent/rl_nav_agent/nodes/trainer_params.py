@@ -41,6 +41,11 @@ PARAMS = [
           'relabelled goals per transition); needs '
           'transitions that carry pose, next_pose, goal and the observation and reward '
           'layouts they were made with (agent_node sends them)'),
+    Param('normalize_observations', False, 'Off-policy: learn from observations scaled by '
+          'their running mean and variance (updated with every transition taken, applied '
+          'when a minibatch is drawn, published with the weights so agents scale alike; '
+          "stable-baselines3's VecNormalize); goal-reaching arms need it, navigation's "
+          'bounded observation does not'),
     Param('publish_every', 200, 'Publish policy weights every this many updates', low=1),
     Param('checkpoint_every', 2_000, 'Write a checkpoint every this many updates', low=1),
     Param('checkpoint_period', 60.0, 'Also write one when this many seconds (wall) have '

@@ -10,7 +10,9 @@ versions, weights export and checkpoints. The trainer asks it
   have arrived it keeps `updates_per_step` gradient updates per received transition (the
   update-to-data ratio). Truncated transitions bootstrap; only `terminated` masks.
   Demonstrations (`demonstrate`, from bags) go to a buffer of their own: `demo_fraction`
-  of every minibatch is drawn from it.
+  of every minibatch is drawn from it. With `normalize_observations` the buffers keep raw
+  observations; a minibatch is scaled by the running statistics of the observations taken
+  so far, and the published actor carries them (Policy.normalise), as on-policy ones do.
 - OnPolicyLearner (PPO, A2C, REINFORCE): learns only from transitions of the current policy
   version (others are dropped and counted), one update per `n_steps` transitions, after
   which the trainer publishes a new version.
@@ -25,10 +27,11 @@ import numpy as np
 import torch
 
 from rl_nav_agent.algorithms.networks import describe
+from rl_nav_agent.algorithms.normalizer import RunningMeanStd
 from rl_nav_agent.algorithms.nstep import NStep
 from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer
 from rl_nav_agent.algorithms.rollout_buffer import RolloutBuffer
-from rl_nav_agent.core.her import HerStep, HindsightRelabeller, configs as her_configs
+from rl_nav_agent.core.her import HindsightRelabeller
 from rl_nav_agent.core.weights import PolicyBundle, export_actor
 from rl_nav_agent.training.publishers import SequenceTracker, stream_key
 from rl_nav_agent.training.validation import usable
@@ -68,6 +71,7 @@ class LearnerConfig:
     qprop_eta: str = 'conservative'    # Q-Prop control-variate variant
     q_updates: int = 500               # Q-Prop critic updates per rollout
     her: bool = False                  # off-policy: HER, HER_K relabelled goals a transition
+    normalize_observations: bool = False   # off-policy: running mean / variance scaling
 
 
 def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
@@ -133,8 +137,9 @@ class LearnerBase:
             terminated: bool, truncated: bool = False, policy_version: int = 0,
             log_prob: float = float('nan'), hindsight=None) -> bool:
         """Store a transition; False (and counted in `rejected`) if its shape or values
-        are unusable. hindsight: (episode id, pose, next pose, goal, observation layout, reward
-        layout) for HER."""
+        are unusable. hindsight: a transition's record for HER, as its relabeller's goals
+        read it (navigation: episode id, pose, next pose, goal, observation layout, reward
+        layout; core/her.py)."""
         self.sequences.see(publisher, sequence)
         arrays = usable(self.obs_dim, self.act_dim, obs, act, reward, next_obs,
                         log_prob if self.on_policy else 0.0)
@@ -149,8 +154,7 @@ class LearnerBase:
                            bool(truncated), *hindsight)
         return True
 
-    def hindsight(self, publisher, arrays, reward, terminated, truncated, episode_id, pose,
-                  next_pose, goal):
+    def hindsight(self, publisher, arrays, reward, terminated, truncated, *record):
         """HER's relabelled copies (off-policy learners with her)."""
 
     def take(self, transitions) -> int:
@@ -182,8 +186,14 @@ class LearnerBase:
     def network(self) -> str:
         return describe(self.algo.actor, self.obs_dim, self.cfg.hidden, self.activation)
 
+    obs_rms = None                      # RunningMeanStd of the observations, if scaled
+
     def obs_statistics(self) -> dict:
-        return {}
+        rms = self.obs_rms
+        if rms is None:
+            return {}
+        return {'obs_mean': rms.mean.astype(np.float32), 'obs_var': rms.var.astype(np.float32),
+                'obs_clip': rms.clip}
 
     def new_policy_version(self) -> PolicyBundle:
         """Bump the policy version and export the published actor as that version."""
@@ -236,7 +246,7 @@ class LearnerBase:
 
 
 class OffPolicyLearner(LearnerBase):
-    def __init__(self, cfg: LearnerConfig, obs_dim: int, act_dim: int):
+    def __init__(self, cfg: LearnerConfig, obs_dim: int, act_dim: int, goals=None):
         super().__init__(cfg, obs_dim, act_dim)
         self.buffer = ReplayBuffer(obs_dim, act_dim, cfg.buffer_size, seed=cfg.seed,
                                    gamma=cfg.gamma)
@@ -244,7 +254,8 @@ class OffPolicyLearner(LearnerBase):
         self.demos = None               # ReplayBuffer of demonstrations, once given some
         self._rate = (time.monotonic(), 0)
         self.refill = 0                 # transitions collected again after resumes
-        self.her = HindsightRelabeller(HER_K, cfg.seed) if cfg.her else None
+        self.her = HindsightRelabeller(HER_K, cfg.seed, goals=goals) if cfg.her else None
+        self.obs_rms = RunningMeanStd(obs_dim) if cfg.normalize_observations else None
 
     def restore(self, state: dict):
         super().restore(state)
@@ -254,35 +265,27 @@ class OffPolicyLearner(LearnerBase):
         again = min(self.cfg.learning_starts, self.cfg.buffer_size)
         self.refill = int(state.get('refill', 0)) + again
         self._refill_until = self.env_steps + again
+        if self.obs_rms is not None and state['algo'].get('obs_rms'):
+            self.obs_rms.load(state['algo']['obs_rms'])
 
     def state(self) -> dict:
-        return {**super().state(), 'refill': self.refill}
+        state = {**super().state(), 'refill': self.refill}
+        if self.obs_rms is not None:    # where policy_from_state reads it
+            state['algo'] = {**state['algo'], 'obs_rms': self.obs_rms.state()}
+        return state
 
-    def hindsight(self, publisher, arrays, reward, terminated, truncated, episode_id, pose,
-                  next_pose, goal, observation_layout, reward_layout):
+    def hindsight(self, publisher, arrays, reward, terminated, truncated, *record):
         if self.her is None:
             return
-        pose, next_pose, goal = (np.asarray(v, np.float64) for v in (pose, next_pose, goal))
-        if not (pose.shape == next_pose.shape == (3,) and goal.shape == (2,)
-                and np.all(np.isfinite(pose)) and np.all(np.isfinite(next_pose))
-                and np.all(np.isfinite(goal))):
-            return                      # nothing to relabel with: the original only
-        try:
-            obs_cfg, task = her_configs(str(observation_layout), str(reward_layout))
-        except ValueError as exc:       # a bag from before reward_layout, or a bad one
-            self.her.unlabelled += 1
-            self.her.first_unlabelled = self.her.first_unlabelled or str(exc)
-            return
-        obs, act, next_obs = arrays
-        step = HerStep(obs, act, reward, next_obs, terminated, tuple(pose),
-                       tuple(next_pose), tuple(goal), obs_cfg, task)
-        for o, a, r, nxt, term in self.her.add(publisher, int(episode_id), step,
-                                               terminated or truncated):
+        for o, a, r, nxt, term in self.her.take(publisher, arrays, reward, terminated,
+                                                terminated or truncated, record):
             self.buffer.add(o, a, r, nxt, term)
 
     def store(self, obs, act, next_obs, reward, terminated, truncated, version, log_prob,
               publisher, sequence, buffer=None):
         buffer = self.buffer if buffer is None else buffer
+        if self.obs_rms is not None:
+            self.obs_rms.update(obs)
         if self.cfg.n_step <= 1:
             buffer.add(obs, act, reward, next_obs, terminated)
             return
@@ -327,9 +330,20 @@ class OffPolicyLearner(LearnerBase):
         if self.demos is not None and len(self.demos):
             k = int(round(size * self.cfg.demo_fraction))
         if k == 0:
-            return self.buffer.sample(size)
+            return self.scaled(self.buffer.sample(size))
         online, demos = self.buffer.sample(size - k), self.demos.sample(k)
-        return {key: torch.cat([online[key], demos[key]]) for key in online}
+        return self.scaled({key: torch.cat([online[key], demos[key]]) for key in online})
+
+    def scaled(self, batch: dict) -> dict:
+        """The batch's observations by the running statistics (normalize_observations)."""
+        rms = self.obs_rms
+        if rms is None:
+            return batch
+        mean = torch.as_tensor(rms.mean, dtype=torch.float32)
+        std = torch.as_tensor(np.sqrt(rms.var + 1e-8), dtype=torch.float32)
+        for key in ('obs', 'next_obs'):
+            batch[key] = ((batch[key] - mean) / std).clamp(-rms.clip, rms.clip)
+        return batch
 
     def updates_due(self) -> int:
         if self.env_steps < self.cfg.learning_starts or len(self.buffer) == 0:
@@ -390,15 +404,14 @@ class OnPolicyLearner(LearnerBase):
         self.buffer.clear()             # data of older versions is now stale
         return super().new_policy_version()
 
-    def obs_statistics(self) -> dict:
-        rms = self.algo.obs_rms
-        if rms is None:
-            return {}
-        return {'obs_mean': rms.mean.astype(np.float32), 'obs_var': rms.var.astype(np.float32),
-                'obs_clip': rms.clip}
+    @property
+    def obs_rms(self):
+        return self.algo.obs_rms        # the algorithm scales its own rollouts
 
 
-def make_learner(cfg: LearnerConfig, obs_dim: int, act_dim: int) -> LearnerBase:
+def make_learner(cfg: LearnerConfig, obs_dim: int, act_dim: int,
+                 goals=None) -> LearnerBase:
+    """goals: what HER's hindsight records mean (core/her.py; navigation's by default)."""
     if cfg.algorithm in ON_POLICY:
         return OnPolicyLearner(cfg, obs_dim, act_dim)
-    return OffPolicyLearner(cfg, obs_dim, act_dim)
+    return OffPolicyLearner(cfg, obs_dim, act_dim, goals)

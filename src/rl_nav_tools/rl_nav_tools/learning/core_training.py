@@ -25,14 +25,17 @@ PUBLISH_EVERY = 200     # env steps between policy versions, as the trainer publ
 
 def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = ObservationConfig(),
              world: str = 'random_obstacles', task_cfg: TaskConfig = TaskConfig(),
-             deterministic: bool = True, seeds=None, **task) -> dict:
+             deterministic: bool = True, seeds=None, keep_failure: bool = False,
+             **task) -> dict:
     """Success and collision rates of the policy (its mean action, or with deterministic
     False its sampled actions, seeded) on the first `episodes` held-out seeds (or on
     `seeds`, e.g. rl_nav_common.episodes.validation_seeds). task: NavTask's other options
     (plan_lookahead, perturbation, core, robot, lidar). A goal is reached when the robot
     judges it so, by its odometry, as on a robot; with a perturbation, goal_error_m is the
     mean true distance from the goal where it did (drifting odometry puts it elsewhere).
-    collision_kinds: how many collisions of each kind (collisions.py)."""
+    collision_kinds: how many collisions of each kind (collisions.py). keep_failure: also
+    first_failure, the first episode that did not reach its goal ({'seed', 'outcome',
+    'poses', 'goal'}; None if all did), for a picture of it."""
     env = NavTask(world, seed=12345, obs_cfg=obs_cfg, task_cfg=task_cfg, **task)
     if not deterministic:     # its own sampler: evaluating leaves training's draws alone
         policy = copy.copy(policy)
@@ -41,7 +44,7 @@ def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = Observa
     chosen = eval_seeds(episodes) if seeds is None else list(seeds)[:episodes]
     if not chosen:
         raise ValueError('evaluate: no episodes to run')
-    errors, kinds = [], dict.fromkeys(KINDS, 0)
+    errors, kinds, failure = [], dict.fromkeys(KINDS, 0), None
     for seed in chosen:
         obs, done = env.reset(seed), False
         while not done:
@@ -52,22 +55,27 @@ def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = Observa
             errors.append(env.true_goal_distance())
         elif outcome == outcomes.COLLISION:
             kinds[env.collision_kind()] += 1
+        if outcome != outcomes.GOAL and failure is None:
+            failure = {'seed': int(seed), 'outcome': outcomes.name(outcome),
+                       'poses': list(env.poses), 'goal': tuple(env.episodes[0].goal)}
         counts[outcome] += 1
     result = {'success': counts[outcomes.GOAL] / len(chosen),
               'collision': counts[outcomes.COLLISION] / len(chosen),
               'collision_kinds': kinds}
+    if keep_failure:
+        result['first_failure'] = failure
     if env.perturber is not None:
         result['goal_error_m'] = round(float(np.mean(errors)), 4) if errors else None
     return result
 
 
 def _evaluation_point(policy: Policy, step: int, learner, t0: float, eval_episodes: int,
-                      obs_cfg, world, task_cfg, stochastic_eval: bool) -> dict:
+                      env, stochastic_eval: bool) -> dict:
     point = {'steps': step, 'updates': learner.updates,
-             'wall_s': round(time.monotonic() - t0, 1),
-             **evaluate(policy, eval_episodes, obs_cfg, world, task_cfg)}
+             'wall_s': round(time.monotonic() - t0, 1), **env.evaluate(policy, eval_episodes)}
     if stochastic_eval:
-        sampled = evaluate(policy, eval_episodes, obs_cfg, world, task_cfg, deterministic=False)
+        sampled = evaluate(policy, eval_episodes, env.obs_cfg, env.world, env.task_cfg,
+                           deterministic=False)
         point.update({'stochastic_' + k: v for k, v in sampled.items()})
     return point
 
@@ -93,25 +101,31 @@ def learn(learner, policy: Policy, step: int, on_policy: bool,
 def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = ObservationConfig(),
           seed: int = 0, on_point=None, eval_every: int = 0, eval_episodes: int = 50,
           world: str = 'random_obstacles', noise: float = 0.1, demonstrations=(),
-          task_cfg: TaskConfig = TaskConfig(), stochastic_eval: bool = False):
+          task_cfg: TaskConfig = TaskConfig(), stochastic_eval: bool = False, env=None,
+          publish_every: int = PUBLISH_EVERY):
     """Train a learner for `steps` environment steps; returns (policy, curve), curve the
     evaluations every eval_every steps and at the end (on_point(point) each).
     The loop is agent_node's and trainer_node's without the topics: Policy.step acts
     (with `noise` for TD3 and DDPG), the learner spine takes the transitions, learn()
     updates (an off-policy policy also takes the latest version before each evaluation).
+    env: the task, NavTask(world, seed, obs_cfg, task_cfg) unless given another with the
+    same interface (obs_dim, act_dim, reset(), step(action) -> (obs, reward, terminated,
+    truncated, outcome), hindsight_record(), evaluate(policy, episodes) -> rates, and
+    `goals` for HER if its records are not navigation's: goal_task.py's GoalTask).
     demonstrations: Transition-like records given to an off-policy learner first
     (demo_fraction > 0: as demonstrations, else into the replay buffer). stochastic_eval:
     each point also has the sampled policy's rates (stochastic_success,
-    stochastic_collision)."""
+    stochastic_collision; navigation only)."""
     on_policy, demonstrations = cfg.algorithm in ON_POLICY, list(demonstrations)
     if on_policy and demonstrations:
         raise ValueError(f'train: demonstrations need an off-policy learner, not '
                          f'{cfg.algorithm}')
-    env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
-    learner = make_learner(cfg, env.obs_dim, 2)
+    if env is None:
+        env = NavTask(world, seed=seed, obs_cfg=obs_cfg, task_cfg=task_cfg)
+    learner = make_learner(cfg, env.obs_dim, env.act_dim, getattr(env, 'goals', None))
     if demonstrations:
         learner.demonstrate(demonstrations, into_replay=cfg.demo_fraction <= 0)
-    policy = Policy(env.obs_dim, 2, seed=seed)
+    policy = Policy(env.obs_dim, env.act_dim, seed=seed)
     if on_policy:
         policy.load(learner.new_policy_version())
     rng = np.random.default_rng([seed, 3])
@@ -119,17 +133,14 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
     for step in range(1, steps + 1):
         actions, logps, raws = policy.step(obs[None], True, noise, rng)
         nxt, reward, term, trunc, _ = env.step(actions[0])
-        tr = env.transitions[0]
         learner.add('robot', step, obs, raws[0], reward, nxt, term, trunc, policy.version,
-                    float(logps[0]), (tr.episode_id, tr.pose, tr.next_pose, tr.goal,
-                                      obs_cfg.layout, task_cfg.reward_layout)
-                    if cfg.her else None)
+                    float(logps[0]), env.hindsight_record() if cfg.her else None)
         obs = env.reset() if (term or trunc) else nxt
         evaluating = (eval_every and step % eval_every == 0) or step == steps
-        learn(learner, policy, step, on_policy, publish=evaluating)
+        learn(learner, policy, step, on_policy, publish_every, publish=evaluating)
         if evaluating:
-            point = _evaluation_point(policy, step, learner, t0, eval_episodes, obs_cfg, world,
-                                      task_cfg, stochastic_eval)
+            point = _evaluation_point(policy, step, learner, t0, eval_episodes, env,
+                                      stochastic_eval)
             curve.append(point)
             if on_point:
                 on_point(point)

@@ -64,6 +64,7 @@ class NavTask:
                  core: str = 'sim_node', robot: dict | None = None, lidar: dict | None = None):
         """core: 'sim_node' (pymunk) or 'kinematic_sim'; robot, lidar: fields of that
         core's robot (footprint radius, top speed, ...) and lidar configs to change."""
+        self.world = world
         self.sim = make_core(core, world, n_robots, seed, robot or {}, lidar or {})
         self.perturber = (Perturber(perturbation, n_robots, self.sim.config.control_period,
                                     np.random.default_rng([seed, 3]))
@@ -81,9 +82,24 @@ class NavTask:
         self.transitions = [None] * n_robots    # each robot's last Transition (HER's poses)
         self._points = [np.zeros((0, 2))] * n_robots   # the last scan's points (the shield)
 
+    act_dim = 2                 # (linear, angular) velocity commands in [-1, 1]
+
     @property
     def obs_dim(self) -> int:
         return self.obs_cfg.dim
+
+    def hindsight_record(self, i: int = 0) -> tuple:
+        """Robot i's last step as HER reads it (core/her.py's NavigationGoals): episode id,
+        poses before and after, goal, observation and reward layouts."""
+        tr = self.transitions[i]
+        return (tr.episode_id, tr.pose, tr.next_pose, tr.goal, self.obs_cfg.layout,
+                self.task_cfg.reward_layout)
+
+    def evaluate(self, policy, episodes: int) -> dict:
+        """core_training.evaluate of the policy in this task's world, observation and
+        reward (a fresh task of its own: training's episodes are left alone)."""
+        from rl_nav_tools.learning.core_training import evaluate
+        return evaluate(policy, episodes, self.obs_cfg, self.world, self.task_cfg)
 
     @property
     def poses(self) -> list:

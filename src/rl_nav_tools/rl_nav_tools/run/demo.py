@@ -572,16 +572,25 @@ def evaluate_unseen(run: pathlib.Path, args, summary: dict):
         return
     from rl_nav_tools.learning.core_training import evaluate
     from rl_nav_tools.run.evaluate import policy_from_checkpoint
+    from rl_nav_tools.run.rendering import render_record
     obs_cfg, task_cfg = agent_configs(args.agent_overrides)
     policy = policy_from_checkpoint(run / 'checkpoint.pt', obs_cfg.dim)
     results = {}
     for world in (w for w in FAMILIES if w != args.world):
-        r = evaluate(policy, args.unseen_episodes, obs_cfg, world, task_cfg)
+        r = evaluate(policy, args.unseen_episodes, obs_cfg, world, task_cfg,
+                     keep_failure=True)
         results[world] = {'episodes': args.unseen_episodes, 'success_rate': r['success'],
                           'collision_rate': r['collision'],
                           'timeout_rate': round(max(1.0 - r['success'] - r['collision'],
                                                     0.0), 6),     # never -0.0
-                          'collision_kinds': r['collision_kinds']}
+                          'collision_kinds': r['collision_kinds'], 'failure': None}
+        failed = r['first_failure']
+        if failed is not None and failed['poses']:     # a picture of the first failure
+            name = f"unseen_{world}_{failed['outcome']}_{failed['seed']}.png"
+            render_record(world, failed['seed'], failed['poses'], failed['goal'],
+                          run / 'trajectories' / name)
+            results[world]['failure'] = {'seed': failed['seed'],
+                                         'outcome': failed['outcome'], 'file': name}
         print(f"demo: unseen world {world}: {r['success']:.0%} success, "
               f"{r['collision']:.0%} collision ({args.unseen_episodes} episodes, core)",
               flush=True)

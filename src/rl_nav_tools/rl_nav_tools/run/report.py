@@ -144,7 +144,7 @@ def _evaluations(summary: dict) -> str:
             + '</table>')
 
 
-def _unseen(summary: dict) -> str:
+def _unseen(run: pathlib.Path, summary: dict) -> str:
     worlds = summary.get('unseen_worlds') or {}
     if not worlds:
         return ''
@@ -156,11 +156,17 @@ def _unseen(summary: dict) -> str:
                    + cell(summary, f'unseen_worlds.{w}.episodes', 'int')
                    + ''.join(cell(summary, f'unseen_worlds.{w}.{rate}') for rate, _ in RATES)
                    + f'<td>{kinds(w)}</td></tr>' for w in worlds)
+    failures = ''.join(
+        '<figure>' + _image(run / 'trajectories' / f['file'], f"{w}: {f['outcome']} seed "
+                            f"{f['seed']}") + f"<figcaption>{html.escape(w)}: "
+        f"{html.escape(f['outcome'])}, seed {f['seed']}</figcaption></figure>"
+        for w, f in ((w, worlds[w].get('failure')) for w in worlds) if f)
     return ('<h2>World families not trained on</h2><p>Same policy, simulator core, '
             'held-out seeds; collisions by kind: what the robot hit and how '
             '(learning/collisions.py).</p><table><tr><th>world</th><th>episodes</th>'
             '<th>success</th><th>collision</th><th>timeout</th><th>collisions by kind</th>'
-            '</tr>' + rows + '</table>')
+            '</tr>' + rows + '</table>' + ('<h3>The first failure in each family</h3>'
+                                           + failures if failures else ''))
 
 
 def _robustness(run: pathlib.Path, summary: dict) -> str:
@@ -253,7 +259,7 @@ def render(run) -> str:
             + _training(summary) + _evaluations(summary)
             + '<h2>Learning curve</h2>' + _image(run / 'learning_curve.png', 'learning curve',
                                                  'curve')
-            + _unseen(summary) + _robustness(run, summary) + _examples(run, summary)
+            + _unseen(run, summary) + _robustness(run, summary) + _examples(run, summary)
             + _time_to_skill(run, summary)
             + _configuration(summary) + '</body></html>')
 
