@@ -26,7 +26,13 @@ def test_tiny_study_tunes_runs_every_variant_and_writes_loadable_parameters(tmp_
         assert [p['steps'] for p in curve] == [600, 1200]        # two evaluations
     assert all(s['trials'] == 2 for s in result['searches'])
     table = (out / 'study.md').read_text()
-    assert table.count('\n| ') == 1 + 3 and 'tuned/sac.yaml' in table
+    assert table.count('\n| ') == 1 + 3 + 1 + 2 and 'tuned/sac.yaml' in table
+    assert '95 % interval' in table and '## Sensitivity' in table
+    for search, row in zip(result['searches'], result['sensitivity']):
+        finals = [t['success'] for t in search['trial_results'] if t['state'] == 'COMPLETE']
+        assert len(search['trial_results']) == 2 and row['finals'] == finals
+        assert all(0.0 <= f <= 1.0 for f in finals)
+    assert (out / 'sensitivity.png').stat().st_size > 5_000
     for algorithm in ('sac', 'ppo'):
         assert (out / f'curves_{algorithm}.png').stat().st_size > 5_000
         values = yaml.safe_load((out / 'tuned' / f'{algorithm}.yaml').read_text())

@@ -9,8 +9,11 @@
 2. Every variant (each algorithm with the dense and the sparse reward; SAC, TD3 and DDPG
    also with HER) trained with its algorithm's tuned parameters, for each seed, for a fixed
    budget, evaluated on held-out seeds along the way (the final policy at the end).
-3. <out>/study.md (the table and the tuned parameters), <out>/study.json (every curve),
-   <out>/curves_<algorithm>.png (success over steps, the spread over seeds shaded).
+3. <out>/study.md (the table with a 95 % interval per cell, each algorithm's sensitivity
+   to its hyper-parameters: final success over its search's trials, and the tuned
+   parameters), <out>/study.json (every curve and trial), <out>/curves_<algorithm>.png
+   (success over steps, the spread over seeds shaded), <out>/sensitivity.png (a box per
+   algorithm over its trials).
 Runs go to --workers processes (one torch thread each).
 """
 
@@ -64,7 +67,8 @@ def _run(job):
 
 
 def main(argv=None) -> int:
-    from rl_nav_tools.learning.study.report import markdown, plot_curves, summarize
+    from rl_nav_tools.learning.study.report import (
+        markdown, plot_curves, plot_sensitivity, sensitivity, sensitivity_markdown, summarize)
     from rl_nav_tools.learning.study.runs import BASE, variants
     from rl_nav_tools.learning.study.search import write_params_yaml
 
@@ -107,8 +111,12 @@ def main(argv=None) -> int:
             print(f"study: {variant.name} seed {seed}: final success "
                   f"{curve[-1]['success']:.2f}, collision {curve[-1]['collision']:.2f} "
                   f'({took:.0f} s)', flush=True)
-    rows = summarize(results)
+    rows = summarize(results, preset['eval_episodes'])
     table = markdown(rows, preset['steps'])
+    spread = sensitivity(searches)
+    plot_sensitivity(spread, out / 'sensitivity.png',
+                     f"final success over each search's trials ({preset['search_steps']:,} "
+                     'steps each)')
     for algorithm in preset['algorithms']:
         mine = {n: c for n, c in results.items() if n.split(' ')[0].split('+')[0] == algorithm}
         plot_curves(mine, out / f'curves_{algorithm}.png',
@@ -119,14 +127,18 @@ def main(argv=None) -> int:
     (out / 'study.md').write_text(
         f"# Study ({args.preset}: {preset['steps']:,} steps, {preset['seeds']} seed(s), "
         f"{preset['eval_episodes']} held-out episodes per evaluation; {ran / 60:.1f} min)\n\n"
-        + table + '\n## Tuned parameters\n\n' + tuned_md + '\n')
+        + table + f"\n## Sensitivity to the hyper-parameters ({preset['search_steps']:,} "
+        f"steps a trial, {preset['eval_episodes']} held-out episodes)\n\n"
+        + sensitivity_markdown(spread) + '\n## Tuned parameters\n\n' + tuned_md + '\n')
     (out / 'study.json').write_text(json.dumps(
         {'preset': args.preset, 'settings': preset, 'rows': rows, 'searches': searches,
+         'sensitivity': spread,
          'tuned': tuned, 'curves': results, 'wall_s': wall, 'ran_s': round(ran, 1)},
         indent=1))
     print(table)
+    print(sensitivity_markdown(spread))
     print(f'study: {ran / 60:.1f} min; {out}/study.md, {out}/study.json, '
-          f'{out}/curves_*.png, {out}/tuned/*.yaml')
+          f'{out}/curves_*.png, {out}/sensitivity.png, {out}/tuned/*.yaml')
     return 0
 
 

@@ -45,7 +45,8 @@ def sampler_settings(algorithm: str, trials: int, seed: int = 0) -> dict:
 def tune(algorithm: str, storage: pathlib.Path, trials: int, steps: int, evals: int,
          eval_episodes: int, seed: int = 0, base: dict | None = None) -> dict:
     """Run (or resume) the search of one algorithm; returns the best trial's parameters
-    and value (final held-out success, collisions as a tie-break)."""
+    and value (final held-out success, collisions as a tie-break) and every trial's state,
+    parameters and final success and collision (None for a pruned trial)."""
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
@@ -66,6 +67,8 @@ def tune(algorithm: str, storage: pathlib.Path, trials: int, steps: int, evals: 
                 raise optuna.TrialPruned()
         final = run(Variant(algorithm), seed, steps, every, eval_episodes, tuned,
                     on_point=report)[-1]
+        trial.set_user_attr('success', final['success'])
+        trial.set_user_attr('collision', final['collision'])
         return final['success'] - 0.5 * final['collision']
 
     if trials > done:
@@ -74,7 +77,11 @@ def tune(algorithm: str, storage: pathlib.Path, trials: int, steps: int, evals: 
     return {'algorithm': algorithm, 'value': round(best.value, 4), 'params': best.params,
             'trials': len(study.trials),
             'pruned': len([t for t in study.trials
-                           if t.state == optuna.trial.TrialState.PRUNED])}
+                           if t.state == optuna.trial.TrialState.PRUNED]),
+            'trial_results': [{'number': t.number, 'state': t.state.name, 'params': t.params,
+                               'success': t.user_attrs.get('success'),
+                               'collision': t.user_attrs.get('collision')}
+                              for t in study.trials if t.state.is_finished()]}
 
 
 def write_params_yaml(path: pathlib.Path, algorithm: str, tuned: dict) -> dict:
