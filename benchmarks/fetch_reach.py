@@ -9,12 +9,19 @@ environment's own compute_reward, observations scaled by running statistics
 (normalize_observations). stable-baselines3's side is its SAC / TD3 / DDPG with
 HerReplayBuffer and VecNormalize, as the rl-zoo3 runs it. Both take rl-zoo3 2.9.2's
 FetchReach hyper-parameters (hyperparams/sac.yml, FetchReach-v1; the zoo has none for TD3
-or DDPG, which take the same, with Gaussian action noise of std 0.1): 20,000 steps, buffer
-1e6, batch 256, gamma 0.95, learning rate 1e-3, learning_starts 1000, [64, 64], HER future
-with 4 goals, observations normalised. rl_nav's DDPG keeps its own learning rates (actor
-1e-4, critic 1e-3: ddpg.py), and publishes its actor to the acting policy every 50 steps
-(an episode) as its nodes do, where stable-baselines3 acts with the latest one. rl_nav's
-PPO (no HER) runs at the trainer's defaults with the zoo's discount and network.
+or DDPG, which take the same, with Gaussian action noise of std 0.1): buffer 1e6, batch
+256, gamma 0.95, learning rate 1e-3, learning_starts 1000, [64, 64], HER future with 4
+goals, observations normalised (--raw-observations measures what that does). rl_nav's
+DDPG keeps its own learning rates (actor 1e-4, critic 1e-3: ddpg.py), and publishes its
+actor to the acting policy every 50 steps (an episode) as its nodes do, where
+stable-baselines3 acts with the latest one. rl_nav's PPO (no HER) runs at the trainer's
+defaults with the zoo's discount and network.
+
+The budget is 8,000 environment steps by default, not the zoo's 20,000: on seed 0 at
+20,000 both sides' SAC + HER held 100 % from 4,000 (ours) and 6,000 steps (SB3) on, and
+on these two cores a test of 100 episodes (5,000 MuJoCo steps) costs about as much as
+2,000 training steps, so the longer budget only repeats 100 % at twice the cost
+(`--steps 20000 --out runs/fetch_reach_20k` runs it).
 
 Every `--eval-every` steps the deterministic policy runs 100 test episodes on held-out
 reset seeds (1,000,000 on, never a training seed), the same for both sides; success is
@@ -45,12 +52,12 @@ NOISE = 0.1
 PUBLISH_EVERY = 50
 
 
-def cell_name(side: str, algorithm: str, her: bool, seed: int) -> str:
-    return f'{side}_{algorithm}_{"her" if her else "plain"}_s{seed}'
+def cell_name(side: str, algorithm: str, her: bool, seed: int, raw: bool = False) -> str:
+    return f'{side}_{algorithm}_{"her" if her else "plain"}{"_raw" if raw else ""}_s{seed}'
 
 
 def run_ours(algorithm: str, her: bool, seed: int, steps: int, eval_every: int,
-             episodes: int) -> list[dict]:
+             episodes: int, raw: bool = False) -> list[dict]:
     from rl_nav_agent.training.learner import LearnerConfig
     from rl_nav_tools.learning.core_training import train
     from rl_nav_tools.learning.goal_task import GoalTask
@@ -59,7 +66,7 @@ def run_ours(algorithm: str, her: bool, seed: int, steps: int, eval_every: int,
                             hidden=ZOO['hidden'])
     else:
         cfg = LearnerConfig(algorithm=algorithm, seed=seed, her=her, n_step=1,
-                            normalize_observations=True, **ZOO)
+                            normalize_observations=not raw, **ZOO)
     _, curve = train(cfg, steps, env=GoalTask(seed=seed), seed=seed, noise=NOISE,
                      eval_every=eval_every, eval_episodes=episodes,
                      publish_every=PUBLISH_EVERY,
@@ -87,13 +94,14 @@ def sb3_success(model, normalizer, episodes: int) -> float:
 
 
 def run_sb3(algorithm: str, her: bool, seed: int, steps: int, eval_every: int,
-            episodes: int) -> list[dict]:
+            episodes: int, raw: bool = False) -> list[dict]:
     import stable_baselines3 as sb3
     from stable_baselines3 import HerReplayBuffer
     from stable_baselines3.common.noise import NormalActionNoise
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
     from rl_nav_tools.learning.goal_task import make_env
-    env = VecNormalize(DummyVecEnv([make_env]), gamma=ZOO['gamma'])
+    env = VecNormalize(DummyVecEnv([make_env]), gamma=ZOO['gamma'], norm_obs=not raw,
+                       norm_reward=not raw)
     env.seed(seed)
     kwargs = {k: ZOO[k] for k in ('buffer_size', 'batch_size', 'gamma', 'learning_rate',
                                   'learning_starts')}
@@ -127,15 +135,18 @@ def table(out: pathlib.Path) -> str:
     groups = {}
     for path in sorted(out.glob('*.json')):
         cell = json.loads(path.read_text())
-        groups.setdefault((cell['side'], cell['algorithm'], cell['her']), []).append(cell)
-    lines = ['| side | algorithm | HER | final success per seed | mean | '
-             'steps to 90 % per seed |', '| --- | --- | --- | --- | --- | --- |']
-    for (side, algorithm, her), cells in sorted(groups.items()):
+        groups.setdefault((cell['steps'], cell.get('raw', False), cell['side'],
+                           cell['algorithm'], cell['her']), []).append(cell)
+    lines = ['| budget (steps) | side | algorithm | HER | observations | final success per seed '
+             '| mean | steps to 90 % per seed |',
+             '| --- | --- | --- | --- | --- | --- | --- | --- |']
+    for (budget, raw, side, algorithm, her), cells in sorted(groups.items()):
         cells.sort(key=lambda c: c['seed'])
         finals = [c['curve'][-1]['success'] for c in cells]
         reach = [first_reaching(c['curve'], 0.9) for c in cells]
         lines.append(
-            f'| {side} | {algorithm} | {"yes" if her else "no"} | '
+            f'| {budget:,} | {side} | {algorithm} | {"yes" if her else "no"} | '
+            f'{"raw" if raw else "normalised"} | '
             + ', '.join(f's{c["seed"]} {f:.0%}' for c, f in zip(cells, finals))
             + f' | {np.mean(finals):.0%} | '
             + ', '.join('not reached' if r is None else f'{r:,}' for r in reach) + ' |')
@@ -149,10 +160,14 @@ def main(argv=None):
                    help='of sac, td3, ddpg (both sides) and ppo (ours: no HER)')
     p.add_argument('--her', default='yes', choices=('yes', 'no', 'both'))
     p.add_argument('--seeds', default='0,1,2')
-    p.add_argument('--steps', type=int, default=20_000)
+    p.add_argument('--steps', type=int, default=8_000,
+                   help="environment steps a run (the zoo's is 20,000)")
     p.add_argument('--eval-every', type=int, default=2_000)
     p.add_argument('--episodes', type=int, default=100, help='test episodes an evaluation')
     p.add_argument('--out', type=pathlib.Path, default=ROOT / 'runs' / 'fetch_reach')
+    p.add_argument('--raw-observations', action='store_true',
+                   help='no running normalisation (ours: normalize_observations false; SB3: '
+                        'VecNormalize off), to measure what it does')
     p.add_argument('--rerun', action='store_true', help='run cells that exist again')
     p.add_argument('--table-only', action='store_true')
     args = p.parse_args(argv)
@@ -172,13 +187,21 @@ def main(argv=None):
             for side, algorithm, her in itertools.product(sides, algorithms, hers):
                 if algorithm == 'ppo' and (her or side == 'sb3'):
                     continue                 # HER is off-policy; SB3 checks off-policy ones
-                path = args.out / (cell_name(side, algorithm, her, seed) + '.json')
+                path = args.out / (cell_name(side, algorithm, her, seed,
+                                             args.raw_observations) + '.json')
                 if path.exists() and not args.rerun:
+                    kept = json.loads(path.read_text())
+                    if (kept['steps'], kept['episodes']) != (args.steps, args.episodes):
+                        p.error(f"{path} holds a run of {kept['steps']:,} steps and "
+                                f"{kept['episodes']} test episodes, not {args.steps:,} and "
+                                f'{args.episodes}: --rerun, or another --out')
                     continue
                 print(f'{path.stem}:', flush=True)
                 run = run_ours if side == 'ours' else run_sb3
-                curve = run(algorithm, her, seed, args.steps, args.eval_every, args.episodes)
+                curve = run(algorithm, her, seed, args.steps, args.eval_every, args.episodes,
+                            args.raw_observations)
                 cell = {'side': side, 'algorithm': algorithm, 'her': her, 'seed': seed,
+                        'raw': args.raw_observations,
                         'steps': args.steps, 'episodes': args.episodes, 'curve': curve}
                 tmp = path.with_suffix('.tmp')
                 tmp.write_text(json.dumps(cell, indent=1))
