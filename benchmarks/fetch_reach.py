@@ -52,12 +52,16 @@ NOISE = 0.1
 PUBLISH_EVERY = 50
 
 
-def cell_name(side: str, algorithm: str, her: bool, seed: int, raw: bool = False) -> str:
-    return f'{side}_{algorithm}_{"her" if her else "plain"}{"_raw" if raw else ""}_s{seed}'
+def cell_name(side: str, algorithm: str, her: bool, seed: int, raw: bool = False,
+              tuned: bool = False) -> str:
+    return (f'{side}_{algorithm}_{"her" if her else "plain"}{"_raw" if raw else ""}'
+            f'{"_tuned" if tuned else ""}_s{seed}')
 
 
 def run_ours(algorithm: str, her: bool, seed: int, steps: int, eval_every: int,
-             episodes: int, raw: bool = False) -> list[dict]:
+             episodes: int, raw: bool = False, tuned: dict | None = None,
+             quiet: bool = False) -> list[dict]:
+    """The evaluation curve of one run; `tuned` replaces the zoo's settings it names."""
     from rl_nav_agent.training.learner import LearnerConfig
     from rl_nav_tools.learning.core_training import train
     from rl_nav_tools.learning.goal_task import GoalTask
@@ -66,12 +70,12 @@ def run_ours(algorithm: str, her: bool, seed: int, steps: int, eval_every: int,
                             hidden=ZOO['hidden'])
     else:
         cfg = LearnerConfig(algorithm=algorithm, seed=seed, her=her, n_step=1,
-                            normalize_observations=not raw, **ZOO)
+                            normalize_observations=not raw, **{**ZOO, **(tuned or {})})
     _, curve = train(cfg, steps, env=GoalTask(seed=seed), seed=seed, noise=NOISE,
                      eval_every=eval_every, eval_episodes=episodes,
                      publish_every=PUBLISH_EVERY,
-                     on_point=lambda p: print(f'  {p["steps"]:>6} steps: '
-                                              f'{p["success"]:.0%}', flush=True))
+                     on_point=None if quiet else lambda p: print(
+                         f'  {p["steps"]:>6} steps: {p["success"]:.0%}', flush=True))
     return [{'steps': p['steps'], 'success': p['success'], 'wall_s': p['wall_s']}
             for p in curve]
 
@@ -133,20 +137,20 @@ def table(out: pathlib.Path) -> str:
     """Markdown: per (side, algorithm, HER) the final success of each seed, their mean,
     and the steps at which each seed's evaluations first reached 90 %."""
     groups = {}
-    for path in sorted(out.glob('*.json')):
+    for path in sorted(out.glob('ours_*.json')) + sorted(out.glob('sb3_*.json')):
         cell = json.loads(path.read_text())
         groups.setdefault((cell['steps'], cell.get('raw', False), cell['side'],
-                           cell['algorithm'], cell['her']), []).append(cell)
-    lines = ['| budget (steps) | side | algorithm | HER | observations | final success per seed '
-             '| mean | steps to 90 % per seed |',
-             '| --- | --- | --- | --- | --- | --- | --- | --- |']
-    for (budget, raw, side, algorithm, her), cells in sorted(groups.items()):
+                           cell['algorithm'], cell['her'], 'tuned' in cell), []).append(cell)
+    lines = ['| budget (steps) | side | algorithm | HER | settings | observations | '
+             'final success per seed | mean | steps to 90 % per seed |',
+             '| --- | --- | --- | --- | --- | --- | --- | --- | --- |']
+    for (budget, raw, side, algorithm, her, tuned), cells in sorted(groups.items()):
         cells.sort(key=lambda c: c['seed'])
         finals = [c['curve'][-1]['success'] for c in cells]
         reach = [first_reaching(c['curve'], 0.9) for c in cells]
         lines.append(
             f'| {budget:,} | {side} | {algorithm} | {"yes" if her else "no"} | '
-            f'{"raw" if raw else "normalised"} | '
+            f'{"tuned" if tuned else "zoo"} | {"raw" if raw else "normalised"} | '
             + ', '.join(f's{c["seed"]} {f:.0%}' for c, f in zip(cells, finals))
             + f' | {np.mean(finals):.0%} | '
             + ', '.join('not reached' if r is None else f'{r:,}' for r in reach) + ' |')
@@ -203,10 +207,14 @@ def main(argv=None):
                 cell = {'side': side, 'algorithm': algorithm, 'her': her, 'seed': seed,
                         'raw': args.raw_observations,
                         'steps': args.steps, 'episodes': args.episodes, 'curve': curve}
-                tmp = path.with_suffix('.tmp')
-                tmp.write_text(json.dumps(cell, indent=1))
-                tmp.replace(path)
+                write_cell(path, cell)
     print(table(args.out))
+
+
+def write_cell(path: pathlib.Path, cell: dict):
+    tmp = path.with_suffix('.tmp')      # whole or not at all: a stopped run leaves no cell
+    tmp.write_text(json.dumps(cell, indent=1))
+    tmp.replace(path)
 
 
 if __name__ == '__main__':
