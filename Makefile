@@ -34,7 +34,7 @@ help:
 	@echo "make fuzz   - hostile messages to every node input (REPEAT=20); runs/fuzz/fuzz_report.json"
 	@echo "make soak   - train for MINUTES=60 sampling memory, CPU, rates, losses; runs/soak/"
 	@echo "make chaos  - kill and restart a random process CYCLES=20 times; runs/chaos/"
-	@echo "make study  - every algorithm +-HER, dense/sparse, tuned by Optuna (STUDY=quick|full)"
+	@echo "make study  - every algorithm +-HER, dense/sparse, tuned by Optuna (STUDY=quick|standard|full)"
 	@echo "make clean  - remove the colcon build; distclean also removes $(VENV)"
 
 setup: $(BUILD_STAMP)

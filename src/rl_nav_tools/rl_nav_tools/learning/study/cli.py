@@ -33,8 +33,9 @@ PRESETS = {
     # what make test runs: two algorithms, one seed, a few hundred updates
     'tiny': {'algorithms': ['sac', 'ppo'], 'rewards': ['dense'], 'seeds': 1, 'steps': 1200,
              'evals': 2, 'eval_episodes': 3, 'trials': 2, 'search_steps': 600,
-             'search_evals': 2, 'base': {'learning_starts': 200, 'n_steps': 256,
-                                         'batch_size': 64, 'hidden': [32, 32]}},
+             'search_evals': 2, 'demonstrations': 2,
+             'base': {'learning_starts': 200, 'n_steps': 256, 'batch_size': 64,
+                      'hidden': [32, 32]}},
     # make study STUDY=quick: within 30 minutes on two cores, also on a day the VM runs at
     # 0.7 of its speed (16,000 steps and 6,000-step searches at [128, 128] took 32.8 min on
     # such a day). [64, 64] costs 0.7 of [128, 128] per update; in the core, given 1.4x the
@@ -43,6 +44,16 @@ PRESETS = {
               'steps': 14_000, 'evals': 4, 'eval_episodes': 20, 'trials': 4,
               'search_steps': 5_000, 'search_evals': 2,
               'base': {'learning_starts': 1000, 'n_steps': 512, 'hidden': [64, 64]}},
+    # make study STUDY=standard: make demo's configuration in the core (200 demonstrations,
+    # 5-step returns, half of each minibatch from the demonstrations), the four algorithms
+    # of the course, dense reward, off-policy ones also with HER; 3 seeds, the final policy
+    # on 100 held-out seeds. In the core, SAC so configured reached 92.7 % (three seeds) at
+    # 80,000 steps (docs/EXPERIMENTS.md); meant to finish within 90 minutes, not yet run
+    'standard': {'algorithms': ['sac', 'td3', 'ddpg', 'ppo'], 'rewards': ['dense'],
+                 'seeds': 3, 'steps': 80_000, 'evals': 4, 'eval_episodes': 100,
+                 'trials': 4, 'search_steps': 20_000, 'search_evals': 2,
+                 'demonstrations': 200,
+                 'base': {'n_step': 5, 'demo_fraction': 0.5, 'hidden': [128, 128]}},
     # make study STUDY=full: hours
     'full': {'algorithms': list(ALGORITHMS), 'rewards': ['dense', 'sparse'], 'seeds': 3,
              'steps': 100_000, 'evals': 10, 'eval_episodes': 50, 'trials': 20,
@@ -54,7 +65,8 @@ def _tune(job):
     from rl_nav_tools.learning.study.search import tune
     algorithm, storage, preset = job
     return tune(algorithm, storage, preset['trials'], preset['search_steps'],
-                preset['search_evals'], preset['eval_episodes'], base=preset['base'])
+                preset['search_evals'], preset['eval_episodes'], base=preset['base'],
+                demonstrations=preset.get('demonstrations', 0))
 
 
 def _run(job):
@@ -62,7 +74,8 @@ def _run(job):
     variant, seed, preset, tuned = job
     every = max(preset['steps'] // preset['evals'], 1)
     t0 = time.monotonic()
-    curve = run(variant, seed, preset['steps'], every, preset['eval_episodes'], tuned)
+    curve = run(variant, seed, preset['steps'], every, preset['eval_episodes'], tuned,
+                demonstrations=preset.get('demonstrations', 0))
     return variant, seed, curve, time.monotonic() - t0
 
 

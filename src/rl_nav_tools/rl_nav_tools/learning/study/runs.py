@@ -14,6 +14,7 @@ from rl_nav_agent.nodes.trainer_params import PARAMS as TRAINER, learner_config
 from rl_nav_agent.training.learner import ALGORITHMS, OFF_POLICY
 from rl_nav_common.param_table import check_values, defaults
 from rl_nav_tools.learning.core_training import train
+from rl_nav_tools.learning.demonstrations import expert_transitions
 
 
 @dataclass(frozen=True)
@@ -65,13 +66,20 @@ def agent_params(variant: Variant) -> dict:
 
 
 def run(variant: Variant, seed: int, steps: int, eval_every: int, eval_episodes: int,
-        tuned: dict | None = None, on_point=None) -> list[dict]:
+        tuned: dict | None = None, on_point=None, demonstrations: int = 0) -> list[dict]:
     """The evaluation curve: [{'steps', 'success', 'collision', ...}] every eval_every
-    steps and at the end (the final policy)."""
+    steps and at the end (the final policy). demonstrations: expert episodes given to an
+    off-policy learner first, as make demo gives them (training seeds of their own, the
+    expert's actions with noise 0.1, in the variant's reward); on-policy variants get none."""
     torch.set_num_threads(1)
     p = trainer_params(variant, tuned, seed)
     agent = agent_params(variant)
-    _, curve = train(learner_config(p), steps, observation_config(agent), seed=seed,
+    obs_cfg, task_cfg = observation_config(agent), task_config(agent)
+    demos = []
+    if demonstrations and variant.algorithm in OFF_POLICY:
+        demos = list(expert_transitions(demonstrations, 1000 + seed, 0.1, obs_cfg=obs_cfg,
+                                        task_cfg=task_cfg))
+    _, curve = train(learner_config(p), steps, obs_cfg, seed=seed,
                      eval_every=eval_every, eval_episodes=eval_episodes,
-                     task_cfg=task_config(agent), on_point=on_point)
+                     task_cfg=task_cfg, on_point=on_point, demonstrations=demos)
     return curve

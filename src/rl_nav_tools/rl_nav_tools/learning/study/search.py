@@ -43,7 +43,8 @@ def sampler_settings(algorithm: str, trials: int, seed: int = 0) -> dict:
 
 
 def tune(algorithm: str, storage: pathlib.Path, trials: int, steps: int, evals: int,
-         eval_episodes: int, seed: int = 0, base: dict | None = None) -> dict:
+         eval_episodes: int, seed: int = 0, base: dict | None = None,
+         demonstrations: int = 0) -> dict:
     """Run (or resume) the search of one algorithm; returns the best trial's parameters
     and value (final held-out success, collisions as a tie-break) and every trial's state,
     parameters and final success and collision (None for a pruned trial)."""
@@ -66,7 +67,7 @@ def tune(algorithm: str, storage: pathlib.Path, trials: int, steps: int, evals: 
             if trial.should_prune():
                 raise optuna.TrialPruned()
         final = run(Variant(algorithm), seed, steps, every, eval_episodes, tuned,
-                    on_point=report)[-1]
+                    on_point=report, demonstrations=demonstrations)[-1]
         trial.set_user_attr('success', final['success'])
         trial.set_user_attr('collision', final['collision'])
         return final['success'] - 0.5 * final['collision']
