@@ -39,8 +39,9 @@ def space(trial) -> dict:
 
 def search(algorithm: str, out: pathlib.Path, trials: int, steps: int,
            episodes: int) -> dict:
-    """Run (or resume) one algorithm's search; every finished trial's parameters and final
-    success, in the shape study/report.py's sensitivity() reads."""
+    """Run (or resume) one algorithm's search up to `trials` trials (0: only read it);
+    every finished trial's parameters and final success, in the shape study/report.py's
+    sensitivity() reads; None while no trial has completed."""
     import optuna
     from rl_nav_tools.learning.study.search import sampler_settings
 
@@ -49,6 +50,12 @@ def search(algorithm: str, out: pathlib.Path, trials: int, steps: int,
         study_name=f'fetch_reach_{algorithm}', direction='maximize', load_if_exists=True,
         storage=f"sqlite:///{out / 'optuna' / f'{algorithm}.db'}",
         sampler=optuna.samplers.TPESampler(**sampler_settings(algorithm, trials)))
+
+    budget = {'steps': steps, 'episodes': episodes}
+    if study.user_attrs.get('budget', budget) != budget:
+        raise SystemExit(f"fetch_reach_search: the stored {algorithm} search ran trials of "
+                         f"{study.user_attrs['budget']}, not {budget}: another --out")
+    study.set_user_attr('budget', budget)
 
     def objective(trial):
         curve = run_ours(algorithm, True, 0, steps, steps, episodes, tuned=space(trial),
@@ -61,6 +68,8 @@ def search(algorithm: str, out: pathlib.Path, trials: int, steps: int,
     done = len([t for t in study.trials if t.state.is_finished()])
     if trials > done:
         study.optimize(objective, n_trials=trials - done)
+    if not any(t.state.name == 'COMPLETE' for t in study.trials):
+        return None
     return {'algorithm': algorithm, 'best': study.best_trial.params,
             'value': study.best_value,
             'trial_results': [{'number': t.number, 'state': t.state.name,
@@ -88,8 +97,13 @@ def main(argv=None):
             p.error(f'--algorithms: {algorithm!r} is not one of {", ".join(OFF_POLICY)}')
     (args.out / 'optuna').mkdir(parents=True, exist_ok=True)
     torch.set_num_threads(1)
-    searches = [search(a, args.out, args.trials, args.search_steps, args.search_episodes)
-                for a in algorithms]
+    # this run's algorithms searched; the others' stored searches (another process may
+    # run them beside this one) read, so that the table always shows every one there is
+    searches = [search(a, args.out, args.trials if a in algorithms else 0,
+                       args.search_steps, args.search_episodes)
+                for a in OFF_POLICY
+                if a in algorithms or (args.out / 'optuna' / f'{a}.db').exists()]
+    searches = [s for s in searches if s is not None]
     rows = sensitivity(searches)
     title = (f'FetchReach, HER: final success of each trial ({args.search_steps:,} steps, '
              f'{args.search_episodes} test episodes)')
@@ -101,7 +115,7 @@ def main(argv=None):
     (args.out / 'sensitivity.json').write_text(json.dumps(searches, indent=1))
     print(text)
     for seed in (int(s) for s in args.tuned_seeds.split(',') if s):
-        for s in searches:
+        for s in (s for s in searches if s['algorithm'] in algorithms):
             path = args.out / (cell_name('ours', s['algorithm'], True, seed, tuned=True)
                                + '.json')
             if path.exists():
