@@ -11,10 +11,9 @@ HerReplayBuffer and VecNormalize, as the rl-zoo3 runs it. Both take rl-zoo3 2.9.
 FetchReach hyper-parameters (hyperparams/sac.yml, FetchReach-v1; the zoo has none for TD3
 or DDPG, which take the same, with Gaussian action noise of std 0.1): buffer 1e6, batch
 256, gamma 0.95, learning rate 1e-3, learning_starts 1000, [64, 64], HER future with 4
-goals, observations normalised (--raw-observations measures what that does). rl_nav's
-DDPG keeps its own learning rates (actor 1e-4, critic 1e-3: ddpg.py), and publishes its
-actor to the acting policy every 50 steps (an episode) as its nodes do, where
-stable-baselines3 acts with the latest one. rl_nav's PPO (no HER) runs at the trainer's
+goals, observations normalised (--raw-observations measures what that does). rl_nav
+publishes its actor to the acting policy every 50 steps (an episode) as its nodes do,
+where stable-baselines3 acts with the latest one. rl_nav's PPO (no HER) runs at the trainer's
 defaults with the zoo's discount and network.
 
 The budget is 8,000 environment steps by default, not the zoo's 20,000: on seed 0 at

@@ -110,6 +110,23 @@ def test_ddpg_is_td3_with_one_critic_no_smoothing_and_no_delay():
     assert not all(torch.equal(a, b) for a, b in zip(before, ddpg.actor.parameters()))
 
 
+@pytest.mark.parametrize('algorithm', ['sac', 'td3', 'ddpg', 'ppo', 'a2c', 'trpo', 'qprop'])
+def test_the_learning_rate_reaches_every_optimizer_of_every_algorithm(algorithm):
+    # DDPG once kept the paper's rates (actor 1e-4, critic 1e-3) whatever learning_rate said:
+    # a search over it changed nothing
+    learner = make_learner(LearnerConfig(algorithm=algorithm, learning_rate=7e-4,
+                                         hidden=(8,)), 3, 2)
+    optimizers = [v for v in vars(learner.algo).values()
+                  if isinstance(v, torch.optim.Optimizer)]
+    assert optimizers, f'{algorithm}: no optimizer found'
+    if algorithm == 'qprop':    # its off-policy Q critic keeps a rate of its own
+        assert learner.algo.q_opt.param_groups[0]['lr'] == PGConfig().q_lr
+        optimizers.remove(learner.algo.q_opt)
+    for optimizer in optimizers:
+        for group in optimizer.param_groups:
+            assert group['lr'] == pytest.approx(7e-4), (algorithm, optimizer)
+
+
 @pytest.mark.parametrize('make', [
     lambda s: SAC(4, 2, SACConfig(hidden=(8,)), seed=s),
     lambda s: TD3(4, 2, TD3Config(hidden=(8,)), seed=s),

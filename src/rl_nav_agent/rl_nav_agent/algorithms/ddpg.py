@@ -1,9 +1,11 @@
 """DDPG (Lillicrap et al. 2016): deterministic actor, one Q critic, target networks updated
 by Polyak averaging, actor updated at every critic update. It is TD3's update (td3.py)
 configured with one critic, no target policy smoothing and no policy delay, as
-stable-baselines3 defines it (with the paper's learning rates: actor 1e-4, critic 1e-3).
-Exploration noise (Gaussian, `exploration_noise`) is added by the agent. Only `terminated`
-masks the bootstrap.
+stable-baselines3 defines it. Its own defaults are the paper's learning rates (actor 1e-4,
+critic 1e-3); the trainer gives both its `learning_rate`, as stable-baselines3 does and as
+for TD3 and SAC (until 2026-12-22 the trainer's DDPG kept the paper's rates whatever
+`learning_rate` said). Exploration noise (Gaussian, `exploration_noise`) is added by the
+agent. Only `terminated` masks the bootstrap.
 """
 
 from __future__ import annotations

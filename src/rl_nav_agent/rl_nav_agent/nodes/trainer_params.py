@@ -26,7 +26,8 @@ PARAMS = [
     Param('n_step', 5, 'Off-policy: rewards summed into each stored transition (n-step '
           'returns; 1 = one-step TD)', low=1, high=100),
     Param('tau', 0.005, 'Polyak averaging factor of target networks', low=0.0, high=1.0),
-    Param('learning_rate', 3e-4, 'Adam learning rate', low=0.0),
+    Param('learning_rate', 3e-4, "Adam learning rate of every network (actor, critics, SAC's "
+          "temperature; Q-Prop's off-policy critic keeps 1e-3)", low=0.0),
     Param('n_steps', 2048, 'On-policy: transitions per update (all robots together)', low=1),
     Param('epochs', 10, 'PPO: passes over each rollout', low=1),
     Param('minibatch_size', 64, 'PPO: minibatch size', low=1),

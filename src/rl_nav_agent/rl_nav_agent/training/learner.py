@@ -106,8 +106,10 @@ def make_algorithm(cfg: LearnerConfig, obs_dim: int, act_dim: int):
                                                batch_size=cfg.batch_size), seed=cfg.seed)
     if cfg.algorithm == 'ddpg':
         from rl_nav_agent.algorithms.ddpg import DDPG, DDPGConfig
-        return DDPG(obs_dim, act_dim, DDPGConfig(hidden=hidden, gamma=cfg.gamma, tau=cfg.tau,
-                                                 batch_size=cfg.batch_size), seed=cfg.seed)
+        return DDPG(obs_dim, act_dim, DDPGConfig(hidden=hidden, actor_lr=cfg.learning_rate,
+                                                 critic_lr=cfg.learning_rate, gamma=cfg.gamma,
+                                                 tau=cfg.tau, batch_size=cfg.batch_size),
+                    seed=cfg.seed)
     raise ValueError(f"parameter algorithm: '{cfg.algorithm}' is not one of "
                      f"{', '.join(ALGORITHMS)}")
 
