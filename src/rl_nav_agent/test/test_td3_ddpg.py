@@ -49,5 +49,9 @@ def test_td3_delays_the_actor_and_smooths_within_bounds():
 
 @pytest.mark.parametrize('algorithm', ['td3', 'ddpg'])
 def test_learns_to_reach_a_goal(algorithm):
-    learned = learned_return(train_point_goal(algorithm, noise=0.1))
+    # DDPG at stable-baselines3's default rate, 1e-3 for actor and critic. Until b6318de it
+    # ignored learning_rate and kept the paper's 1e-4 / 1e-3 (critic 1e-3 as here); at the
+    # trainer's 3e-4 for both, seed 0 reached -8.4 at this budget
+    config = {'learning_rate': 1e-3} if algorithm == 'ddpg' else {}
+    learned = learned_return(train_point_goal(algorithm, noise=0.1, **config))
     assert learned > -6.0, learned
