@@ -217,20 +217,29 @@ def office(p, rng, name, seed) -> World:
 
 def forest(p, rng, name, seed) -> World:
     """Poles placed by rejection: a candidate is kept when its gap to every kept pole and to
-    the walls is at least min_gap; up to 100 candidates per pole wanted."""
+    the walls is at least min_gap; up to 100 candidates per pole wanted. The candidates are
+    drawn at once (radius, x, y each, in the order one draw at a time would take them) and
+    each pole kept strikes out the later candidates too close to it: the same poles as
+    trying the candidates one by one, in a few array operations per pole."""
     sx, sy = p['size']
     gap = float(p['min_gap'])
-    poles: list[tuple[float, float, float]] = []
-    for _ in range(100 * p['count']):
-        if len(poles) >= p['count']:
+    draws = rng.random((100 * p['count'], 3))
+    lo, hi = float(p['min_radius']), float(p['max_radius'])
+    r = lo + (hi - lo) * draws[:, 0]
+    x = (r + gap) + ((sx - r - gap) - (r + gap)) * draws[:, 1]
+    y = (r + gap) + ((sy - r - gap) - (r + gap)) * draws[:, 2]
+    alive = np.ones(len(r), bool)
+    kept, i = [], 0
+    while len(kept) < p['count']:
+        ahead = np.flatnonzero(alive[i:])
+        if not len(ahead):
             break
-        r = float(rng.uniform(p['min_radius'], p['max_radius']))
-        x = float(rng.uniform(r + gap, sx - r - gap))
-        y = float(rng.uniform(r + gap, sy - r - gap))
-        if all(math.hypot(x - px, y - py) - r - pr >= gap for px, py, pr in poles):
-            poles.append((x, y, r))
-    return World(name=name, size=(float(sx), float(sy)),
-                 obstacles=[Circle((x, y), r) for x, y, r in poles], seed=seed)
+        i += int(ahead[0])
+        kept.append(Circle((float(x[i]), float(y[i])), float(r[i])))
+        rest = slice(i + 1, None)
+        alive[rest] &= np.hypot(x[rest] - x[i], y[rest] - y[i]) - r[rest] - r[i] >= gap
+        i += 1
+    return World(name=name, size=(float(sx), float(sy)), obstacles=kept, seed=seed)
 
 
 def crowd(p, rng, name, seed) -> World:

@@ -60,8 +60,9 @@ def clearance(world: World, points: np.ndarray, include_moving: bool = False) ->
         extra = [(m.waypoints[0][0], m.waypoints[0][1], m.radius) for m in world.moving]
         circles = np.vstack([circles, np.asarray(extra)])
     if len(circles):
-        d = (np.linalg.norm(points[:, None, :] - circles[None, :, :2], axis=-1)
-             - circles[None, :, 2])
+        dx = points[:, 0:1] - circles[None, :, 0]     # per coordinate, as above
+        dy = points[:, 1:2] - circles[None, :, 1]
+        d = np.sqrt(dx * dx + dy * dy) - circles[None, :, 2]
         best = np.minimum(best, np.maximum(d, 0.0).min(axis=1))
     # outside the room counts as inside an obstacle
     sx, sy = world.size
