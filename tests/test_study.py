@@ -44,9 +44,24 @@ def test_tiny_study_tunes_runs_every_variant_and_writes_loadable_parameters(tmp_
         '--params-file', str(out / 'tuned' / 'ppo.yaml'), '-p', f"run_dir:={tmp_path / 'run'}"])
     wait_for(lambda: 'ppo trainer' in trainer.output(), 30.0, message='the tuned trainer')
     assert trainer.stop() == 0
-    # running again resumes the stored searches: no trial is redone
+    # running again resumes the stored searches (no trial is redone) and keeps the
+    # finished runs, one file each
+    assert sorted(p.name for p in (out / 'runs').iterdir()) == [
+        'ppo_dense_s0.json', 'sac_dense_s0.json', 'sac_her_dense_s0.json']
     again = RosProcess('rl_nav_tools', 'study', args=[
         '--preset', 'tiny', '--out', str(out), '--algorithms', 'sac'])
     assert again.wait(timeout=400) == 0, again.output()[-3000:]
-    searches = json.loads((out / 'study.json').read_text())['searches']
-    assert searches[0]['algorithm'] == 'sac' and searches[0]['trials'] == 2
+    resumed = json.loads((out / 'study.json').read_text())
+    assert resumed['searches'][0]['algorithm'] == 'sac' and \
+        resumed['searches'][0]['trials'] == 2
+    assert again.output().count('kept in') == 2
+    for name in ('sac (dense)', 'sac+her (dense)'):
+        assert resumed['curves'][name] == result['curves'][name]
+    # a kept run of other settings is refused, naming the file, before anything runs
+    cell = json.loads((out / 'runs' / 'sac_dense_s0.json').read_text())
+    cell['settings']['steps'] = 999
+    (out / 'runs' / 'sac_dense_s0.json').write_text(json.dumps(cell))
+    clash = RosProcess('rl_nav_tools', 'study', args=[
+        '--preset', 'tiny', '--out', str(out), '--algorithms', 'sac'])
+    assert clash.wait(timeout=400) != 0
+    assert 'sac_dense_s0.json holds a run of settings' in clash.output()

@@ -70,9 +70,11 @@ def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = Observa
 
 
 def _evaluation_point(policy: Policy, step: int, learner, t0: float, eval_episodes: int,
-                      env, stochastic_eval: bool) -> dict:
+                      env, stochastic_eval: bool, probe=None) -> dict:
     point = {'steps': step, 'updates': learner.updates,
              'wall_s': round(time.monotonic() - t0, 1), **env.evaluate(policy, eval_episodes)}
+    if probe is not None:
+        point.update(probe(learner, policy))
     if stochastic_eval:
         sampled = evaluate(policy, eval_episodes, env.obs_cfg, env.world, env.task_cfg,
                            deterministic=False)
@@ -102,7 +104,7 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
           seed: int = 0, on_point=None, eval_every: int = 0, eval_episodes: int = 50,
           world: str = 'random_obstacles', noise: float = 0.1, demonstrations=(),
           task_cfg: TaskConfig = TaskConfig(), stochastic_eval: bool = False, env=None,
-          publish_every: int = PUBLISH_EVERY):
+          publish_every: int = PUBLISH_EVERY, probe=None):
     """Train a learner for `steps` environment steps; returns (policy, curve), curve the
     evaluations every eval_every steps and at the end (on_point(point) each).
     The loop is agent_node's and trainer_node's without the topics: Policy.step acts
@@ -115,7 +117,9 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
     demonstrations: Transition-like records given to an off-policy learner first
     (demo_fraction > 0: as demonstrations, else into the replay buffer). stochastic_eval:
     each point also has the sampled policy's rates (stochastic_success,
-    stochastic_collision; navigation only)."""
+    stochastic_collision; navigation only). probe(learner, policy) -> dict: more figures
+    for each point, e.g. the critic's estimate against the returns it estimates
+    (benchmarks/fetch_reach.py)."""
     on_policy, demonstrations = cfg.algorithm in ON_POLICY, list(demonstrations)
     if on_policy and demonstrations:
         raise ValueError(f'train: demonstrations need an off-policy learner, not '
@@ -140,7 +144,7 @@ def train(cfg: LearnerConfig, steps: int, obs_cfg: ObservationConfig = Observati
         learn(learner, policy, step, on_policy, publish_every, publish=evaluating)
         if evaluating:
             point = _evaluation_point(policy, step, learner, t0, eval_episodes, env,
-                                      stochastic_eval)
+                                      stochastic_eval, probe)
             curve.append(point)
             if on_point:
                 on_point(point)

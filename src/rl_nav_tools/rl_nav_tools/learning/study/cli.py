@@ -7,8 +7,10 @@
    resumes it), the best written to <out>/tuned/<algorithm>.yaml for
    `trainer_node --ros-args --params-file`.
 2. Every variant (each algorithm with the dense and the sparse reward; SAC, TD3 and DDPG
-   also with HER) trained with its algorithm's tuned parameters, for each seed, for a fixed
-   budget, evaluated on held-out seeds along the way (the final policy at the end).
+   also with HER) trained with its algorithm's tuned parameters, for each seed (a seed of
+   every variant first), for a fixed budget, evaluated on held-out seeds along the way
+   (the final policy at the end). Each finished run is kept in <out>/runs/, so running
+   again resumes there too (a kept run of other settings or parameters is an error).
 3. <out>/study.md (the table with a 95 % interval per cell, each algorithm's sensitivity
    to its hyper-parameters: final success over its search's trials, and the tuned
    parameters), <out>/study.json (every curve and trial), <out>/curves_<algorithm>.png
@@ -69,14 +71,54 @@ def _tune(job):
                 demonstrations=preset.get('demonstrations', 0))
 
 
+RUN_SETTINGS = ('steps', 'evals', 'eval_episodes', 'demonstrations', 'base')
+
+
+def run_path(out: pathlib.Path, variant, seed: int) -> pathlib.Path:
+    """Where a finished run is kept: <out>/runs/<algorithm>[_her]_<reward>_s<seed>.json."""
+    her = '_her' if variant.her else ''
+    return out / 'runs' / f'{variant.algorithm}{her}_{variant.reward}_s{seed}.json'
+
+
+def run_settings(preset: dict) -> dict:
+    """What a kept run must share with the study that would reuse it, as JSON holds it."""
+    return json.loads(json.dumps({k: preset.get(k) for k in RUN_SETTINGS}))
+
+
+def kept_run(path: pathlib.Path, settings: dict, tuned: dict):
+    """The curve and wall time of a finished run kept at path, None if there is none;
+    ValueError naming the file if it ran with other settings or parameters."""
+    if not path.exists():
+        return None
+    cell = json.loads(path.read_text())
+    if cell['settings'] != settings or cell['tuned'] != tuned:
+        raise ValueError(f'{path} holds a run of settings {cell["settings"]} and parameters '
+                         f'{cell["tuned"]}, not {settings} and {tuned}: remove it or choose '
+                         'another --out')
+    return cell['curve'], cell['took']
+
+
 def _run(job):
+    """One run (variant, seed), or the one kept from an earlier study in the same --out:
+    each is written whole when it finishes, so a study stopped part way resumes there."""
     from rl_nav_tools.learning.study.runs import run
-    variant, seed, preset, tuned = job
+    variant, seed, preset, tuned, out = job
+    settings, tuned = run_settings(preset), json.loads(json.dumps(tuned))
+    path = run_path(out, variant, seed)
+    kept = kept_run(path, settings, tuned)
+    if kept is not None:
+        return (variant, seed, *kept, True)
     every = max(preset['steps'] // preset['evals'], 1)
     t0 = time.monotonic()
     curve = run(variant, seed, preset['steps'], every, preset['eval_episodes'], tuned,
                 demonstrations=preset.get('demonstrations', 0))
-    return variant, seed, curve, time.monotonic() - t0
+    took = round(time.monotonic() - t0, 1)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix('.tmp')          # whole or not at all
+    tmp.write_text(json.dumps({'variant': variant.name, 'seed': seed, 'settings': settings,
+                               'tuned': tuned, 'curve': curve, 'took': took}, indent=1))
+    tmp.replace(path)
+    return variant, seed, curve, took, False
 
 
 def main(argv=None) -> int:
@@ -114,16 +156,23 @@ def main(argv=None) -> int:
             print(f"study: tuned {s['algorithm']}: {s['params']} (score {s['value']}, "
                   f"{s['trials']} trials, {s['pruned']} pruned)", flush=True)
         jobs = [(v, seed, preset, {k: x for k, x in tuned[v.algorithm].items()
-                                   if k != 'algorithm'})
-                for v in variants(preset['algorithms'], preset['rewards'])
-                for seed in range(preset['seeds'])]
+                                   if k != 'algorithm'}, out)
+                for seed in range(preset['seeds'])        # a seed of every variant first
+                for v in variants(preset['algorithms'], preset['rewards'])]
+        for variant, seed, _, params, _ in jobs:      # a clash fails before any run
+            try:
+                kept_run(run_path(out, variant, seed), run_settings(preset),
+                         json.loads(json.dumps(params)))
+            except ValueError as exc:
+                ap.error(str(exc))
         results, wall = {}, {}
-        for variant, seed, curve, took in pool.map(_run, jobs):
+        for variant, seed, curve, took, kept in pool.map(_run, jobs):
             results.setdefault(variant.name, []).append(curve)
             wall[f'{variant.name} seed {seed}'] = round(took, 1)
+            source = f', kept in {run_path(out, variant, seed)}' if kept else ''
             print(f"study: {variant.name} seed {seed}: final success "
                   f"{curve[-1]['success']:.2f}, collision {curve[-1]['collision']:.2f} "
-                  f'({took:.0f} s)', flush=True)
+                  f'({took:.0f} s{source})', flush=True)
     rows = summarize(results, preset['eval_episodes'])
     table = markdown(rows, preset['steps'])
     spread = sensitivity(searches)
