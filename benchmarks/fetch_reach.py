@@ -49,21 +49,23 @@ ZOO = {'buffer_size': 1_000_000, 'batch_size': 256, 'gamma': 0.95, 'learning_rat
        'learning_starts': 1000, 'hidden': (64, 64)}
 NOISE = 0.1
 PUBLISH_EVERY = 50
+CRITIC_EPISODES = 20        # held-out episodes of the critic's estimate (critic_probe)
 
 
 def cell_name(side: str, algorithm: str, her: bool, seed: int, raw: bool = False,
-              tuned: bool = False) -> str:
+              tuned: bool = False, raw_rewards: bool = False) -> str:
     return (f'{side}_{algorithm}_{"her" if her else "plain"}{"_raw" if raw else ""}'
-            f'{"_tuned" if tuned else ""}_s{seed}')
+            f'{"_rawrewards" if raw_rewards else ""}{"_tuned" if tuned else ""}_s{seed}')
 
 
 def run_ours(algorithm: str, her: bool, seed: int, steps: int, eval_every: int,
              episodes: int, raw: bool = False, tuned: dict | None = None,
              quiet: bool = False) -> list[dict]:
-    """The evaluation curve of one run; `tuned` replaces the zoo's settings it names."""
+    """The evaluation curve of one run; `tuned` replaces the zoo's settings it names. TD3
+    and DDPG points also hold the critic's estimate and the return (goal_task.critic_probe)."""
     from rl_nav_agent.training.learner import LearnerConfig
     from rl_nav_tools.learning.core_training import train
-    from rl_nav_tools.learning.goal_task import GoalTask
+    from rl_nav_tools.learning.goal_task import GoalTask, critic_probe
     if algorithm == 'ppo':      # its own rollouts and scaling; the zoo's discount and net
         cfg = LearnerConfig(algorithm='ppo', seed=seed, gamma=ZOO['gamma'],
                             hidden=ZOO['hidden'])
@@ -73,10 +75,12 @@ def run_ours(algorithm: str, her: bool, seed: int, steps: int, eval_every: int,
     _, curve = train(cfg, steps, env=GoalTask(seed=seed), seed=seed, noise=NOISE,
                      eval_every=eval_every, eval_episodes=episodes,
                      publish_every=PUBLISH_EVERY,
+                     probe=(critic_probe(cfg.gamma, CRITIC_EPISODES)
+                            if algorithm in ('td3', 'ddpg') else None),
                      on_point=None if quiet else lambda p: print(
                          f'  {p["steps"]:>6} steps: {p["success"]:.0%}', flush=True))
-    return [{'steps': p['steps'], 'success': p['success'], 'wall_s': p['wall_s']}
-            for p in curve]
+    kept = ('steps', 'success', 'wall_s', 'q_estimate', 'true_return')
+    return [{k: p[k] for k in kept if k in p} for p in curve]
 
 
 def sb3_success(model, normalizer, episodes: int) -> float:
@@ -97,14 +101,16 @@ def sb3_success(model, normalizer, episodes: int) -> float:
 
 
 def run_sb3(algorithm: str, her: bool, seed: int, steps: int, eval_every: int,
-            episodes: int, raw: bool = False) -> list[dict]:
+            episodes: int, raw: bool = False, raw_rewards: bool = False) -> list[dict]:
+    """The evaluation curve of one run; raw: VecNormalize off; raw_rewards: it scales
+    observations only, as ours does (rl_nav never scales rewards)."""
     import stable_baselines3 as sb3
     from stable_baselines3 import HerReplayBuffer
     from stable_baselines3.common.noise import NormalActionNoise
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
     from rl_nav_tools.learning.goal_task import make_env
     env = VecNormalize(DummyVecEnv([make_env]), gamma=ZOO['gamma'], norm_obs=not raw,
-                       norm_reward=not raw)
+                       norm_reward=not (raw or raw_rewards))
     env.seed(seed)
     kwargs = {k: ZOO[k] for k in ('buffer_size', 'batch_size', 'gamma', 'learning_rate',
                                   'learning_starts')}
@@ -138,21 +144,53 @@ def table(out: pathlib.Path) -> str:
     groups = {}
     for path in sorted(out.glob('ours_*.json')) + sorted(out.glob('sb3_*.json')):
         cell = json.loads(path.read_text())
-        groups.setdefault((cell['steps'], cell.get('raw', False), cell['side'],
-                           cell['algorithm'], cell['her'], 'tuned' in cell), []).append(cell)
-    lines = ['| budget (steps) | side | algorithm | HER | settings | observations | '
+        observations = 'raw' if cell.get('raw') else 'normalised'
+        if cell['side'] == 'sb3' and not cell.get('raw'):
+            observations += ', rewards raw' if cell.get('raw_rewards') else ', rewards scaled'
+        groups.setdefault((cell['steps'], observations, cell['side'], cell['algorithm'],
+                           cell['her'], 'tuned' in cell), []).append(cell)
+    lines = ['| budget (steps) | side | algorithm | HER | settings | scaling | '
              'final success per seed | mean | steps to 90 % per seed |',
              '| --- | --- | --- | --- | --- | --- | --- | --- | --- |']
-    for (budget, raw, side, algorithm, her, tuned), cells in sorted(groups.items()):
+    for (budget, observations, side, algorithm, her, tuned), cells in sorted(groups.items()):
         cells.sort(key=lambda c: c['seed'])
         finals = [c['curve'][-1]['success'] for c in cells]
         reach = [first_reaching(c['curve'], 0.9) for c in cells]
         lines.append(
             f'| {budget:,} | {side} | {algorithm} | {"yes" if her else "no"} | '
-            f'{"tuned" if tuned else "zoo"} | {"raw" if raw else "normalised"} | '
+            f'{"tuned" if tuned else "zoo"} | {observations} | '
             + ', '.join(f's{c["seed"]} {f:.0%}' for c, f in zip(cells, finals))
             + f' | {np.mean(finals):.0%} | '
             + ', '.join('not reached' if r is None else f'{r:,}' for r in reach) + ' |')
+    return '\n'.join(lines)
+
+
+def critic_table(out: pathlib.Path) -> str:
+    """Markdown: per (algorithm, HER) of rl_nav's TD3 and DDPG cells, each seed's critic
+    estimate against the return at every evaluation (goal_task.critic_probe), the final
+    policy's gap and the mean gap over all of them; empty if no cell holds the estimates."""
+    groups = {}
+    for path in sorted(out.glob('ours_*.json')):
+        cell = json.loads(path.read_text())
+        if 'q_estimate' in cell['curve'][-1] and not cell.get('raw') and \
+                'tuned' not in cell:
+            groups.setdefault((cell['algorithm'], cell['her']), []).append(cell)
+    if not groups:
+        return ''
+    lines = ['| algorithm | HER | Q(s0, a0) / discounted return per evaluation, per seed | '
+             'final policy: Q - return per seed | mean Q - return, all points |',
+             '| --- | --- | --- | --- | --- |']
+    for (algorithm, her), cells in sorted(groups.items()):
+        cells.sort(key=lambda c: c['seed'])
+        gaps = [p['q_estimate'] - p['true_return'] for c in cells for p in c['curve']]
+        seeds = '; '.join(f's{c["seed"]} ' + ', '.join(
+            f'{p["q_estimate"]:.1f} / {p["true_return"]:.1f}' for p in c['curve'])
+            for c in cells)
+        last = [(c['seed'], c['curve'][-1]) for c in cells]
+        final = ', '.join(f's{seed} {p["q_estimate"] - p["true_return"]:+.2f}'
+                          for seed, p in last)
+        lines.append(f'| {algorithm} | {"yes" if her else "no"} | {seeds} | {final} | '
+                     f'{np.mean(gaps):+.2f} |')
     return '\n'.join(lines)
 
 
@@ -171,6 +209,9 @@ def main(argv=None):
     p.add_argument('--raw-observations', action='store_true',
                    help='no running normalisation (ours: normalize_observations false; SB3: '
                         'VecNormalize off), to measure what it does')
+    p.add_argument('--raw-rewards', action='store_true',
+                   help="SB3's VecNormalize scales observations but not rewards, as ours does "
+                        '(rl_nav never scales rewards): what reward scaling does to SB3')
     p.add_argument('--rerun', action='store_true', help='run cells that exist again')
     p.add_argument('--table-only', action='store_true')
     args = p.parse_args(argv)
@@ -190,8 +231,10 @@ def main(argv=None):
             for side, algorithm, her in itertools.product(sides, algorithms, hers):
                 if algorithm == 'ppo' and (her or side == 'sb3'):
                     continue                 # HER is off-policy; SB3 checks off-policy ones
+                raw_rewards = args.raw_rewards and side == 'sb3'
                 path = args.out / (cell_name(side, algorithm, her, seed,
-                                             args.raw_observations) + '.json')
+                                             args.raw_observations,
+                                             raw_rewards=raw_rewards) + '.json')
                 if path.exists() and not args.rerun:
                     kept = json.loads(path.read_text())
                     if (kept['steps'], kept['episodes']) != (args.steps, args.episodes):
@@ -200,14 +243,21 @@ def main(argv=None):
                                 f'{args.episodes}: --rerun, or another --out')
                     continue
                 print(f'{path.stem}:', flush=True)
-                run = run_ours if side == 'ours' else run_sb3
-                curve = run(algorithm, her, seed, args.steps, args.eval_every, args.episodes,
-                            args.raw_observations)
+                if side == 'ours':
+                    curve = run_ours(algorithm, her, seed, args.steps, args.eval_every,
+                                     args.episodes, args.raw_observations)
+                else:
+                    curve = run_sb3(algorithm, her, seed, args.steps, args.eval_every,
+                                    args.episodes, args.raw_observations, raw_rewards)
                 cell = {'side': side, 'algorithm': algorithm, 'her': her, 'seed': seed,
-                        'raw': args.raw_observations,
+                        'raw': args.raw_observations, 'raw_rewards': raw_rewards,
                         'steps': args.steps, 'episodes': args.episodes, 'curve': curve}
                 write_cell(path, cell)
     print(table(args.out))
+    critics = critic_table(args.out)
+    if critics:
+        print('\nThe critic against the returns (TD3 and DDPG; goal_task.critic_probe):\n'
+              + critics)
 
 
 def write_cell(path: pathlib.Path, cell: dict):

@@ -9,7 +9,8 @@ import pytest
 from rl_nav_agent.core.policy import Policy
 from rl_nav_agent.training.learner import HER_K, LearnerConfig, make_learner
 from rl_nav_tools.learning.core_training import train
-from rl_nav_tools.learning.goal_task import KEYS, GoalTask
+from rl_nav_common.episodes import eval_seeds
+from rl_nav_tools.learning.goal_task import KEYS, GoalTask, critic_probe
 
 ZOO = dict(batch_size=256, gamma=0.95, learning_rate=1e-3, hidden=(64, 64), n_step=1)
 
@@ -68,6 +69,30 @@ def test_a_few_hundred_steps_of_sac_with_her_update_and_evaluate(task):
     assert point['steps'] == 300 and point['updates'] == 201
     assert point['success'] in (0.0, 1 / 3, 2 / 3, 1.0)
     assert policy.version >= 1 and policy.mean is not None     # scaled as it learned
+
+
+def test_the_critic_probe_sets_the_first_steps_q_against_the_return_that_follows(task):
+    """goal_task.critic_probe (the overestimation figures of benchmarks/fetch_reach.py): the
+    first critic's Q of the policy's first step on held-out seeds, and the discounted
+    return of those episodes, here recomputed by hand."""
+    cfg = LearnerConfig(algorithm='ddpg', her=True, learning_starts=100,
+                        normalize_observations=True, **ZOO)
+    probe = critic_probe(cfg.gamma, episodes=2)
+    policy, curve = train(cfg, 200, env=GoalTask(seed=2), seed=2, eval_episodes=2,
+                          publish_every=50, probe=probe)
+    point = curve[-1]
+    assert np.isfinite(point['q_estimate'])
+    returns = []
+    for seed in eval_seeds(2):
+        obs, done, ret, discount = task.reset(seed), False, 0.0, 1.0
+        while not done:
+            obs, reward, term, trunc, _ = task.step(policy.act(obs, deterministic=True)[0])
+            ret += discount * reward
+            discount *= cfg.gamma
+            done = term or trunc
+        returns.append(ret)
+    assert point['true_return'] == pytest.approx(np.mean(returns), abs=1e-3)
+    assert -(1 - cfg.gamma ** 50) / (1 - cfg.gamma) - 1e-6 <= point['true_return'] <= 0.0
 
 
 def test_sac_with_her_learns_to_reach_at_the_zoos_settings():

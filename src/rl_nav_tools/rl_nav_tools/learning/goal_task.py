@@ -138,3 +138,33 @@ class GoalTask:
             successes += success
         env.env.close()
         return {'success': successes / episodes}
+
+
+def critic_probe(gamma: float, episodes: int = 20, env_id: str = FETCH_REACH):
+    """A probe for core_training.train (TD3 and DDPG): at each evaluation, the first
+    critic's estimate Q(s0, a0) of the deterministic policy's first step (the critic the
+    actor climbs) against the discounted return the episode then gets, averaged over the
+    first `episodes` held-out seeds (benchmarks/fetch_reach.py). A FetchReach episode is 50
+    steps and its return is cut there, where the critic bootstraps on: at gamma 0.95 the cut
+    is worth at most 0.95^50 x 20 = 1.5 of the return. How far the estimate lies above
+    the return is the overestimation the course ascribes to DDPG, which TD3's twin critics
+    correct (Fujimoto et al. 2018)."""
+    import torch
+
+    def probe(learner, policy) -> dict:
+        task, firsts, returns = GoalTask(env_id), [], []
+        for seed in eval_seeds(episodes):
+            obs, done, ret, discount = task.reset(seed), False, 0.0, 1.0
+            firsts.append(obs)
+            while not done:
+                obs, reward, term, trunc, _ = task.step(policy.act(obs, deterministic=True)[0])
+                ret, discount, done = ret + discount * reward, discount * gamma, term or trunc
+            returns.append(ret)
+        task.env.close()
+        states = torch.as_tensor(np.array(firsts))
+        batch = learner.scaled({'obs': states.clone(), 'next_obs': states.clone()})
+        with torch.no_grad():
+            q = learner.algo.q(batch['obs'], learner.algo.actor(batch['obs']))[0]
+        return {'q_estimate': round(float(q.mean()), 3),
+                'true_return': round(float(np.mean(returns)), 3)}
+    return probe
