@@ -65,3 +65,12 @@ def test_tiny_study_tunes_runs_every_variant_and_writes_loadable_parameters(tmp_
         '--preset', 'tiny', '--out', str(out), '--algorithms', 'sac'])
     assert clash.wait(timeout=400) != 0
     assert 'sac_dense_s0.json holds a run of settings' in clash.output()
+    # the searches alone (their sensitivity and tuned files), resumed, without a run
+    only = RosProcess('rl_nav_tools', 'study', args=[
+        '--preset', 'tiny', '--out', str(out), '--searches-only'])
+    assert only.wait(timeout=400) == 0, only.output()[-3000:]
+    assert 'seed 0: final success' not in only.output()          # no run
+    searched = json.loads((out / 'searches.json').read_text())
+    assert [s['algorithm'] for s in searched['searches']] == ['sac', 'ppo']
+    assert all(s['trials'] == 2 for s in searched['searches'])
+    assert '## Sensitivity' in (out / 'searches.md').read_text()

@@ -121,9 +121,43 @@ def _run(job):
     return variant, seed, curve, took, False
 
 
+def _sensitivity_section(preset: dict, searches: list, tuned: dict, out: pathlib.Path) -> str:
+    """Markdown of each algorithm's sensitivity and tuned parameters; sensitivity.png."""
+    from rl_nav_tools.learning.study.report import (
+        plot_sensitivity, sensitivity, sensitivity_markdown)
+    spread = sensitivity(searches)
+    plot_sensitivity(spread, out / 'sensitivity.png',
+                     f"final success over each search's trials ({preset['search_steps']:,} "
+                     'steps each)')
+    tuned_md = '\n'.join(f'- {a}: `{json.dumps(p)}` (`tuned/{a}.yaml`)'
+                         for a, p in tuned.items())
+    return (f"## Sensitivity to the hyper-parameters ({preset['search_steps']:,} "
+            f"steps a trial, {preset['eval_episodes']} held-out episodes)\n\n"
+            + sensitivity_markdown(spread) + '\n## Tuned parameters\n\n' + tuned_md + '\n')
+
+
+def _searches_report(out: pathlib.Path, name: str, preset: dict, searches: list,
+                     tuned: dict, t0: float) -> int:
+    """--searches-only: searches.md and searches.json, the sensitivity plot."""
+    from rl_nav_tools.learning.study.report import sensitivity
+    section = _sensitivity_section(preset, searches, tuned, out)
+    ran = time.monotonic() - t0
+    (out / 'searches.md').write_text(
+        f'# Searches ({name}: {preset["trials"]} trials of {preset["search_steps"]:,} steps '
+        f'per algorithm; {ran / 60:.1f} min this time)\n\n' + section)
+    (out / 'searches.json').write_text(json.dumps(
+        {'preset': name, 'settings': preset, 'searches': searches,
+         'sensitivity': sensitivity(searches), 'tuned': tuned, 'ran_s': round(ran, 1)},
+        indent=1))
+    print(section)
+    print(f'study: searches {ran / 60:.1f} min; {out}/searches.md, {out}/searches.json, '
+          f'{out}/sensitivity.png, {out}/tuned/*.yaml')
+    return 0
+
+
 def main(argv=None) -> int:
     from rl_nav_tools.learning.study.report import (
-        markdown, plot_curves, plot_sensitivity, sensitivity, sensitivity_markdown, summarize)
+        markdown, plot_curves, sensitivity, summarize)
     from rl_nav_tools.learning.study.runs import BASE, variants
     from rl_nav_tools.learning.study.search import write_params_yaml
 
@@ -132,6 +166,9 @@ def main(argv=None) -> int:
     ap.add_argument('--out', default='runs/study')
     ap.add_argument('--workers', type=int, default=2)
     ap.add_argument('--algorithms', default='', help='comma-separated subset')
+    ap.add_argument('--searches-only', action='store_true',
+                    help='run (or resume) the searches only: the tuned files, the '
+                         'sensitivity table and plot, no runs (searches.md)')
     args = ap.parse_args(sys.argv[1:] if argv is None else argv)
     preset = dict(PRESETS[args.preset])
     if args.algorithms:
@@ -155,6 +192,8 @@ def main(argv=None) -> int:
                 {**BASE, **preset['base'], **s['params']})
             print(f"study: tuned {s['algorithm']}: {s['params']} (score {s['value']}, "
                   f"{s['trials']} trials, {s['pruned']} pruned)", flush=True)
+        if args.searches_only:
+            return _searches_report(out, args.preset, preset, searches, tuned, t0)
         jobs = [(v, seed, preset, {k: x for k, x in tuned[v.algorithm].items()
                                    if k != 'algorithm'}, out)
                 for seed in range(preset['seeds'])        # a seed of every variant first
@@ -175,30 +214,23 @@ def main(argv=None) -> int:
                   f'({took:.0f} s{source})', flush=True)
     rows = summarize(results, preset['eval_episodes'])
     table = markdown(rows, preset['steps'])
-    spread = sensitivity(searches)
-    plot_sensitivity(spread, out / 'sensitivity.png',
-                     f"final success over each search's trials ({preset['search_steps']:,} "
-                     'steps each)')
+    section = _sensitivity_section(preset, searches, tuned, out)
     for algorithm in preset['algorithms']:
         mine = {n: c for n, c in results.items() if n.split(' ')[0].split('+')[0] == algorithm}
         plot_curves(mine, out / f'curves_{algorithm}.png',
                     f'{algorithm}: held-out success, {preset["seeds"]} seed(s)')
-    tuned_md = '\n'.join(f'- {a}: `{json.dumps(p)}` (`tuned/{a}.yaml`)'
-                         for a, p in tuned.items())
     ran = time.monotonic() - t0
     (out / 'study.md').write_text(
         f"# Study ({args.preset}: {preset['steps']:,} steps, {preset['seeds']} seed(s), "
         f"{preset['eval_episodes']} held-out episodes per evaluation; {ran / 60:.1f} min)\n\n"
-        + table + f"\n## Sensitivity to the hyper-parameters ({preset['search_steps']:,} "
-        f"steps a trial, {preset['eval_episodes']} held-out episodes)\n\n"
-        + sensitivity_markdown(spread) + '\n## Tuned parameters\n\n' + tuned_md + '\n')
+        + table + '\n' + section)
     (out / 'study.json').write_text(json.dumps(
         {'preset': args.preset, 'settings': preset, 'rows': rows, 'searches': searches,
-         'sensitivity': spread,
+         'sensitivity': sensitivity(searches),
          'tuned': tuned, 'curves': results, 'wall_s': wall, 'ran_s': round(ran, 1)},
         indent=1))
     print(table)
-    print(sensitivity_markdown(spread))
+    print(section)
     print(f'study: {ran / 60:.1f} min; {out}/study.md, {out}/study.json, '
           f'{out}/curves_*.png, {out}/sensitivity.png, {out}/tuned/*.yaml')
     return 0
