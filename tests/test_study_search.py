@@ -1,11 +1,12 @@
-"""make study's pieces that need no ROS process: the search's sampler settings and the
-sparse variants' reward."""
+"""make study's pieces that need no ROS process: the search's sampler settings, its pruning
+and the sparse variants' reward."""
 
 import optuna
 
 from rl_nav_agent.nodes.trainer_params import PARAMS
 from rl_nav_common.param_table import defaults
-from rl_nav_tools.learning.study.search import sampler_settings, space
+from rl_nav_tools.learning.study import search
+from rl_nav_tools.learning.study.search import sampler_settings, space, tune
 
 
 def first_points(algorithm: str, trials: int) -> list[dict]:
@@ -35,6 +36,28 @@ def test_short_searches_still_get_tpe_trials():
     assert sampler_settings('sac', 1)['n_startup_trials'] == 1
     assert sampler_settings('sac', 20)['n_startup_trials'] == 10   # Optuna's default
     assert sampler_settings('sac', 4, seed=1)['seed'] == sampler_settings('sac', 4)['seed'] + 1
+
+
+def test_a_trial_is_pruned_halfway_at_most_never_at_its_final_evaluation(
+        tmp_path, monkeypatch):
+    """The search's training runs replaced by a table of curves (the unit under test is
+    the pruning): a trial behind the median halfway is stopped there, and one behind it
+    only at its final evaluation keeps its result (it was pruned there until 2026-12-22,
+    its finished result dropped from the sensitivity table)."""
+    curves = iter([(0.6, 0.8), (0.6, 0.9), (0.7, 0.1), (0.1, 0.9)])     # halfway, final
+
+    def fake_run(variant, seed, steps, every, episodes, tuned, on_point, demonstrations):
+        points = [{'steps': every * (i + 1), 'success': s, 'collision': 0.0}
+                  for i, s in enumerate(next(curves))]
+        for point in points:
+            on_point(point)
+        return points
+    monkeypatch.setattr(search, 'run', fake_run)
+    result = tune('sac', tmp_path / 'sac.db', trials=4, steps=10, evals=2, eval_episodes=5)
+    states = [(t['state'], t['success'], t.get('last_steps')) for t in result['trial_results']]
+    assert states == [('COMPLETE', 0.8, 10), ('COMPLETE', 0.9, 10), ('COMPLETE', 0.1, 10),
+                      ('PRUNED', None, 5)]
+    assert result['trial_results'][3]['last_success'] == 0.1
 
 
 def test_sparse_variants_penalise_a_collision_more_than_never_arriving():

@@ -34,15 +34,18 @@ def test_sensitivity_spans_the_completed_trials_and_counts_the_pruned(tmp_path):
     searches = [
         {'algorithm': 'ddpg', 'trial_results': [
             {'state': 'COMPLETE', 'success': 0.1}, {'state': 'COMPLETE', 'success': 0.9},
-            {'state': 'PRUNED', 'success': None}, {'state': 'COMPLETE', 'success': 0.4}]},
+            {'state': 'PRUNED', 'success': None, 'last_steps': 10_000, 'last_score': 0.47},
+            {'state': 'COMPLETE', 'success': 0.4}]},
         {'algorithm': 'ppo', 'trial_results': [{'state': 'PRUNED', 'success': None}]}]
     rows = sensitivity(searches)
     assert rows[0]['trials'] == 4 and rows[0]['completed'] == 3
     assert (rows[0]['min'], rows[0]['median'], rows[0]['max']) == (0.1, 0.4, 0.9)
     assert rows[1]['completed'] == 0 and rows[1]['median'] is None
+    assert rows[0]['pruned'] == [(10_000, 0.47)] and rows[1]['pruned'] == [(None, None)]
     table = sensitivity_markdown(rows)
-    assert '| ddpg | 4 (3) | 10 % | 40 % | 90 % | 80 points |' in table
-    assert '| ppo | 1 (0) | - |' in table
+    assert ('| ddpg | 4 (3) | 10 % | 40 % | 90 % | 80 points | score 0.47 at 10,000 steps |'
+            in table)
+    assert '| ppo | 1 (0) | - | - | - | - | stopped before reporting |' in table
     plot_sensitivity(rows, tmp_path / 's.png', 'trials')
     assert (tmp_path / 's.png').stat().st_size > 5_000
     assert np.isfinite(rows[0]['median'])

@@ -89,29 +89,41 @@ def plot_curves(results: dict, path: pathlib.Path, title: str):
 
 
 def sensitivity(searches: list[dict]) -> list[dict]:
-    """Per algorithm, the final held-out success of every completed trial of its search
-    (pruned trials stopped before their end and have none: counted, not included)."""
+    """Per algorithm, the final held-out success of every completed trial of its search;
+    pruned trials stopped before their end and have none: each is listed in `pruned` by
+    where it last reported (steps, score = success - 0.5 x collision), not in the spread."""
     rows = []
     for s in searches:
         finals = [t['success'] for t in s['trial_results'] if t['state'] == 'COMPLETE']
+        pruned = [(t.get('last_steps'), t.get('last_score')) for t in s['trial_results']
+                  if t['state'] == 'PRUNED']
         rows.append({'algorithm': s['algorithm'], 'trials': len(s['trial_results']),
-                     'completed': len(finals), 'finals': finals,
+                     'completed': len(finals), 'finals': finals, 'pruned': pruned,
                      'min': min(finals) if finals else None,
                      'median': float(np.median(finals)) if finals else None,
                      'max': max(finals) if finals else None})
     return rows
 
 
+def _pruned_cell(pruned) -> str:
+    """'score 0.47 at 10,000 steps; ...' for the pruned trials, '-' for none."""
+    return '; '.join('stopped before reporting' if steps is None else
+                     f'score {score:.2f} at {steps:,} steps' for steps, score in pruned) or '-'
+
+
 def sensitivity_markdown(rows: list[dict]) -> str:
-    lines = ['| algorithm | trials (completed) | final success: min | median | max | spread |',
-             '|---|---:|---:|---:|---:|---:|']
+    lines = ['| algorithm | trials (completed) | final success: min | median | max | spread | '
+             'pruned trials: where they stood |',
+             '|---|---:|---:|---:|---:|---:|---|']
     for r in rows:
+        pruned = _pruned_cell(r.get('pruned', ()))
         if not r['finals']:
-            lines.append(f"| {r['algorithm']} | {r['trials']} (0) | - | - | - | - |")
+            lines.append(f"| {r['algorithm']} | {r['trials']} (0) | - | - | - | - | {pruned} |")
             continue
         lines.append(f"| {r['algorithm']} | {r['trials']} ({r['completed']}) | "
                      f"{100 * r['min']:.0f} % | {100 * r['median']:.0f} % | "
-                     f"{100 * r['max']:.0f} % | {100 * (r['max'] - r['min']):.0f} points |")
+                     f"{100 * r['max']:.0f} % | {100 * (r['max'] - r['min']):.0f} points | "
+                     f'{pruned} |')
     return '\n'.join(lines) + '\n'
 
 

@@ -47,7 +47,8 @@ def tune(algorithm: str, storage: pathlib.Path, trials: int, steps: int, evals: 
          demonstrations: int = 0) -> dict:
     """Run (or resume) the search of one algorithm; returns the best trial's parameters
     and value (final held-out success, collisions as a tie-break) and every trial's state,
-    parameters and final success and collision (None for a pruned trial)."""
+    parameters and final success and collision (None for a pruned trial), and where it last
+    reported (last_report: for a pruned trial, how it stood when it was stopped)."""
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
@@ -64,7 +65,10 @@ def tune(algorithm: str, storage: pathlib.Path, trials: int, steps: int, evals: 
 
         def report(point):
             trial.report(point['success'] - 0.5 * point['collision'], point['steps'])
-            if trial.should_prune():
+            trial.set_user_attr('last_success', point['success'])
+            # the final evaluation is the trial's result: never pruned (until 2026-12-22 a
+            # trial below the median there was, and its finished result dropped)
+            if point['steps'] < steps and trial.should_prune():
                 raise optuna.TrialPruned()
         final = run(Variant(algorithm), seed, steps, every, eval_episodes, tuned,
                     on_point=report, demonstrations=demonstrations)[-1]
@@ -81,8 +85,20 @@ def tune(algorithm: str, storage: pathlib.Path, trials: int, steps: int, evals: 
                            if t.state == optuna.trial.TrialState.PRUNED]),
             'trial_results': [{'number': t.number, 'state': t.state.name, 'params': t.params,
                                'success': t.user_attrs.get('success'),
-                               'collision': t.user_attrs.get('collision')}
+                               'collision': t.user_attrs.get('collision'),
+                               **last_report(t)}
                               for t in study.trials if t.state.is_finished()]}
+
+
+def last_report(trial) -> dict:
+    """Where a trial last reported: its steps, score (success - 0.5 x collision) and
+    held-out success then (None where the trial predates the record); {} if it never
+    did."""
+    if not trial.intermediate_values:
+        return {}
+    steps = max(trial.intermediate_values)
+    return {'last_steps': steps, 'last_score': trial.intermediate_values[steps],
+            'last_success': trial.user_attrs.get('last_success')}
 
 
 def write_params_yaml(path: pathlib.Path, algorithm: str, tuned: dict) -> dict:
