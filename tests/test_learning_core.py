@@ -85,11 +85,12 @@ def test_her_reaches_sparse_reward_goals_that_sac_alone_does_not():
     """The sparse reward of the HER study (0 at the goal, -1 a step, a collision penalty of
     100: with 10, crashing early beats wandering and neither run reaches a goal), one-step
     returns as in the HER paper: at 10,000 seeded steps SAC with HER (future, k = 4)
-    reaches 12 % held-out success, SAC alone 4 % (at 15,000: 24 % against 0 %; at 20,000:
-    36 % against 0 %; with the full-circle sectors it was measured with, HER_FOV).
-    (Measured too: at 30,000 steps 8 % against 0 %, so HER's policy is far from stable;
-    with 5-step returns SAC alone reaches 36 % and HER 28 % at 30,000 steps:
-    docs/EXPERIMENTS.md.) The two runs go to two processes."""
+    reaches 14 % held-out success, SAC alone 4 % (2026-12-23, since no copy aims at a goal
+    reached where its step starts, core/her.py; 12 % before). (Measured before that change:
+    at 15,000 steps 24 % against 0 %, at 20,000 36 % against 0 %, at 30,000 8 % against 0 %,
+    so HER's policy was far from stable; with 5-step returns SAC alone reached 36 % and HER
+    28 % at 30,000 steps: docs/EXPERIMENTS.md; all with the full-circle sectors, HER_FOV.)
+    The two runs go to two processes."""
     with two_processes() as pool:
         with_her, without = pool.map(her_final_success, [True, False])
     assert with_her >= HER_FLOOR and without < HER_FLOOR, (with_her, without)

@@ -72,5 +72,8 @@ def test_sparse_variants_penalise_a_collision_more_than_never_arriving():
     assert sparse.collision_penalty == SPARSE_COLLISION_PENALTY and sparse.reward == 'sparse'
     assert sparse.reward_layout.endswith('c100s0.01')
     assert SPARSE_COLLISION_PENALTY >= 1.0 / (1.0 - defaults(PARAMS)['gamma']) - 1e-6
-    assert trainer_params(Variant('sac', True, 'sparse'))['n_step'] == 1
-    assert trainer_params(Variant('sac', False, 'dense'))['n_step'] == defaults(PARAMS)['n_step']
+    # HER keeps the run's n-step returns, as trainer_node does (its copies are one-step)
+    for her in (True, False):
+        assert trainer_params(Variant('sac', her, 'dense'))['n_step'] == \
+            defaults(PARAMS)['n_step']
+        assert trainer_params(Variant('td3', her, 'sparse'), {'n_step': 3})['n_step'] == 3

@@ -67,7 +67,7 @@ def test_a_collision_stays_terminal_whatever_the_goal():
 def test_future_strategy_relabels_k_times_toward_later_positions_at_the_episode_end():
     her = HindsightRelabeller(3, seed=1)
     goal = (4.0, 0.0)
-    poses = [(0.1 * t, 0.0, 0.0) for t in range(6)]
+    poses = [(0.4 * t, 0.0, 0.0) for t in range(6)]     # steps beyond the tolerance
     out = []
     for t in range(5):
         ends = t == 4
@@ -87,6 +87,30 @@ def test_future_strategy_relabels_k_times_toward_later_positions_at_the_episode_
     her.add('robot_0', 8, step_toward(goal, poses[0], poses[1], SPARSE), False)
     assert len(her.add('robot_0', 9, step_toward(goal, poses[0], poses[1], SPARSE),
                        False)) == 3
+
+
+def test_no_copy_aims_at_a_goal_already_reached_where_the_step_starts():
+    """A robot that stands still (or creeps) reaches every later position of its episode at
+    once: copies toward those would show states the task never shows (its episode ends at the
+    goal), every action rewarded as reaching it. Such drawn goals give no copy, and are
+    counted; the rest are relabelled as before."""
+    her = HindsightRelabeller(4, seed=2)
+    goal = (4.0, 0.0)
+    still = [(1.0, 1.0, 0.1 * t) for t in range(11)]           # turning on the spot
+    for t in range(10):
+        got = her.add('robot_0', 1, step_toward(goal, still[t], still[t + 1]), t == 9)
+    assert got == [] and her.relabelled == 0 and her.already_reached == 40
+    # a creeping robot, 0.13 m a step: goals within 0.3 m of a step's start give no copy
+    creep = [(0.13 * t, 0.0, 0.0) for t in range(21)]
+    out = []
+    for t in range(20):
+        out += her.add('robot_0', 2, step_toward(goal, creep[t], creep[t + 1]), t == 19)
+    assert len(out) + her.already_reached - 40 == 20 * 4
+    assert 0 < len(out) < 20 * 4 and her.relabelled == len(out)
+    for obs, _, reward, _, terminated in out:
+        distance = obs[OBS.sectors] * OBS.max_goal_distance
+        assert distance > TaskConfig().goal_tolerance
+        assert terminated == (reward > 5)           # reached by the step: +10
 
 
 def test_the_relabeller_checks_itself_against_the_agents_transitions():
@@ -120,7 +144,7 @@ def test_the_relabeller_checks_itself_against_the_agents_transitions():
 def test_an_off_policy_learner_stores_k_relabelled_copies_per_transition():
     cfg = LearnerConfig(algorithm='sac', hidden=(8,), her=True, n_step=1)
     learner = make_learner(cfg, OBS.dim, 2)
-    goal, poses = (4.0, 0.0), [(0.1 * t, 0.0, 0.0) for t in range(11)]
+    goal, poses = (6.0, 0.0), [(0.4 * t, 0.0, 0.0) for t in range(11)]
     layouts = (OBS.layout, SPARSE.reward_layout)
     for t in range(10):
         s = step_toward(goal, poses[t], poses[t + 1], SPARSE)

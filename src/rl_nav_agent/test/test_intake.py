@@ -234,14 +234,15 @@ def test_her_relabels_with_the_layouts_a_transition_carries_and_says_when_it_can
     core.start()
 
     def agent_step(seq, reward_layout, reward_delta=0.0, ends=False):
-        # a robot 1 m further from the goal after each step: goal features as the agent
-        # computes them, reward as the task gives (plus reward_delta)
+        # a robot 0.4 m nearer the goal after each step (beyond the goal tolerance, so every
+        # drawn goal gives a copy): goal features as the agent computes them, reward as the
+        # task gives (plus reward_delta)
         from rl_nav_agent.core.observation import goal_features
-        pose, nxt, goal = (0.0, 0.0, 0.0), (0.1, 0.0, 0.0), (2.0, 0.0)
+        pose, nxt, goal = (0.0, 0.0, 0.0), (0.4, 0.0, 0.0), (2.0, 0.0)
         obs = np.zeros(obs_cfg.dim, np.float32)
         obs[4:7] = goal_features(pose, goal, obs_cfg)
         t = transition(seq, obs_dim=obs_cfg.dim, layout=obs_cfg.layout,
-                       reward=0.1 - task.step_cost + reward_delta)
+                       reward=0.4 - task.step_cost + reward_delta)
         t.observation, t.episode_id, t.truncated = obs, seq // 2, ends
         t.pose, t.next_pose, t.goal, t.reward_layout = pose, nxt, goal, reward_layout
         return t

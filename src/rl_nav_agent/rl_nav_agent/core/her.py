@@ -12,6 +12,14 @@ relabelled transition terminates when it reaches its goal, and a collision stays
 collision, terminal, whatever the goal. A truncated step is not truncated for a relabelled
 goal (the agent's time limit is not part of the relabelled task).
 
+A drawn goal that lies within goal_tolerance of where the step starts gives no copy (counted
+in `already_reached`): the agent never sees such a state, since its episode ends when it
+reaches its goal, and any action there is rewarded as reaching it. A slow robot's future
+positions mostly lie that close; kept, such copies made up to 61 % of the replay buffer
+with the +10 goal reward, and TD3 learned to stop and turn on the spot everywhere (0 %
+success, 0 % collisions: docs/EXPERIMENTS.md). A goal environment whose episodes do not end
+at the goal (FetchReach) keeps every copy.
+
 The recomputation is checked on the original goal, at the first and the last step of each
 episode (the last is where goal reward and collision penalty show): the goal features and
 the reward it gives must equal what the agent sent, else the layouts do not describe what
@@ -118,14 +126,21 @@ class NavigationGoals:
 
     check = staticmethod(agrees)
 
+    @staticmethod
+    def already_reached(step: HerStep, future: HerStep) -> bool:
+        """Whether where `future` ended lies within the goal tolerance of the step's start:
+        a state the task never shows (no copy)."""
+        return distance(step.pose, future.next_pose) <= step.task.goal_tolerance
+
 
 class HindsightRelabeller:
     """Collects each publisher's current episode; returns its relabelled transitions when
     it ends (a terminated or truncated step, or a step of a newer episode). `goals` is what
     a transition's hindsight record means and how a copy is relabelled (NavigationGoals, or
     rl_nav_tools/learning/goal_task.py's for a gymnasium goal environment): its step(),
-    relabel(step, future) and check(step) (None, or what the original goal's recomputation
-    finds different from what was sent)."""
+    relabel(step, future), check(step) (None, or what the original goal's recomputation
+    finds different from what was sent) and already_reached(step, future) (True: no copy
+    toward that goal)."""
 
     def __init__(self, k: int, seed: int = 0, max_episode_steps: int = 10_000, goals=None):
         self.k = k
@@ -136,6 +151,7 @@ class HindsightRelabeller:
         self.mismatches = 0
         self.first_mismatch = None
         self.relabelled = 0
+        self.already_reached = 0        # drawn goals that gave no copy (already_reached)
         self.unlabelled = 0             # transitions without usable layouts: kept, not relabelled
         self.first_unlabelled = None    # why, for the first of them
 
@@ -179,6 +195,9 @@ class HindsightRelabeller:
         n, out = len(steps), []
         for t, step in enumerate(steps):
             for future in self.rng.integers(t, n, size=self.k):
-                out.append(self.goals.relabel(step, steps[future]))
+                if self.goals.already_reached(step, steps[future]):
+                    self.already_reached += 1
+                else:
+                    out.append(self.goals.relabel(step, steps[future]))
         self.relabelled += len(out)
         return out

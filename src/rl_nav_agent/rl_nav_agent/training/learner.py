@@ -337,14 +337,16 @@ class OffPolicyLearner(LearnerBase):
         return self.scaled({key: torch.cat([online[key], demos[key]]) for key in online})
 
     def scaled(self, batch: dict) -> dict:
-        """The batch's observations by the running statistics (normalize_observations)."""
+        """The batch's observations ('obs', and 'next_obs' where it has them) by the running
+        statistics (normalize_observations)."""
         rms = self.obs_rms
         if rms is None:
             return batch
         mean = torch.as_tensor(rms.mean, dtype=torch.float32)
         std = torch.as_tensor(np.sqrt(rms.var + 1e-8), dtype=torch.float32)
         for key in ('obs', 'next_obs'):
-            batch[key] = ((batch[key] - mean) / std).clamp(-rms.clip, rms.clip)
+            if key in batch:
+                batch[key] = ((batch[key] - mean) / std).clamp(-rms.clip, rms.clip)
         return batch
 
     def updates_due(self) -> int:

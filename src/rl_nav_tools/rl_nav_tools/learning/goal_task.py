@@ -73,6 +73,12 @@ class EnvironmentGoals:
         # the environment's own termination stands (a time limit, never the goal, in Fetch)
         return obs, step.act, self.reward(step, goal), nxt, step.terminated
 
+    @staticmethod
+    def already_reached(step: GoalStep, future: GoalStep) -> bool:
+        """Never: a goal environment's episode goes on at its goal (FetchReach's ends at its
+        time limit), so a copy toward a goal reached from the start is a state it shows."""
+        return False
+
     def check(self, step: GoalStep):
         recomputed = self.reward(step, step.obs[self.goal])
         if not np.isclose(recomputed, step.reward, atol=1e-6):
@@ -124,18 +130,23 @@ class GoalTask:
     def hindsight_record(self) -> tuple:
         return self._record
 
+    def rollout(self, policy, seed: int, gamma: float = 1.0) -> tuple:
+        """One episode of the policy's mean action from reset seed `seed`: (first
+        observation, return discounted by gamma, is_success at the last step)."""
+        obs = first = self.reset(seed)
+        done, ret, discount, success = False, 0.0, 1.0, False
+        while not done:
+            obs, reward, term, trunc, success = self.step(
+                policy.act(obs, deterministic=True)[0])
+            ret, discount, done = ret + discount * reward, discount * gamma, term or trunc
+        return first, ret, success
+
     def evaluate(self, policy, episodes: int) -> dict:
         """The policy's mean action on the first `episodes` held-out seeds, in an
         environment of its own: success is is_success at an episode's last step, as
         stable-baselines3's evaluation counts it."""
         env = GoalTask(self.env_id)
-        successes = 0
-        for seed in eval_seeds(episodes):
-            obs, done = env.reset(seed), False
-            while not done:
-                obs, _, term, trunc, success = env.step(policy.act(obs, deterministic=True)[0])
-                done = term or trunc
-            successes += success
+        successes = sum(env.rollout(policy, seed)[2] for seed in eval_seeds(episodes))
         env.env.close()
         return {'success': successes / episodes}
 
@@ -152,19 +163,13 @@ def critic_probe(gamma: float, episodes: int = 20, env_id: str = FETCH_REACH):
     import torch
 
     def probe(learner, policy) -> dict:
-        task, firsts, returns = GoalTask(env_id), [], []
-        for seed in eval_seeds(episodes):
-            obs, done, ret, discount = task.reset(seed), False, 0.0, 1.0
-            firsts.append(obs)
-            while not done:
-                obs, reward, term, trunc, _ = task.step(policy.act(obs, deterministic=True)[0])
-                ret, discount, done = ret + discount * reward, discount * gamma, term or trunc
-            returns.append(ret)
+        task = GoalTask(env_id)
+        firsts, returns, _ = zip(*(task.rollout(policy, seed, gamma)
+                                   for seed in eval_seeds(episodes)))
         task.env.close()
-        states = torch.as_tensor(np.array(firsts))
-        batch = learner.scaled({'obs': states.clone(), 'next_obs': states.clone()})
+        states = learner.scaled({'obs': torch.as_tensor(np.array(firsts))})['obs']
         with torch.no_grad():
-            q = learner.algo.q(batch['obs'], learner.algo.actor(batch['obs']))[0]
+            q = learner.algo.q(states, learner.algo.actor(states))[0]
         return {'q_estimate': round(float(q.mean()), 3),
                 'true_return': round(float(np.mean(returns)), 3)}
     return probe

@@ -49,10 +49,11 @@ PRESETS = {
     # make study STUDY=standard: make demo's configuration in the core (200 demonstrations,
     # 5-step returns, half of each minibatch from the demonstrations), the four algorithms
     # of the course, dense reward, off-policy ones also with HER; 3 seeds, the final policy
-    # on 100 held-out seeds. In the core, SAC so configured reached 92.7 % (three seeds) at
-    # 80,000 steps (docs/EXPERIMENTS.md); meant to finish within 90 minutes, not yet run
+    # on 100 held-out seeds. 40,000 steps: in its 80,000-step runs of 2026-12-22 (seeds 0
+    # and 1), SAC was at 98 / 97 %, TD3 at 89 / 94 % and DDPG at 93 % by 40,000 and no
+    # better at 80,000 (docs/STUDY.md)
     'standard': {'algorithms': ['sac', 'td3', 'ddpg', 'ppo'], 'rewards': ['dense'],
-                 'seeds': 3, 'steps': 80_000, 'evals': 4, 'eval_episodes': 100,
+                 'seeds': 3, 'steps': 40_000, 'evals': 4, 'eval_episodes': 100,
                  'trials': 4, 'search_steps': 20_000, 'search_evals': 2,
                  'demonstrations': 200,
                  'base': {'n_step': 5, 'demo_fraction': 0.5, 'hidden': [128, 128]}},
@@ -85,12 +86,13 @@ def run_settings(preset: dict) -> dict:
     return json.loads(json.dumps({k: preset.get(k) for k in RUN_SETTINGS}))
 
 
-def kept_run(path: pathlib.Path, settings: dict, tuned: dict):
+def kept_run(path: pathlib.Path, preset: dict, tuned: dict):
     """The curve and wall time of a finished run kept at path, None if there is none;
-    ValueError naming the file if it ran with other settings or parameters."""
+    ValueError naming the file if it ran with other settings (the preset's run_settings) or
+    other tuned parameters (as JSON holds them: the jobs' own)."""
     if not path.exists():
         return None
-    cell = json.loads(path.read_text())
+    cell, settings = json.loads(path.read_text()), run_settings(preset)
     if cell['settings'] != settings or cell['tuned'] != tuned:
         raise ValueError(f'{path} holds a run of settings {cell["settings"]} and parameters '
                          f'{cell["tuned"]}, not {settings} and {tuned}: remove it or choose '
@@ -103,9 +105,8 @@ def _run(job):
     each is written whole when it finishes, so a study stopped part way resumes there."""
     from rl_nav_tools.learning.study.runs import run
     variant, seed, preset, tuned, out = job
-    settings, tuned = run_settings(preset), json.loads(json.dumps(tuned))
     path = run_path(out, variant, seed)
-    kept = kept_run(path, settings, tuned)
+    kept = kept_run(path, preset, tuned)
     if kept is not None:
         return (variant, seed, *kept, True)
     every = max(preset['steps'] // preset['evals'], 1)
@@ -115,7 +116,8 @@ def _run(job):
     took = round(time.monotonic() - t0, 1)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix('.tmp')          # whole or not at all
-    tmp.write_text(json.dumps({'variant': variant.name, 'seed': seed, 'settings': settings,
+    tmp.write_text(json.dumps({'variant': variant.name, 'seed': seed,
+                               'settings': run_settings(preset),
                                'tuned': tuned, 'curve': curve, 'took': took}, indent=1))
     tmp.replace(path)
     return variant, seed, curve, took, False
@@ -194,14 +196,13 @@ def main(argv=None) -> int:
                   f"{s['trials']} trials, {s['pruned']} pruned)", flush=True)
         if args.searches_only:
             return _searches_report(out, args.preset, preset, searches, tuned, t0)
-        jobs = [(v, seed, preset, {k: x for k, x in tuned[v.algorithm].items()
-                                   if k != 'algorithm'}, out)
+        jobs = [(v, seed, preset, json.loads(json.dumps(   # tuned as a kept run holds it
+                    {k: x for k, x in tuned[v.algorithm].items() if k != 'algorithm'})), out)
                 for seed in range(preset['seeds'])        # a seed of every variant first
                 for v in variants(preset['algorithms'], preset['rewards'])]
         for variant, seed, _, params, _ in jobs:      # a clash fails before any run
             try:
-                kept_run(run_path(out, variant, seed), run_settings(preset),
-                         json.loads(json.dumps(params)))
+                kept_run(run_path(out, variant, seed), preset, params)
             except ValueError as exc:
                 ap.error(str(exc))
         results, wall = {}, {}

@@ -49,9 +49,10 @@ def trainer_params(variant: Variant, tuned: dict | None = None, seed: int = 0) -
     """trainer_node's full parameter table for a variant (checked like the node checks)."""
     p = defaults(TRAINER)
     p.update(BASE, **(tuned or {}))
+    # with HER the n-step returns stay (what trainer_node does with her:=true): the agent's
+    # own transitions are n-step, their relabelled copies one-step. Forcing one-step returns
+    # on HER alone cost TD3 + HER 46-79 points at 20,000 steps (docs/EXPERIMENTS.md)
     p.update(algorithm=variant.algorithm, her=variant.her, seed=seed)
-    if variant.her:
-        p['n_step'] = 1                 # relabelled transitions are one-step
     check_values(p, TRAINER)
     return p
 
