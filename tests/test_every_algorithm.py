@@ -48,7 +48,11 @@ class Feed:
         batch = TransitionBatch()
         for _ in range(n):
             obs = self.rng.uniform(0, 1, 25).astype(np.float32)
+            # a robot 0.4 m further along x each step, beyond the goal tolerance, so that
+            # HER draws no goal it already stood at (core/her.py gives those no copy)
+            x = 0.4 * (self.sequence % 50)
             batch.transitions.append(Transition(
+                pose=[x, 0.0, 0.0], next_pose=[x + 0.4, 0.0, 0.0], goal=[30.0, 0.0],
                 robot_id='robot_0', sequence=self.sequence, step=self.sequence % 50,
                 observation_layout=self.layouts[0], reward_layout=self.layouts[1],
                 episode_id=self.sequence // 50,
