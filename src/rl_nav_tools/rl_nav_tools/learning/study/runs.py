@@ -67,11 +67,13 @@ def agent_params(variant: Variant) -> dict:
 
 
 def run(variant: Variant, seed: int, steps: int, eval_every: int, eval_episodes: int,
-        tuned: dict | None = None, on_point=None, demonstrations: int = 0) -> list[dict]:
+        tuned: dict | None = None, on_point=None, demonstrations: int = 0,
+        probe=None) -> list[dict]:
     """The evaluation curve: [{'steps', 'success', 'collision', ...}] every eval_every
     steps and at the end (the final policy). demonstrations: expert episodes given to an
     off-policy learner first, as make demo gives them (training seeds of their own, the
-    expert's actions with noise 0.1, in the variant's reward); on-policy variants get none."""
+    expert's actions with noise 0.1, in the variant's reward); on-policy variants get none.
+    probe: core_training.train's (more figures for each point)."""
     torch.set_num_threads(1)
     p = trainer_params(variant, tuned, seed)
     agent = agent_params(variant)
@@ -82,5 +84,5 @@ def run(variant: Variant, seed: int, steps: int, eval_every: int, eval_episodes:
                                         task_cfg=task_cfg))
     _, curve = train(learner_config(p), steps, obs_cfg, seed=seed,
                      eval_every=eval_every, eval_episodes=eval_episodes,
-                     task_cfg=task_cfg, on_point=on_point, demonstrations=demos)
+                     task_cfg=task_cfg, on_point=on_point, demonstrations=demos, probe=probe)
     return curve
