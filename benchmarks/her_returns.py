@@ -30,17 +30,16 @@ import numpy as np
 import yaml
 
 from rl_nav_tools.learning.study.cli import PRESETS
-from rl_nav_tools.learning.study.runs import Variant, run
+from rl_nav_tools.learning.study.runs import Variant, agent_params, run
 
 
 def mean_action(learner, policy) -> dict:
     """The deterministic policy's mean action over the first 30 steps of 3 held-out
-    episodes (a probe for core_training.train)."""
-    from rl_nav_agent.nodes.agent_params import PARAMS, observation_config, task_config
+    episodes, in the cells' own observation and reward (a probe for core_training.train)."""
+    from rl_nav_agent.nodes.agent_params import observation_config, task_config
     from rl_nav_common.episodes import eval_seeds
-    from rl_nav_common.param_table import defaults
     from rl_nav_tools.learning.nav_task import NavTask
-    agent = defaults(PARAMS)
+    agent = agent_params(Variant(learner.cfg.algorithm))     # dense, as every cell here
     env = NavTask(obs_cfg=observation_config(agent), task_cfg=task_config(agent))
     actions = []
     for seed in eval_seeds(3):
