@@ -50,6 +50,11 @@ class Navigator:
     def _feedback(self, msg):
         self.feedback.append(msg.feedback)
 
+    def feedback_covers(self, metres: float) -> bool:
+        """At least 3 feedback messages, whose remaining distance fell by over metres."""
+        seen = [f.distance_remaining for f in self.feedback]
+        return len(seen) >= 3 and seen[0] > seen[-1] + metres
+
     @staticmethod
     def result(handle, timeout=120.0):
         future = handle.get_result_async()
@@ -82,8 +87,12 @@ def test_navigate_to_goal_through_an_action_client(ros_probe):
         done = nav.result(nav.send(gx, gy))
         assert done.outcome == R.OUTCOME_GOAL_REACHED, (done, agent.output()[-2000:])
         assert done.distance_remaining <= 0.35 and done.navigation_time.sec >= 1
-        seen = [f.distance_remaining for f in nav.feedback]
-        assert len(seen) >= 3 and seen[0] > seen[-1] + 1.0, seen     # every 0.5 s sim
+        # feedback every 0.5 s of sim time; the result travels on another channel and
+        # can be taken before the last feedback messages are (once 5 of about 10 were)
+        deadline = time.monotonic() + 10.0
+        while not nav.feedback_covers(1.0) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert nav.feedback_covers(1.0), [f.distance_remaining for f in nav.feedback]
         # 3. a new goal pre-empts the old one; the robot drives on to the new one
         x, y = nav.pose()
         seen = len(nav.feedback)
