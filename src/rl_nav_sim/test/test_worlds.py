@@ -8,6 +8,7 @@ import yaml
 
 from rl_nav_sim.environment.procedural import generate
 from rl_nav_sim.environment.sampling import (EVAL_SEEDS, SamplingError, clearance,
+                                             nearest_circle_distance, nearest_segment_distance,
                                              sample_start_goal, training_seed)
 from rl_nav_sim.environment.world import (Box, Circle, Polygon, World, WorldError,
                                           builtin_worlds_dir, load_world, resolve_world)
@@ -155,3 +156,32 @@ def test_evaluation_seeds_are_never_drawn_for_training():
     drawn = {training_seed(rng) for _ in range(20000)}
     assert not drawn & set(EVAL_SEEDS)
     assert len(EVAL_SEEDS) == 100
+
+
+def test_nearest_segment_distance_is_the_least_distance_to_any_segment():
+    """Against one point and one segment at a time (the projection clipped to the segment's
+    ends), over more points than a chunk holds, a zero-length segment among them."""
+    rng = np.random.default_rng(4)
+    points = rng.uniform(-1.0, 6.0, (2500, 2))
+    segments = np.vstack([rng.uniform(0.0, 5.0, (30, 4)), [[2.0, 2.0, 2.0, 2.0]]])
+
+    def one(p, s):
+        a, b = s[:2], s[2:]
+        d = b - a
+        t = 0.0 if not d.any() else float(np.clip((p - a) @ d / (d @ d), 0.0, 1.0))
+        return float(np.hypot(*(p - a - t * d)))
+    expected = [min(one(p, s) for s in segments) for p in points[::25]]
+    got = nearest_segment_distance(points, segments, chunk=64)[::25]
+    np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-12)
+    assert nearest_segment_distance(np.array([[2.0, 3.0]]), segments[-1:])[0] == 1.0
+
+
+def test_nearest_circle_distance_is_the_least_distance_to_any_circle_and_0_inside():
+    rng = np.random.default_rng(5)
+    points = rng.uniform(-1.0, 6.0, (2500, 2))
+    circles = np.column_stack([rng.uniform(0.0, 5.0, (20, 2)), rng.uniform(0.05, 0.5, 20)])
+    expected = [max(min(math.hypot(*(p - c[:2])) - c[2] for c in circles), 0.0)
+                for p in points[::25]]
+    got = nearest_circle_distance(points, circles, chunk=64)[::25]
+    np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-12)
+    assert nearest_circle_distance(circles[:1, :2], circles)[0] == 0.0

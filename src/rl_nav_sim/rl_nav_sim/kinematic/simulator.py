@@ -27,7 +27,7 @@ import numpy as np
 
 from rl_nav_sim.environment.episode import ResetError, ResetResult
 from rl_nav_sim.environment.sampling import (SamplingError, inside_convex,
-                                             point_segment_distance, sample_start_goal,
+                                             nearest_segment_distance, sample_start_goal,
                                              training_seed)
 from rl_nav_sim.environment.world import World, WorldError, resolve_world
 from rl_nav_sim.kinematic.ray_lidar import RayLidar, RayLidarConfig
@@ -158,7 +158,7 @@ class KinematicSim:
         pts = np.atleast_2d(np.asarray(points, dtype=float))
         best = np.full(len(pts), np.inf)
         if len(self._segments):
-            best = np.minimum(best, point_segment_distance(pts, self._segments).min(axis=1))
+            best = np.minimum(best, nearest_segment_distance(pts, self._segments))
         if interiors:
             for poly in self._polygons:
                 best[inside_convex(pts, poly)] = 0.0
