@@ -115,11 +115,6 @@ class Arena:
         return np.array([(*m.body.position, m.radius) for m in self.movers],
                         dtype=float).reshape(-1, 3)
 
-    def moving_states(self) -> np.ndarray:
-        """Current moving obstacles as (M, 5) cx, cy, vx, vy, r (velocities, m/s)."""
-        return np.array([(*m.body.position, *m.body.velocity, m.radius) for m in self.movers],
-                        dtype=float).reshape(-1, 5)
-
     # ---- robots -----------------------------------------------------------------------
     def place(self, j: int, pose):
         body = self.bodies[j]

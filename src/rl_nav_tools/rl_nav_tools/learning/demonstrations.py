@@ -78,7 +78,7 @@ def _episodes(job) -> list[tuple[list[Record], str]]:
         expert.plan(env.sim.arenas[0].world, env.sim.goals[0], env.sim.robot_cfg.radius)
         records, t0 = [], env.sim.time
         while True:
-            action = expert.act(env.poses[-1], env.sim.arenas[0].moving_states())
+            action = expert.act(env.poses[-1])
             if noise > 0:
                 action = np.clip(action + rng.normal(0.0, noise, 2), -1, 1)
             action = action.astype(np.float32)
