@@ -134,7 +134,7 @@ class Harness:
         self.launcher.start('recorder', 'rl_nav_tools', 'recorder_node', ros_args=ns + [
             '-p', f"output:={self.out / 'bag'}", '-p', "topics:=['scan','odom']"])
         self.launcher.start('sim', 'rl_nav_sim', 'sim_node', ros_args=[
-            '-r', '__ns:=/fzsim'])
+            '-r', '__ns:=/fzsim', '-p', f'warn_period:={WARN_PERIOD}'])
         self.tails = {name: LogTail(self.out / 'logs' / f'{name}.log')
                       for name in self.launcher.procs}
         self.goals = 0
@@ -164,6 +164,15 @@ class Harness:
         deadline = time.monotonic() + seconds
         while time.monotonic() < deadline:
             self.executor.spin_once(timeout_sec=min(0.02, max(deadline - time.monotonic(), 0)))
+
+    def settle(self, case, seconds: float):
+        """Spin until every node that reads the case's input has logged why it skipped it
+        (since the case began), or for at most `seconds` (a node that never says fails
+        the case's `logged` check after them)."""
+        deadline = time.monotonic() + seconds
+        while not all(self.tails[r].new_complaints() for r in case.readers) and \
+                time.monotonic() < deadline:
+            self.spin(0.02)
 
     def _on_cmd(self, msg: Twist):
         self.commands += 1
@@ -249,11 +258,11 @@ class Harness:
             for _ in range(self.args.repeat):
                 replies.append(self.send(case))
                 self.spin(0.01)
-            self.spin(0.5)
+            self.settle(case, 0.5)
             self.new_goal()                    # a collision or goal ends the agent's episode
             answered = self.valid_steps(self.args.after)
             if {'trainer', 'sim'} & set(case.readers):   # a statistics period of the
-                self.spin(1.0)                     # trainer; the simulator logs as it steps
+                self.settle(case, 1.0)             # trainer; the simulator logs as it steps
             alive = self.alive()
             said = {reader: self.tails[reader].new_complaints() for reader in case.readers}
             goes_on = {}

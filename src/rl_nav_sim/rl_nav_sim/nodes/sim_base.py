@@ -90,7 +90,8 @@ class SimNodeBase(Node):
     of OPTIONAL it may leave out, and then the default given here applies."""
     contact_topic = True              # publish rl_nav_msgs/Contact
     REQUIRED = ('control_period', 'cmd_timeout', 'mode', 'lockstep_timeout', 'real_time_factor',
-                'publish_map', 'map_resolution', 'max_linear_velocity', 'max_angular_velocity')
+                'warn_period', 'publish_map', 'map_resolution', 'max_linear_velocity',
+                'max_angular_velocity')
     OPTIONAL = {'robot_prefix': 'robot_', 'publish_tf': True, 'sensor_qos': 'reliable',
                 'cmd_vel_type': 'twist', 'lidar_x_offset': 0.0}
 
@@ -104,7 +105,7 @@ class SimNodeBase(Node):
         # every step; subscribers still report incompatible QoS on their side.
         self._pub_events = PublisherEventCallbacks(use_default_callbacks=False)
         self.v = v = {**self.OPTIONAL, **declare_table(self, table)}
-        self.complaints = Complaints(self.get_logger())
+        self.complaints = Complaints(self.get_logger(), v['warn_period'])
         self.sim = self.make_core(v)
         perturbation = PerturbationConfig.from_values(v)
         self.perturber = (Perturber(perturbation, self.robot_count(), v['control_period'],
@@ -184,9 +185,9 @@ class SimNodeBase(Node):
         v, w = twist.linear.x, twist.angular.z
         if not (math.isfinite(v) and math.isfinite(w)):
             robot.rejected += 1
-            self.get_logger().warning(
+            self.complaints.warn((robot.ns, 'non-finite'), (
                 f'{robot.ns}cmd_vel: rejected non-finite command (v={v}, w={w}); robot '
-                f'stopped ({robot.rejected} rejected so far)', throttle_duration_sec=2.0)
+                f'stopped ({robot.rejected} rejected so far)'))
             v, w = 0.0, 0.0
         elif (abs(v) > GROSS * self.v['max_linear_velocity']
               or abs(w) > GROSS * self.v['max_angular_velocity']):
