@@ -12,6 +12,7 @@
     real_time_factor: 1.0
     lockstep_timeout: 0.5
     cmd_timeout: 0.5
+    warn_period: 5.0
     robot_radius: 0.18
     max_linear_velocity: 0.5
     max_angular_velocity: 2.0

@@ -16,6 +16,7 @@
     real_time_factor: 1.0
     lockstep_timeout: 0.5
     cmd_timeout: 0.5
+    warn_period: 5.0
     cmd_vel_type: "twist"
     robot_radius: 0.18
     wheel_base: 0.16
