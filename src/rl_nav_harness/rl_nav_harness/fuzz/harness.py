@@ -168,11 +168,14 @@ class Harness:
     def settle(self, case, seconds: float):
         """Spin until every node that reads the case's input has logged why it skipped it
         (since the case began), or for at most `seconds` (a node that never says fails
-        the case's `logged` check after them)."""
+        the case's `logged` check after them); then for the nodes' warning throttle
+        (WARN_PERIOD), so that the next case's complaint, often of the same kind (two
+        stamps before the last step), is not held back by this one's."""
         deadline = time.monotonic() + seconds
         while not all(self.tails[r].new_complaints() for r in case.readers) and \
                 time.monotonic() < deadline:
             self.spin(0.02)
+        self.spin(1.5 * WARN_PERIOD)
 
     def _on_cmd(self, msg: Twist):
         self.commands += 1
