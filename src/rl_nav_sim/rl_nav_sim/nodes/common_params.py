@@ -36,7 +36,7 @@ def stepping_params(what: str, min_period: float) -> list[Param]:
         Param('cmd_timeout', 0.5, 'Watchdog: a robot whose last command is older than '
               'this (sim s) is stopped', low=0.0),
         Param('warn_period', 5.0, 'Seconds between warnings of one kind about bad input '
-              '(non-finite or gross commands, bad resets), per robot', low=0.0),
+              '(non-finite or grossly out-of-range commands), per robot', low=0.0),
     ]
 
 
