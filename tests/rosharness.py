@@ -28,16 +28,19 @@ def executable(package: str, name: str) -> pathlib.Path:
     return path
 
 
-def wait_for(condition, timeout: float, interval: float = 0.02, message: str = ''):
-    """Poll condition() until truthy or timeout seconds pass; return its last value."""
+def wait_for(condition, timeout: float, interval: float = 0.02, message=''):
+    """Poll condition() until truthy or timeout seconds pass; return its last value.
+    message: what was awaited, for the error; a callable is called at the timeout (to
+    show what there was by then)."""
     deadline = time.monotonic() + timeout
     while True:
         value = condition()
         if value:
             return value
         if time.monotonic() > deadline:
+            said = message() if callable(message) else message
             raise AssertionError(f'timed out after {timeout:.1f} s waiting for '
-                                 f'{message or condition}')
+                                 f'{said or condition}')
         time.sleep(interval)
 
 

@@ -89,10 +89,8 @@ def test_navigate_to_goal_through_an_action_client(ros_probe):
         assert done.distance_remaining <= 0.35 and done.navigation_time.sec >= 1
         # feedback every 0.5 s of sim time; the result travels on another channel and
         # can be taken before the last feedback messages are (once 5 of about 10 were)
-        deadline = time.monotonic() + 10.0
-        while not nav.feedback_covers(1.0) and time.monotonic() < deadline:
-            time.sleep(0.05)
-        assert nav.feedback_covers(1.0), [f.distance_remaining for f in nav.feedback]
+        wait_for(lambda: nav.feedback_covers(1.0), 10.0, message=lambda: (
+            f'feedback covering 1 m: {[f.distance_remaining for f in nav.feedback]}'))
         # 3. a new goal pre-empts the old one; the robot drives on to the new one
         x, y = nav.pose()
         seen = len(nav.feedback)
