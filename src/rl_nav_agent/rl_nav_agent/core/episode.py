@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rl_nav_agent.core.motion import closing_speeds
 from rl_nav_agent.core.observation import ObservationConfig, build_observation, scan_sectors
 from rl_nav_agent.core.passages import passage_sectors
 from rl_nav_agent.core.task import StepOutcome, TaskConfig, evaluate_step
@@ -68,6 +69,7 @@ class Episode:
         self.prev = None            # (obs, action, log_prob, value, version, distance)
         self.last_action = np.zeros(self.act_dim, np.float32)
         self.history = []           # previous steps' sectors, newest first (scan_history)
+        self.seen = None            # (scan, pose, stamp_ns) of the last step (motion_scale)
 
     def observe(self, scan, pose, stamp_ns: int, steer=None) -> tuple[np.ndarray, float]:
         """Observation vector and goal distance for a synchronised step. steer: the point
@@ -89,8 +91,14 @@ class Episode:
             scan['ranges'], scan['angle_min'], scan['angle_increment'], scan['range_min'],
             scan['range_max'], c.sectors, c.fov, c.max_range, c.passage_radius,
         ) if c.passage_radius > 0 else None
+        motion = None
+        if c.motion_scale > 0:
+            motion = np.zeros(c.sectors) if self.seen is None else closing_speeds(
+                scan, self.seen[0], self.seen[1], pose, (stamp_ns - self.seen[2]) * 1e-9,
+                c.sectors, c.fov, c.max_range, c.motion_scale)
+            self.seen = (scan, pose, stamp_ns)
         obs = build_observation(sectors, pose, self.goal if steer is None else steer,
-                                self.last_action, c, self.history, passages)
+                                self.last_action, c, self.history, passages, motion)
         if h:
             self.history = [sectors] + self.history[:h - 1]
         if self.last_pose is not None:

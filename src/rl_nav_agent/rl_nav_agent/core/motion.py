@@ -1,0 +1,130 @@
+"""What moves, per sector: closing speeds from two scans and the odometry between them.
+
+The previous scan is turned into a surface (a polyline through its consecutive returns,
+broken where the range jumps) and moved into the current robot frame by the odometry (what
+the robot itself drove and turned). Each current beam is cast against that surface: the
+difference of the two ranges along the beam, over the time between the scans, is how fast
+what the beam sees came closer. A still world reads about 0 however the robot moves (the
+beams of two scans hit a surface in different places, so comparing points or min-pooled
+sectors directly would read the spacing of the beams as motion); an obstacle coming closer
+reads negative, one moving away positive. A beam that meets nothing of the previous
+surface (a wall the robot just came round, nothing in range) is unknown: it reads 0.
+
+Each sector takes the speed of its fastest-approaching beam, divided by a scale and
+clipped to [-1, 1]. Pure NumPy: the agent runs it without torch.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+MAX_SPAN = 4            # beams one surface segment may cover (longer ones are grazing)
+EDGE = 2                # beams next to a break in the current scan are unknown
+MAX_SPEED = 2.0         # m/s: a beam that reads faster saw another surface, unknown
+
+
+def joined(r: np.ndarray, ok: np.ndarray, increment: float) -> np.ndarray:
+    """Whether consecutive returns lie on one surface (n - 1 entries): both valid and the
+    range jumps by less than 5 cm + the spacing of the beams there."""
+    return (ok[:-1] & ok[1:]
+            & (np.abs(np.diff(r)) < 0.05 + np.minimum(r[:-1], r[1:]) * abs(increment)))
+
+
+def beam_angles(n: int, angle_min: float, angle_increment: float) -> np.ndarray:
+    return angle_min + np.arange(n) * angle_increment
+
+
+def surface_ranges(ranges, angle_min: float, angle_increment: float, range_min: float,
+                   range_max: float, pose_from, pose_to, out_n: int, out_angle_min: float,
+                   out_increment: float) -> np.ndarray:
+    """Range along each beam of a scan taken at pose_to (out_n beams from out_angle_min,
+    out_increment apart) to the surface a scan taken at pose_from saw; NaN where a beam
+    meets none of it. Consecutive returns are joined where they lie on one surface."""
+    r = np.asarray(ranges, np.float64)
+    ok = np.isfinite(r) & (r >= range_min) & ((r <= range_max) if range_max > 0 else True)
+    a = beam_angles(len(r), angle_min, angle_increment)
+    c0, s0 = math.cos(pose_from[2]), math.sin(pose_from[2])
+    c1, s1 = math.cos(pose_to[2]), math.sin(pose_to[2])
+    px, py = np.where(ok, r, 0.0) * np.cos(a), np.where(ok, r, 0.0) * np.sin(a)
+    wx = pose_from[0] + c0 * px - s0 * py - pose_to[0]
+    wy = pose_from[1] + s0 * px + c0 * py - pose_to[1]
+    x, y = c1 * wx + s1 * wy, -s1 * wx + c1 * wy                 # in pose_to's frame
+    with np.errstate(invalid='ignore'):
+        j = np.flatnonzero(joined(r, ok, angle_increment))
+    out = np.full(out_n, np.inf)
+    if j.size:
+        ax, ay, bx, by = x[j], y[j], x[j + 1], y[j + 1]
+        full = abs(out_n * out_increment) >= 2 * math.pi - 1e-9
+        ka = (np.arctan2(ay, ax) - out_angle_min) / out_increment
+        kb = (np.arctan2(by, bx) - out_angle_min) / out_increment
+        if full:                                 # the segment's short way round
+            ka %= out_n
+            kb = ka + (kb - ka + out_n / 2) % out_n - out_n / 2
+        lo, hi = np.minimum(ka, kb), np.maximum(ka, kb)
+        short = hi - lo <= MAX_SPAN
+        lo, hi = lo[short], hi[short]
+        ax, ay, bx, by = ax[short], ay[short], bx[short], by[short]
+        first = np.ceil(lo).astype(np.int64)
+        for o in range(MAX_SPAN + 1):
+            k = first + o
+            inside = k <= hi
+            if not inside.any():
+                break
+            k, sx, sy = k[inside], ax[inside], ay[inside]
+            dx, dy = bx[inside] - sx, by[inside] - sy
+            phi = out_angle_min + k * out_increment
+            ux, uy = np.cos(phi), np.sin(phi)
+            # the beam u * t meets s + d * q: t = (s x d) / (u x d)
+            den = ux * dy - uy * dx
+            good = np.abs(den) > 1e-12
+            t = np.where(good, (sx * dy - sy * dx) / np.where(good, den, 1.0), np.inf)
+            t[t <= 0] = np.inf
+            if full:
+                k = k % out_n
+            keep = (k >= 0) & (k < out_n)
+            np.minimum.at(out, k[keep], t[keep])
+    out[np.isinf(out)] = np.nan
+    return out
+
+
+def closing_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, sectors: int,
+                   fov: float, max_range: float, scale: float) -> np.ndarray:
+    """Per sector (the observation's: fov centred ahead), the fastest rate any of its beams
+    came closer to what it sees since the previous scan, m/s (negative = closer), divided
+    by scale and clipped to [-1, 1]; 0 where no beam is known or dt is not > 0. scan,
+    previous: LaserScan fields (ranges, angle_min, angle_increment, range_min,
+    range_max)."""
+    out = np.zeros(sectors)
+    r = np.asarray(scan['ranges'], np.float64)
+    if not dt > 0 or r.size == 0:
+        return out
+    before = surface_ranges(previous['ranges'], previous['angle_min'],
+                            previous['angle_increment'], previous['range_min'],
+                            previous['range_max'], previous_pose, pose, r.size,
+                            scan['angle_min'], scan['angle_increment'])
+    limit = min(scan['range_max'], max_range) if scan['range_max'] > 0 else max_range
+    ok = np.isfinite(r) & (r >= scan['range_min']) & (r <= limit)
+    with np.errstate(invalid='ignore'):
+        link = joined(r, ok, scan['angle_increment'])
+        speed = (r - before) / dt
+    # interior: joined to its EDGE neighbours on both sides (a silhouette edge moves
+    # across the beams as the robot passes it, which reads as motion)
+    interior = ok.copy()
+    for o in range(EDGE):
+        left = np.concatenate([np.zeros(o + 1, bool), link[:link.size - o]])
+        right = np.concatenate([link[o:], np.zeros(o + 1, bool)])
+        interior &= left & right
+    known = interior & np.isfinite(speed) & (np.abs(speed) <= MAX_SPEED)
+    angles = beam_angles(r.size, scan['angle_min'], scan['angle_increment'])
+    rel = (angles + math.pi) % (2 * math.pi) - math.pi
+    idx = np.floor((rel + fov / 2) / fov * sectors).astype(np.int64)
+    if fov >= 2 * math.pi - 1e-9:
+        idx %= sectors
+    known &= (idx >= 0) & (idx < sectors)
+    np.minimum.at(out, idx[known], np.minimum(speed[known], 0.0))
+    pos = np.zeros(sectors)
+    np.maximum.at(pos, idx[known], np.maximum(speed[known], 0.0))
+    out = np.where(out < 0, out, pos)      # a sector moving away when nothing in it comes
+    return np.clip(out / scale, -1.0, 1.0)
