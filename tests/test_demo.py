@@ -14,16 +14,26 @@ from rl_nav_agent.training.tensorboard_log import read_scalars
 pytestmark = [pytest.mark.ros, pytest.mark.alone]
 
 
-def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
-    short = ['--runs', str(tmp_path), '--name', 'short', '--budget', '25',
-             '--eval-episodes', '2', '--learning-starts', '200', '--hidden', '32,32',
-             '--window', '10', '--progress-every', '2', '--demonstrations', '3',
-             '--unseen-episodes', '2']
-    # trained in a randomised simulator, evaluated in clean ones
-    demo = RosProcess('rl_nav_tools', 'demo', args=[*short, '--randomise', 'realistic'])
+@pytest.fixture(scope='module')
+def short_run(tmp_path_factory):
+    """One short demo for both tests: trained in a randomised simulator with 3
+    demonstrations, toward a target any policy meets (success >= 0, collisions <= 100 %)
+    so it stops early, evaluated in clean simulators of both kinds and in every family."""
+    runs = tmp_path_factory.mktemp('demo')
+    demo = RosProcess('rl_nav_tools', 'demo', args=[
+        '--runs', str(runs), '--name', 'short', '--budget', '300', '--eval-episodes', '2',
+        '--learning-starts', '200', '--hidden', '32,32', '--progress-every', '1',
+        '--demonstrations', '3', '--unseen-episodes', '2', '--randomise', 'realistic',
+        '--target-success', '0', '--target-collision', '1', '--window', '5',
+        '--hold-windows', '2', '--validate-episodes', '5'])
     assert demo.wait(timeout=400) == 0, demo.output()[-3000:]
+    # as trained: the first test's re-evaluation rewrites summary.json
+    return runs, demo.output(), json.loads((runs / 'short' / 'summary.json').read_text())
+
+
+def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(short_run):
+    tmp_path, output, summary = short_run
     run = tmp_path / 'short'
-    summary = json.loads((run / 'summary.json').read_text())
     assert summary['training_perturbation']['randomise_perturbations'] is True
     assert summary['training_sim_params']['command_latency'] == 1
     starts = [line for line in (run / 'logs' / 'sim.log').read_text().splitlines()
@@ -47,7 +57,7 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
     for name in ('checkpoint.pt', 'metrics.csv', 'learning_curve.png', 'trajectory.png'):
         assert (run / name).stat().st_size > 0, name
     assert list((run / 'eval_bag').glob('*/metadata.yaml'))
-    assert 'the same policy, unchanged, in kinematic_sim' in demo.output()
+    assert 'the same policy, unchanged, in kinematic_sim' in output
     assert set(summary['unseen_worlds']) == {'maze', 'warehouse', 'moving_obstacles', 'office',
                                              'forest', 'crowd'}
     assert all(w['episodes'] == 2 for w in summary['unseen_worlds'].values())
@@ -91,17 +101,10 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(tmp_path):
     assert 'nothing_here/checkpoint.pt to evaluate' in missing.output()
 
 
-def test_demo_stops_early_only_once_the_target_holds_in_two_disjoint_windows(tmp_path):
-    """A target any policy meets (success >= 0, collisions <= 100 %): the demo must stop
-    early, and not before two windows of 5 training episodes have both held it."""
-    args = ['--runs', str(tmp_path), '--name', 'early', '--budget', '300',
-            '--target-success', '0', '--target-collision', '1', '--window', '5',
-            '--hold-windows', '2', '--progress-every', '1', '--eval-episodes', '1',
-            '--cross-eval', 'none', '--unseen-episodes', '0', '--demonstrations', '0',
-            '--learning-starts', '200', '--hidden', '32,32', '--validate-episodes', '5']
-    demo = RosProcess('rl_nav_tools', 'demo', args=args)
-    assert demo.wait(timeout=400) == 0, demo.output()[-3000:]
-    summary = json.loads((tmp_path / 'early' / 'summary.json').read_text())
+def test_demo_stops_early_only_once_the_target_holds_in_two_disjoint_windows(short_run):
+    """The target any policy meets: the demo must stop early, and not before two windows
+    of 5 training episodes have both held it."""
+    _, output, summary = short_run
     assert summary['target_reached'] is True, summary
     assert summary['hold_windows'] == 2
     # two disjoint windows of 5, counted from the first weights the trainer sent on: the
@@ -112,6 +115,6 @@ def test_demo_stops_early_only_once_the_target_holds_in_two_disjoint_windows(tmp
     [check] = summary['validation']['checks']
     assert summary['validation']['episodes'] == 5 and check['passed'], summary['validation']
     assert check['policy_version'] >= 1
-    assert 'demo: validation of policy v' in demo.output()
+    assert 'demo: validation of policy v' in output
     assert summary['train_wall_s'] < 300
-    assert '(target reached)' in demo.output()
+    assert '(target reached)' in output
