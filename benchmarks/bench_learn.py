@@ -216,7 +216,7 @@ def main():
                     help="name:=value for the end-to-end trainer (repeatable)")
     ap.add_argument('--agent-param', action='append', default=[],
                     help="name:=value for the end-to-end agent (repeatable), e.g. "
-                    'scan_history:=1')
+                    'motion_scale:=0.5')
     args = ap.parse_args()
     torch.set_num_threads(1)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'

@@ -10,7 +10,7 @@ the cores; wall time is reported but is not the point (make demo gives wall-cloc
 
     python benchmarks/sample_efficiency.py --steps 120000 --utd 0.42 --n-step 3
     python benchmarks/sample_efficiency.py --n-step 5 --demos 60 --demo-fraction 0.25
-    python benchmarks/sample_efficiency.py --world mixed --scan-history 2 \
+    python benchmarks/sample_efficiency.py --world mixed --motion-scale 0.5 \
         --final-episodes 100 --final-worlds moving_obstacles,crowd
 """
 
@@ -67,8 +67,6 @@ def main():
                     default=TaskConfig().max_linear_velocity, help='v at action +1, m/s')
     ap.add_argument('--stochastic-eval', action='store_true',
                     help='also evaluate the sampled (not only the mean) policy')
-    ap.add_argument('--scan-history', type=int, default=0,
-                    help="observation: append the sectors of this many previous steps")
     ap.add_argument('--motion-scale', type=float, default=0.0,
                     help="observation: append each sector's closing speed, m/s / this "
                     '(core/motion.py; 0 = none)')
@@ -93,7 +91,6 @@ def main():
                         learning_rate=args.lr, learning_starts=args.learning_starts,
                         seed=args.seed, n_step=args.n_step, demo_fraction=args.demo_fraction)
     obs_cfg = ObservationConfig(sectors=args.sectors, fov=args.fov,
-                                scan_history=args.scan_history,
                                 motion_scale=args.motion_scale,
                                 passage_radius=args.passage_radius)
     task_cfg = TaskConfig(step_cost=args.step_cost, collision_penalty=args.collision_penalty,

@@ -13,16 +13,16 @@ from rl_nav_tools.run.demo import trainer_overrides
 
 
 def test_agent_params_are_parsed_typed_and_passed_on():
-    args = parse(['--agent-param', 'scan_history:=1',
+    args = parse(['--agent-param', 'motion_scale:=0.5',
                   '--agent-param', 'max_linear_velocity:=0.25',
                   '--agent-param', 'max_steps:=300'])
-    assert args.agent_overrides == {'scan_history': 1, 'max_linear_velocity': 0.25,
+    assert args.agent_overrides == {'motion_scale': 0.5, 'max_linear_velocity': 0.25,
                                     'max_steps': 300}
     obs_cfg, task_cfg = agent_configs(args.agent_overrides)
-    assert obs_cfg.scan_history == 1 and obs_cfg.dim == 65    # 20 sectors x 2, 5, 20 passages
+    assert obs_cfg.motion_scale == 0.5 and obs_cfg.dim == 65  # 20 sectors x 2, 5, 20 passages
     assert task_cfg.max_linear_velocity == 0.25 and task_cfg.max_steps == 300
     assert ros_params(args.agent_overrides) == [
-        '-p', 'scan_history:=1',
+        '-p', 'motion_scale:=0.5',
         '-p', 'max_linear_velocity:=0.25', '-p', 'max_steps:=300']
     assert agent_configs({})[0].dim == 45 and parse([]).agent_overrides == {}
     off = parse(['--agent-param', 'passage_radius:=0'])               # the layout before
@@ -38,19 +38,23 @@ def test_the_demo_sees_the_front_270_degrees():
 
 def test_eval_only_uses_the_observation_the_run_was_trained_with():
     old_run = {'demo_args': {'agent_overrides': {}}}            # agent_node's defaults then
-    tf_run = {'demo_args': {'agent_overrides': {'scan_history': 2}}}
+    tf_run = {'demo_args': {'agent_overrides': {'motion_scale': 0.5}}}
     assert trained_overrides(parse(['--eval-only']), old_run) == {}
-    assert trained_overrides(parse(['--eval-only']), tf_run) == {'scan_history': 2}
-    given = parse(['--eval-only', '--agent-param', 'scan_history:=3'])
-    assert trained_overrides(given, tf_run) == {'scan_history': 3}   # what was asked for
+    assert trained_overrides(parse(['--eval-only']), tf_run) == {'motion_scale': 0.5}
+    given = parse(['--eval-only', '--agent-param', 'motion_scale:=1'])
+    assert trained_overrides(given, tf_run) == {'motion_scale': 1}   # what was asked for
     assert trained_overrides(parse(['--eval-only']), {}) == {}       # no summary
     # runs that recorded the arc, retired since: the arc agent_node always has evaluates
     # unchanged; another arc cannot be evaluated as trained, and says so
-    arc = {'demo_args': {'agent_overrides': {'sector_fov': 1.5 * math.pi, 'scan_history': 1}}}
-    assert trained_overrides(parse(['--eval-only']), arc) == {'scan_history': 1}
+    arc = {'demo_args': {'agent_overrides': {'sector_fov': 1.5 * math.pi, 'scan_history': 0,
+                                             'motion_scale': 0.5}}}
+    assert trained_overrides(parse(['--eval-only']), arc) == {'motion_scale': 0.5}
     full = {'demo_args': {'agent_overrides': {'sector_fov': 2 * math.pi}}}
     with pytest.raises(ValueError, match='sector_fov, which agent_node no longer has'):
         trained_overrides(parse(['--eval-only']), full)
+    history = {'demo_args': {'agent_overrides': {'scan_history': 2}}}
+    with pytest.raises(ValueError, match='scan_history, which agent_node no longer has'):
+        trained_overrides(parse(['--eval-only']), history)
 
 
 def test_an_unknown_or_mistyped_agent_param_is_refused_with_the_reason():
@@ -113,10 +117,12 @@ def test_a_stop_rule_of_no_windows_is_refused_before_anything_starts(capsys):
     assert '--hold-windows (0) must be at least 1' in capsys.readouterr().err
 
 
-def test_the_memory_options_reach_the_observation_the_demo_builds():
-    args = parse(['--agent-param', 'scan_history:=2'])
+def test_the_motion_option_reaches_the_observation_the_demo_builds():
+    args = parse(['--agent-param', 'motion_scale:=0.5'])
     obs_cfg, _ = agent_configs(args.agent_overrides)
-    assert obs_cfg.scan_history == 2
-    assert obs_cfg.dim == 20 * 3 + 5 + 20 and obs_cfg.layout.endswith('h2w0.2')
+    assert obs_cfg.motion_scale == 0.5
+    assert obs_cfg.dim == 20 * 3 + 5 and obs_cfg.layout.endswith('m0.5w0.2')
     with pytest.raises(ValueError, match='minimum'):
-        agent_overrides(['scan_history:=-1'])
+        agent_overrides(['motion_scale:=-1'])
+    with pytest.raises(SystemExit):                     # measured and not kept: gone
+        parse(['--agent-param', 'scan_history:=2'])

@@ -21,7 +21,7 @@
     use_contact: "auto"
     sectors: 20
     max_range: 3.5
-    scan_history: 0
+    motion_scale: 0.0
     passage_radius: 0.2
     goal_tolerance: 0.3
     reward: "dense"

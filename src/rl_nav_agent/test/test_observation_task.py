@@ -85,9 +85,9 @@ def test_goal_in_robot_frame_and_layout():
 
 @pytest.mark.parametrize('cfg', [
     ObservationConfig(), CFG, ObservationConfig(max_range=4.25, max_goal_distance=12.5),
-    ObservationConfig(scan_history=2, passage_radius=0),
-    ObservationConfig(sectors=40, scan_history=11), ObservationConfig(passage_radius=0.25),
-    ObservationConfig(scan_history=1, passage_radius=0.19)])
+    ObservationConfig(motion_scale=0.5, passage_radius=0),
+    ObservationConfig(sectors=40, motion_scale=1.25), ObservationConfig(passage_radius=0.25),
+    ObservationConfig(motion_scale=0.5, passage_radius=0.19)])
 def test_a_layout_parses_back_to_its_configuration(cfg):
     back = parse_layout(cfg.layout)
     assert back.layout == cfg.layout and back.dim == cfg.dim
@@ -101,7 +101,8 @@ def test_the_shipped_layout_string_is_still_the_default_one():
 
 def test_what_is_not_a_layout_is_refused():
     for bad in ('s20', 'hello', 's20r3.5g10f4.7124t2', 's20r3.5g10f4.7124t1',
-                's0r3.5g10f4.7124t0', 's20r3.5g10f4.7.1t0', ObservationConfig().layout + 'x'):
+                's0r3.5g10f4.7124t0', 's20r3.5g10f4.7.1t0', ObservationConfig().layout + 'x',
+                's20r3.5g10f4.7124t0h2w0.2'):       # scan_history, measured and not kept
         with pytest.raises(ValueError, match='not an observation layout'):
             parse_layout(bad)
 
@@ -121,36 +122,6 @@ def test_reward_termination_and_truncation_are_kept_apart():
 
 def test_the_default_layout_has_sectors_goal_action_and_passages():
     assert ObservationConfig().dim == 45 and ObservationConfig(passage_radius=0).dim == 25
-
-
-def _step(episode, scan, pose, t):
-    obs, distance = episode.observe(scan, pose, 100 * t)
-    episode.act(obs, distance, [0.0, 0.0], 0.0, np.nan, 0)
-    return obs
-
-
-def test_scan_history_appends_the_previous_steps_sectors_newest_first():
-    from rl_nav_agent.core.episode import Episode
-    obs_cfg = ObservationConfig(sectors=4, scan_history=2, fov=2 * math.pi, passage_radius=0)
-    assert obs_cfg.dim == 4 * 3 + 5
-    assert obs_cfg.layout.endswith('h2') and not ObservationConfig().layout.endswith('h0')
-    episode = Episode(obs_cfg, TaskConfig())
-    episode.start(1, (5.0, 0.0), 0)
-    scans = [{'ranges': [r, 3.0, 3.0, 3.0], 'angle_min': -np.pi,
-              'angle_increment': np.pi / 2, 'range_min': 0.1, 'range_max': 3.5}
-             for r in (0.7, 1.4, 2.1)]
-    seen = [_step(episode, scan, (0.0, 0.0, 0.0), t) for t, scan in enumerate(scans)]
-    first = seen[0][:4]
-    assert first[0] == pytest.approx(0.2)                     # 0.7 m / 3.5 m
-    np.testing.assert_allclose(seen[0][9:13], first)         # before any: the first scan
-    np.testing.assert_allclose(seen[0][13:17], first)
-    np.testing.assert_allclose(seen[2][9:13], seen[1][:4])    # the step before, then ...
-    np.testing.assert_allclose(seen[2][13:17], first)         # ... the one before it
-    episode.start(2, (5.0, 0.0), 0)                           # a new episode forgets them
-    again = _step(episode, scans[2], (0.0, 0.0, 0.0), 0)
-    np.testing.assert_allclose(again[13:17], again[:4])
-    with pytest.raises(ValueError, match='scan_history'):
-        ObservationConfig(scan_history=-1)
 
 
 def test_collision_from_scan_fallback():

@@ -68,7 +68,6 @@ class Episode:
         self.start_distance = None
         self.prev = None            # (obs, action, log_prob, value, version, distance)
         self.last_action = np.zeros(self.act_dim, np.float32)
-        self.history = []           # previous steps' sectors, newest first (scan_history)
         self.seen = None            # (scan, pose, stamp_ns) of the last step (motion_scale)
 
     def observe(self, scan, pose, stamp_ns: int, steer=None) -> tuple[np.ndarray, float]:
@@ -83,9 +82,6 @@ class Episode:
         sectors = scan_sectors(scan['ranges'], scan['angle_min'], scan['angle_increment'],
                                scan['range_min'], scan['range_max'], self.obs_cfg)
         distance = math.hypot(self.goal[0] - pose[0], self.goal[1] - pose[1])
-        h = self.obs_cfg.scan_history
-        if h and not self.history:
-            self.history = [sectors] * h    # before the episode's first scan: itself
         c = self.obs_cfg
         passages = passage_sectors(
             scan['ranges'], scan['angle_min'], scan['angle_increment'], scan['range_min'],
@@ -98,9 +94,7 @@ class Episode:
                 c.sectors, c.fov, c.max_range, c.motion_scale)
             self.seen = (scan, pose, stamp_ns)
         obs = build_observation(sectors, pose, self.goal if steer is None else steer,
-                                self.last_action, c, self.history, passages, motion)
-        if h:
-            self.history = [sectors] + self.history[:h - 1]
+                                self.last_action, c, motion, passages)
         if self.last_pose is not None:
             self.path += math.hypot(pose[0] - self.last_pose[0], pose[1] - self.last_pose[1])
         else:

@@ -1,17 +1,16 @@
 """Observation: any LaserScan + odometry + goal -> a fixed-size vector for the policy.
 
-Layout (ObservationConfig.dim = sectors x (1 + scan_history) + 3 + 2, + sectors with
-motion_scale, + sectors with passage_radius):
+Layout (ObservationConfig.dim = sectors + 3 + 2, + sectors with motion_scale, + sectors
+with passage_radius):
   [0, sectors)      lidar sectors: the scan's field of view cut into `sectors` equal arcs,
                     min-pooled, divided by max_range (1 = nothing within max_range);
   sectors + 0       goal distance / max_goal_distance, clipped to [0, 1];
   sectors + 1, + 2  cos and sin of the goal bearing in the robot frame;
   sectors + 3, + 4  the previous action (policy space, [-1, 1]);
-  then              with scan_history h > 0: the sectors of the h previous steps, the
-                    newest first (the episode's first scan repeated before it has any);
   then              with motion_scale > 0: `sectors` closing speeds, each sector's change
                     of distance since the previous scan moved in by odometry, m/s /
-                    motion_scale in [-1, 1], negative = coming closer (core/motion.py);
+                    motion_scale in [-1, 1], negative = coming closer (core/motion.py;
+                    0 on the episode's first step);
   last              with passage_radius > 0: `sectors` more entries, the farthest a disc
                     of that radius could drive straight along a heading inside each
                     sector, / max_range (core/passages.py: gaps min-pooling closes).
@@ -39,7 +38,6 @@ class ObservationConfig:
     # rad, arc covered by the sectors, centred ahead: the front 270 degrees (13.5 degrees
     # a sector; a 270-degree lidar is covered too; docs/EXPERIMENTS.md has why)
     fov: float = 1.5 * math.pi
-    scan_history: int = 0             # previous steps' sectors appended (0 = none)
     # m/s, > 0: append each sector's closing speed, / this (core/motion.py); 0 = none
     motion_scale: float = 0.0
     # m, > 0: append each sector's passage for a disc of this radius (the robot's 0.18 m
@@ -53,8 +51,6 @@ class ObservationConfig:
             raise ValueError('max_range and max_goal_distance must be > 0')
         if not 0 < self.fov <= 2 * math.pi + 1e-9:
             raise ValueError(f'fov must be in (0, 2 pi], got {self.fov}')
-        if self.scan_history < 0:
-            raise ValueError(f'scan_history must be >= 0, got {self.scan_history}')
         if not (math.isfinite(self.motion_scale) and self.motion_scale >= 0):
             raise ValueError(f'motion_scale must be a finite number >= 0, got '
                              f'{self.motion_scale}')
@@ -64,8 +60,8 @@ class ObservationConfig:
 
     @property
     def dim(self) -> int:
-        return self.sectors * (1 + self.scan_history + int(self.motion_scale > 0)
-                               + int(self.passage_radius > 0)) + 5
+        extra = int(self.motion_scale > 0) + int(self.passage_radius > 0)
+        return self.sectors * (1 + extra) + 5
 
     @property
     def layout(self) -> str:
@@ -74,8 +70,7 @@ class ObservationConfig:
         same length can mean other things, e.g. 21 sectors against 20 with other ranges).
         The 't0' after the field of view is a fixed token: layouts once had a time input
         there ('t1'), and the token keeps files stamped since then readable."""
-        extra = ((f'h{self.scan_history}' if self.scan_history else '')
-                 + (f'm{self.motion_scale:g}' if self.motion_scale > 0 else '')
+        extra = ((f'm{self.motion_scale:g}' if self.motion_scale > 0 else '')
                  + (f'w{self.passage_radius:g}' if self.passage_radius > 0 else ''))
         return (f's{self.sectors}r{self.max_range:g}g{self.max_goal_distance:g}'
                 f'f{self.fov:.4f}t0{extra}')
@@ -83,8 +78,8 @@ class ObservationConfig:
 
 # ObservationConfig.layout's grammar, field by field
 LAYOUT = re.compile(r's(?P<sectors>[0-9]+)r(?P<max_range>[^rgf]+)g(?P<max_goal_distance>[^f]+)'
-                    r'f(?P<fov>[0-9.]+)t0(h(?P<scan_history>[0-9]+))?'
-                    r'(m(?P<motion_scale>[0-9.e+-]+))?(w(?P<passage_radius>.+))?')
+                    r'f(?P<fov>[0-9.]+)t0(m(?P<motion_scale>[0-9.e+-]+))?'
+                    r'(w(?P<passage_radius>.+))?')
 
 
 def parse_layout(layout: str) -> ObservationConfig:
@@ -100,7 +95,6 @@ def parse_layout(layout: str) -> ObservationConfig:
         return ObservationConfig(
             sectors=int(m['sectors']), max_range=float(m['max_range']),
             max_goal_distance=float(m['max_goal_distance']), fov=fov,
-            scan_history=int(m['scan_history'] or 0),
             motion_scale=float(m['motion_scale'] or 0.0),
             passage_radius=float(m['passage_radius'] or 0.0))
     except ValueError as exc:
@@ -158,21 +152,16 @@ def with_goal(obs: np.ndarray, pose, goal, cfg: ObservationConfig) -> np.ndarray
 
 
 def build_observation(sectors: np.ndarray, pose, goal, last_action,
-                      cfg: ObservationConfig, history=(), passages=None,
-                      motion=None) -> np.ndarray:
-    """history: the cfg.scan_history previous sector vectors, newest first;
-    motion: the sectors' closing speeds (core/motion.py), with cfg.motion_scale only;
+                      cfg: ObservationConfig, motion=None, passages=None) -> np.ndarray:
+    """motion: the sectors' closing speeds (core/motion.py), with cfg.motion_scale only;
     passages: the sectors' passages (core/passages.py), with cfg.passage_radius only."""
-    if len(history) != cfg.scan_history:
-        raise ValueError(f'{len(history)} previous scans given, the layout has '
-                         f'{cfg.scan_history}')
     if (passages is not None) != (cfg.passage_radius > 0):
         raise ValueError('passages are given exactly when the layout has passage_radius')
     if (motion is not None) != (cfg.motion_scale > 0):
         raise ValueError('closing speeds are given exactly when the layout has motion_scale')
     return np.concatenate([
         sectors, goal_features(pose, goal, cfg),
-        np.asarray(last_action, dtype=np.float64).reshape(2), *history,
+        np.asarray(last_action, dtype=np.float64).reshape(2),
         [] if motion is None else np.asarray(motion, np.float64).reshape(cfg.sectors),
         [] if passages is None else np.asarray(passages, np.float64).reshape(cfg.sectors),
     ]).astype(np.float32)

@@ -61,8 +61,11 @@ PARAMS = [
           "else scan), 'contact', or 'scan'", choices=('auto', 'contact', 'scan')),
     Param('sectors', 20, 'Lidar sectors in the observation', low=1),
     Param('max_range', 3.5, 'Sector distances are divided by this, m', low=1e-3),
-    Param('scan_history', 0, "Append the sectors of this many previous steps to the "
-          "observation, the newest first (sectors more inputs each; 0 = none)", low=0),
+    Param('motion_scale', ObservationConfig.motion_scale, "> 0: append each sector's "
+          'closing speed (how fast what it sees came closer since the previous scan, the '
+          "robot's own motion taken out by odometry; core/motion.py), m/s / this, clipped "
+          'to [-1, 1] (sectors more inputs; 0.5 for worlds with moving obstacles, '
+          'docs/LEARNING.md; 0 = none)', low=0.0),
     Param('passage_radius', ObservationConfig.passage_radius, 'Append, for each sector, '
           'the farthest a disc of this radius (the footprint plus a margin, m) could drive '
           'straight along a heading inside it, / max_range: gaps that min-pooling closes '

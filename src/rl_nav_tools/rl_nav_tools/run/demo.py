@@ -43,7 +43,8 @@ STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 SIMULATORS = ('sim_node', 'kinematic_sim')
 # agent_node parameters that runs before 2026-12-22 recorded in summary.json, and the value
 # agent_node now always has: such a run evaluates unchanged when it used that value
-RETIRED_AGENT_PARAMS = {'sector_fov': ObservationConfig.fov}
+# agent parameters measured and not kept, at the value agent_node always has now
+RETIRED_AGENT_PARAMS = {'sector_fov': ObservationConfig.fov, 'scan_history': 0}
 THRESHOLDS = (0.8, 0.9, 0.95)     # rolling success marks whose first time summary.json gives
 # trainer_node parameters the demo sets from its own arguments (or must own: the run folder,
 # the clock, the demonstrations it made)
@@ -106,7 +107,7 @@ def parse(argv):
                     'the bag is the same for any number)')
     ap.add_argument('--agent-param', action='append', default=[], metavar='NAME:=VALUE',
                     help="an agent_node parameter for training and every evaluation, e.g. "
-                    "scan_history:=2 (repeatable); the demonstrations and the core's "
+                    "motion_scale:=0.5 (repeatable); the demonstrations and the core's "
                     'unseen-world evaluation use the same observation and task; --eval-only '
                     "takes the training run's (its summary.json) unless given here")
     ap.add_argument('--trainer-param', action='append', default=[], metavar='NAME:=VALUE',
