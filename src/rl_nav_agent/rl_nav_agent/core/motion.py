@@ -16,6 +16,7 @@ clipped to [-1, 1]. Pure NumPy: the agent runs it without torch.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -32,8 +33,11 @@ def joined(r: np.ndarray, ok: np.ndarray, increment: float) -> np.ndarray:
             & (np.abs(np.diff(r)) < 0.05 + np.minimum(r[:-1], r[1:]) * abs(increment)))
 
 
-def beam_angles(n: int, angle_min: float, angle_increment: float) -> np.ndarray:
-    return angle_min + np.arange(n) * angle_increment
+@functools.lru_cache(maxsize=16)
+def beam_directions(n: int, angle_min: float, angle_increment: float):
+    """(angles, cos, sin) of a scan's n beams."""
+    angles = angle_min + np.arange(n) * angle_increment
+    return angles, np.cos(angles), np.sin(angles)
 
 
 def surface_ranges(ranges, angle_min: float, angle_increment: float, range_min: float,
@@ -43,49 +47,52 @@ def surface_ranges(ranges, angle_min: float, angle_increment: float, range_min: 
     out_increment apart) to the surface a scan taken at pose_from saw; NaN where a beam
     meets none of it. Consecutive returns are joined where they lie on one surface."""
     r = np.asarray(ranges, np.float64)
-    ok = np.isfinite(r) & (r >= range_min) & ((r <= range_max) if range_max > 0 else True)
-    a = beam_angles(len(r), angle_min, angle_increment)
-    c0, s0 = math.cos(pose_from[2]), math.sin(pose_from[2])
-    c1, s1 = math.cos(pose_to[2]), math.sin(pose_to[2])
-    px, py = np.where(ok, r, 0.0) * np.cos(a), np.where(ok, r, 0.0) * np.sin(a)
-    wx = pose_from[0] + c0 * px - s0 * py - pose_to[0]
-    wy = pose_from[1] + s0 * px + c0 * py - pose_to[1]
-    x, y = c1 * wx + s1 * wy, -s1 * wx + c1 * wy                 # in pose_to's frame
     with np.errstate(invalid='ignore'):
+        ok = np.isfinite(r) & (r >= range_min) & ((r <= range_max) if range_max > 0 else True)
         j = np.flatnonzero(joined(r, ok, angle_increment))
-    out = np.full(out_n, np.inf)
-    if j.size:
-        ax, ay, bx, by = x[j], y[j], x[j + 1], y[j + 1]
-        full = abs(out_n * out_increment) >= 2 * math.pi - 1e-9
-        ka = (np.arctan2(ay, ax) - out_angle_min) / out_increment
-        kb = (np.arctan2(by, bx) - out_angle_min) / out_increment
-        if full:                                 # the segment's short way round
-            ka %= out_n
-            kb = ka + (kb - ka + out_n / 2) % out_n - out_n / 2
-        lo, hi = np.minimum(ka, kb), np.maximum(ka, kb)
-        short = hi - lo <= MAX_SPAN
-        lo, hi = lo[short], hi[short]
-        ax, ay, bx, by = ax[short], ay[short], bx[short], by[short]
-        first = np.ceil(lo).astype(np.int64)
-        for o in range(MAX_SPAN + 1):
-            k = first + o
-            inside = k <= hi
-            if not inside.any():
-                break
-            k, sx, sy = k[inside], ax[inside], ay[inside]
-            dx, dy = bx[inside] - sx, by[inside] - sy
-            phi = out_angle_min + k * out_increment
-            ux, uy = np.cos(phi), np.sin(phi)
-            # the beam u * t meets s + d * q: t = (s x d) / (u x d)
-            den = ux * dy - uy * dx
-            good = np.abs(den) > 1e-12
-            t = np.where(good, (sx * dy - sy * dx) / np.where(good, den, 1.0), np.inf)
-            t[t <= 0] = np.inf
-            if full:
-                k = k % out_n
-            keep = (k >= 0) & (k < out_n)
-            np.minimum.at(out, k[keep], t[keep])
-    out[np.isinf(out)] = np.nan
+    out = np.full(out_n, np.nan)
+    if not j.size:
+        return out
+    _, c, s = beam_directions(r.size, float(angle_min), float(angle_increment))
+    r = np.where(ok, r, 0.0)
+    turn = pose_from[2] - pose_to[2]
+    ct, st = math.cos(turn), math.sin(turn)
+    c1, s1 = math.cos(pose_to[2]), math.sin(pose_to[2])
+    dx, dy = pose_from[0] - pose_to[0], pose_from[1] - pose_to[1]
+    tx, ty = c1 * dx + s1 * dy, -s1 * dx + c1 * dy
+    # the returns in pose_to's frame: turned by the change of heading, then shifted
+    x = r * (ct * c - st * s) + tx
+    y = r * (st * c + ct * s) + ty
+    k = (np.arctan2(y, x) - out_angle_min) / out_increment       # as beam indices
+    full = abs(out_n * out_increment) >= 2 * math.pi - 1e-9
+    ka, kb = k[j], k[j + 1]
+    if full:                                     # the segment's short way round
+        ka = ka % out_n
+        kb = ka + (kb - ka + out_n / 2) % out_n - out_n / 2
+    lo, hi = np.minimum(ka, kb), np.maximum(ka, kb)
+    short = hi - lo <= MAX_SPAN
+    j, lo, hi = j[short], lo[short], hi[short]
+    beams = np.ceil(lo)[:, None] + np.arange(MAX_SPAN + 1)[None, :]     # (segments, span)
+    covered = beams <= hi[:, None]
+    seg = np.broadcast_to(j[:, None], beams.shape)[covered]
+    beam = beams[covered].astype(np.int64)
+    if full:
+        beam %= out_n
+    inside = (beam >= 0) & (beam < out_n)
+    seg, beam = seg[inside], beam[inside]
+    _, uc, us = beam_directions(out_n, float(out_angle_min), float(out_increment))
+    ux, uy = uc[beam], us[beam]
+    sx, sy = x[seg], y[seg]
+    ex, ey = x[seg + 1] - sx, y[seg + 1] - sy
+    # the beam u t meets the segment s + e q where t = (s x e) / (u x e)
+    den = ux * ey - uy * ex
+    good = np.abs(den) > 1e-12
+    t = (sx * ey - sy * ex)[good] / den[good]
+    beam = beam[good]
+    ahead = t > 0
+    best = np.full(out_n, np.inf)
+    np.minimum.at(best, beam[ahead], t[ahead])
+    out[np.isfinite(best)] = best[np.isfinite(best)]
     return out
 
 
@@ -117,7 +124,8 @@ def closing_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, s
         right = np.concatenate([link[o:], np.zeros(o + 1, bool)])
         interior &= left & right
     known = interior & np.isfinite(speed) & (np.abs(speed) <= MAX_SPEED)
-    angles = beam_angles(r.size, scan['angle_min'], scan['angle_increment'])
+    angles, _, _ = beam_directions(r.size, float(scan['angle_min']),
+                                   float(scan['angle_increment']))
     rel = (angles + math.pi) % (2 * math.pi) - math.pi
     idx = np.floor((rel + fov / 2) / fov * sectors).astype(np.int64)
     if fov >= 2 * math.pi - 1e-9:
