@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from rl_nav_agent.core.episode import Episode
+from rl_nav_agent.core.episode import MOTION_STEPS, Episode
 from rl_nav_agent.core.motion import closing_speeds, surface_ranges
 from rl_nav_agent.core.observation import ObservationConfig, build_observation, parse_layout
 from rl_nav_agent.core.task import TaskConfig
@@ -53,6 +53,18 @@ def test_a_still_world_reads_still_however_the_robot_moves(after):
     # driving at 0.5 m/s, turning at 2 rad/s, past the box's corners (which show new faces)
     out = speeds((0.0, 0.0, 0.0), after)
     assert np.abs(out).max() < 0.1                     # below 0.05 m/s in every sector
+
+
+def test_range_noise_averages_out_over_a_surface():
+    # 1 cm of Gaussian range noise (kinematic_sim's lidar) on both scans, 0.2 s apart (the
+    # episode's baseline): about 0.07 m/s on each beam, a few times less over a surface
+    rng = np.random.default_rng(3)
+    before, after = scan_of((0.0, 0.0, 0.0)), scan_of((0.1, 0.0, 0.1))
+    for scan in (before, after):
+        scan['ranges'] = scan['ranges'] + rng.normal(0.0, 0.01, BEAMS)
+    out = closing_speeds(after, before, (0.0, 0.0, 0.0), (0.1, 0.0, 0.1), 0.2, SECTORS, FOV,
+                         MAX_RANGE, 0.5)
+    assert np.abs(out).max() < 0.25 and np.abs(out).mean() < 0.08
 
 
 def test_the_same_scans_compared_directly_would_read_motion():
@@ -137,9 +149,12 @@ def test_layout_and_episode():
     at = slice(SECTORS + 5, 2 * SECTORS + 5)
     for ep in (1, 2):
         episode.start(ep, (3.0, 0.0), 0)
-        discs = [((1.5, 0.0), 0.25)]
-        first, _ = episode.observe(scan_of((0, 0, 0), discs=discs), (0.0, 0.0, 0.0), 0)
-        assert not first[at].any()                            # nothing to compare with yet
-        second, _ = episode.observe(scan_of((0, 0, 0), discs=[((1.45, 0.0), 0.25)]),
-                                    (0.0, 0.0, 0.0), 100_000_000)
-        assert second[at].min() == pytest.approx(-1.0)        # 0.5 m/s / 0.5
+        xs = (1.5, 1.5, 1.45, 1.45)             # the disc comes 5 cm closer in step 2 only
+        seen = [episode.observe(scan_of((0, 0, 0), discs=[((x, 0.0), 0.25)]),
+                                (0.0, 0.0, 0.0), t * 100_000_000)[0] for t, x in enumerate(xs)]
+        assert not seen[0][at].any()                        # nothing to compare with yet
+        assert np.abs(seen[1][at]).max() < 0.05             # still against the first
+        # against the scan two steps back: 5 cm in 0.2 s, 0.25 m/s (/ 0.5), in both
+        assert seen[2][at].min() == pytest.approx(-0.5, abs=0.05)
+        assert seen[3][at].min() == pytest.approx(-0.5, abs=0.05)
+    assert MOTION_STEPS == 2

@@ -17,6 +17,10 @@ from rl_nav_agent.core.passages import passage_sectors
 from rl_nav_agent.core.task import StepOutcome, TaskConfig, evaluate_step
 
 
+# closing speeds over this many steps (0.2 s at the 0.1 s step): half the range noise of one
+MOTION_STEPS = 2
+
+
 @dataclass
 class Transition:
     episode_id: int
@@ -68,7 +72,7 @@ class Episode:
         self.start_distance = None
         self.prev = None            # (obs, action, log_prob, value, version, distance)
         self.last_action = np.zeros(self.act_dim, np.float32)
-        self.seen = None            # (scan, pose, stamp_ns) of the last step (motion_scale)
+        self.seen = []              # (scan, pose, stamp_ns) of the last steps (motion_scale)
 
     def observe(self, scan, pose, stamp_ns: int, steer=None) -> tuple[np.ndarray, float]:
         """Observation vector and goal distance for a synchronised step. steer: the point
@@ -88,11 +92,12 @@ class Episode:
             scan['range_max'], c.sectors, c.fov, c.max_range, c.passage_radius,
         ) if c.passage_radius > 0 else None
         motion = None
-        if c.motion_scale > 0:
-            motion = np.zeros(c.sectors) if self.seen is None else closing_speeds(
-                scan, self.seen[0], self.seen[1], pose, (stamp_ns - self.seen[2]) * 1e-9,
-                c.sectors, c.fov, c.max_range, c.motion_scale)
-            self.seen = (scan, pose, stamp_ns)
+        if c.motion_scale > 0:      # against the scan MOTION_STEPS back (or the oldest)
+            motion = np.zeros(c.sectors) if not self.seen else closing_speeds(
+                scan, self.seen[0][0], self.seen[0][1], pose,
+                (stamp_ns - self.seen[0][2]) * 1e-9, c.sectors, c.fov, c.max_range,
+                c.motion_scale)
+            self.seen = (self.seen + [(scan, pose, stamp_ns)])[-MOTION_STEPS:]
         obs = build_observation(sectors, pose, self.goal if steer is None else steer,
                                 self.last_action, c, motion, passages)
         if self.last_pose is not None:

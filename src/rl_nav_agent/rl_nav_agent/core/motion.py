@@ -10,8 +10,10 @@ sectors directly would read the spacing of the beams as motion); an obstacle com
 reads negative, one moving away positive. A beam that meets nothing of the previous
 surface (a wall the robot just came round, nothing in range) is unknown: it reads 0.
 
-Each sector takes the speed of its fastest-approaching beam, divided by a scale and
-clipped to [-1, 1]. Pure NumPy: the agent runs it without torch.
+Each sector takes the mean speed of its nearest surface's beams (noise in the ranges
+averages out), divided by a scale and clipped to [-1, 1]. The episode compares each scan
+with the one two steps before it (core/episode.py), which halves the noise again. Pure
+NumPy: the agent runs it without torch.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import numpy as np
 MAX_SPAN = 4            # beams one surface segment may cover (longer ones are grazing)
 EDGE = 2                # beams next to a break in the current scan are unknown
 MAX_SPEED = 2.0         # m/s: a beam that reads faster saw another surface, unknown
+NEAR = 0.25             # m: a sector's nearest surface, beyond its nearest return
 
 
 def joined(r: np.ndarray, ok: np.ndarray, increment: float) -> np.ndarray:
@@ -98,9 +101,10 @@ def surface_ranges(ranges, angle_min: float, angle_increment: float, range_min: 
 
 def closing_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, sectors: int,
                    fov: float, max_range: float, scale: float) -> np.ndarray:
-    """Per sector (the observation's: fov centred ahead), the fastest rate any of its beams
-    came closer to what it sees since the previous scan, m/s (negative = closer), divided
-    by scale and clipped to [-1, 1]; 0 where no beam is known or dt is not > 0. scan,
+    """Per sector (the observation's: fov centred ahead), the rate its nearest surface came
+    closer since the previous scan, m/s (negative = closer; the mean over the sector's
+    beams within NEAR of its nearest return), divided by scale and clipped to [-1, 1]; 0
+    where no beam is known or dt is not > 0. scan,
     previous: LaserScan fields (ranges, angle_min, angle_increment, range_min,
     range_max)."""
     out = np.zeros(sectors)
@@ -131,8 +135,14 @@ def closing_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, s
     if fov >= 2 * math.pi - 1e-9:
         idx %= sectors
     known &= (idx >= 0) & (idx < sectors)
-    np.minimum.at(out, idx[known], np.minimum(speed[known], 0.0))
-    pos = np.zeros(sectors)
-    np.maximum.at(pos, idx[known], np.maximum(speed[known], 0.0))
-    out = np.where(out < 0, out, pos)      # a sector moving away when nothing in it comes
+    # the nearest surface in each sector: its known beams within NEAR of the nearest one,
+    # averaged (a lidar's range noise, over the 0.1 s between scans, is a fraction of a
+    # m/s on each beam; the mean of a surface's beams is a few times steadier)
+    idx, r_known, v_known = idx[known], r[known], speed[known]
+    nearest = np.full(sectors, np.inf)
+    np.minimum.at(nearest, idx, r_known)
+    near = r_known <= nearest[idx] + NEAR
+    count = np.bincount(idx[near], minlength=sectors)
+    total = np.bincount(idx[near], weights=v_known[near], minlength=sectors)
+    out = np.divide(total, count, out=out, where=count > 0)
     return np.clip(out / scale, -1.0, 1.0)
