@@ -70,7 +70,6 @@ def main():
     ap.add_argument('--motion-scale', type=float, default=0.0,
                     help="observation: append each sector's closing speed, m/s / this "
                     '(core/motion.py; 0 = none)')
-    ap.add_argument('--stall-feature', action='store_true')
     ap.add_argument('--shield-radius', type=float, default=TaskConfig().shield_radius,
                     help="the safety shield's protected disc, m (0 = off)")
     ap.add_argument('--final-episodes', type=int, default=0,
@@ -93,7 +92,6 @@ def main():
                         seed=args.seed, n_step=args.n_step, demo_fraction=args.demo_fraction)
     obs_cfg = ObservationConfig(sectors=args.sectors, fov=args.fov,
                                 motion_scale=args.motion_scale,
-                                stall_feature=args.stall_feature,
                                 passage_radius=args.passage_radius)
     task_cfg = TaskConfig(step_cost=args.step_cost, collision_penalty=args.collision_penalty,
                           max_linear_velocity=args.max_linear_velocity,

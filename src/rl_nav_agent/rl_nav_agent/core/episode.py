@@ -73,7 +73,6 @@ class Episode:
         self.prev = None            # (obs, action, log_prob, value, version, distance)
         self.last_action = np.zeros(self.act_dim, np.float32)
         self.seen = []              # (scan, pose, stamp_ns) of the last steps (motion_scale)
-        self.closest, self.stalled = math.inf, 0
 
     def observe(self, scan, pose, stamp_ns: int, steer=None) -> tuple[np.ndarray, float]:
         """Observation vector and goal distance for a synchronised step. steer: the point
@@ -99,15 +98,8 @@ class Episode:
                 (stamp_ns - self.seen[0][2]) * 1e-9, c.sectors, c.fov, c.max_range,
                 c.motion_scale)
             self.seen = (self.seen + [(scan, pose, stamp_ns)])[-MOTION_STEPS:]
-        stall = None
-        if c.stall_feature:
-            if distance < self.closest - 0.1:
-                self.closest, self.stalled = distance, 0
-            else:
-                self.stalled += 1
-            stall = min(self.stalled / self.task_cfg.max_steps, 1.0)
         obs = build_observation(sectors, pose, self.goal if steer is None else steer,
-                                self.last_action, c, motion, passages, stall)
+                                self.last_action, c, motion, passages)
         if self.last_pose is not None:
             self.path += math.hypot(pose[0] - self.last_pose[0], pose[1] - self.last_pose[1])
         else:

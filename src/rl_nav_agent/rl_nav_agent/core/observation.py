@@ -40,7 +40,6 @@ class ObservationConfig:
     fov: float = 1.5 * math.pi
     # m/s, > 0: append each sector's closing speed, / this (core/motion.py); 0 = none
     motion_scale: float = 0.0
-    stall_feature: bool = False       # experiment: steps since the last closer approach
     # m, > 0: append each sector's passage for a disc of this radius (the robot's 0.18 m
     # plus 2 cm; core/passages.py, docs/EXPERIMENTS.md has why); 0 = none
     passage_radius: float = 0.2
@@ -62,7 +61,7 @@ class ObservationConfig:
     @property
     def dim(self) -> int:
         extra = int(self.motion_scale > 0) + int(self.passage_radius > 0)
-        return self.sectors * (1 + extra) + 5 + int(self.stall_feature)
+        return self.sectors * (1 + extra) + 5
 
     @property
     def layout(self) -> str:
@@ -72,7 +71,6 @@ class ObservationConfig:
         The 't0' after the field of view is a fixed token: layouts once had a time input
         there ('t1'), and the token keeps files stamped since then readable."""
         extra = ((f'm{self.motion_scale:g}' if self.motion_scale > 0 else '')
-                 + ('p' if self.stall_feature else '')
                  + (f'w{self.passage_radius:g}' if self.passage_radius > 0 else ''))
         return (f's{self.sectors}r{self.max_range:g}g{self.max_goal_distance:g}'
                 f'f{self.fov:.4f}t0{extra}')
@@ -80,7 +78,7 @@ class ObservationConfig:
 
 # ObservationConfig.layout's grammar, field by field
 LAYOUT = re.compile(r's(?P<sectors>[0-9]+)r(?P<max_range>[^rgf]+)g(?P<max_goal_distance>[^f]+)'
-                    r'f(?P<fov>[0-9.]+)t0(m(?P<motion_scale>[0-9.e+-]+))?(?P<stall>p)?'
+                    r'f(?P<fov>[0-9.]+)t0(m(?P<motion_scale>[0-9.e+-]+))?'
                     r'(w(?P<passage_radius>.+))?')
 
 
@@ -97,7 +95,7 @@ def parse_layout(layout: str) -> ObservationConfig:
         return ObservationConfig(
             sectors=int(m['sectors']), max_range=float(m['max_range']),
             max_goal_distance=float(m['max_goal_distance']), fov=fov,
-            motion_scale=float(m['motion_scale'] or 0.0), stall_feature=bool(m['stall']),
+            motion_scale=float(m['motion_scale'] or 0.0),
             passage_radius=float(m['passage_radius'] or 0.0))
     except ValueError as exc:
         raise ValueError(f'not an observation layout: {layout!r} ({exc})') from None
@@ -154,8 +152,7 @@ def with_goal(obs: np.ndarray, pose, goal, cfg: ObservationConfig) -> np.ndarray
 
 
 def build_observation(sectors: np.ndarray, pose, goal, last_action,
-                      cfg: ObservationConfig, motion=None, passages=None,
-                      stall=None) -> np.ndarray:
+                      cfg: ObservationConfig, motion=None, passages=None) -> np.ndarray:
     """motion: the sectors' closing speeds (core/motion.py), with cfg.motion_scale only;
     passages: the sectors' passages (core/passages.py), with cfg.passage_radius only."""
     if (passages is not None) != (cfg.passage_radius > 0):
@@ -166,7 +163,6 @@ def build_observation(sectors: np.ndarray, pose, goal, last_action,
         sectors, goal_features(pose, goal, cfg),
         np.asarray(last_action, dtype=np.float64).reshape(2),
         [] if motion is None else np.asarray(motion, np.float64).reshape(cfg.sectors),
-        [] if stall is None else [stall],
         [] if passages is None else np.asarray(passages, np.float64).reshape(cfg.sectors),
     ]).astype(np.float32)
 
