@@ -116,9 +116,12 @@ def test_unknown_reads_zero():
     nan = {**scan, 'ranges': np.full(BEAMS, np.nan)}
     assert not closing_speeds(nan, scan, (0, 0, 0), (0, 0, 0), 0.1, SECTORS, FOV,
                               MAX_RANGE, 0.5).any()
-    empty = {**scan, 'ranges': np.zeros(0)}
-    assert not closing_speeds(empty, scan, (0, 0, 0), (0, 0, 0), 0.1, SECTORS, FOV,
-                              MAX_RANGE, 0.5).any()
+    for n in (0, 1, 2, 4):                              # too few beams to tell
+        few = {**scan, 'ranges': np.ones(n)}
+        assert not closing_speeds(few, scan, (0, 0, 0), (0, 0, 0), 0.1, SECTORS, FOV,
+                                  MAX_RANGE, 0.5).any()
+        assert not closing_speeds(scan, few, (0, 0, 0), (0, 0, 0), 0.1, SECTORS, FOV,
+                                  MAX_RANGE, 0.5).any()
 
 
 def test_the_previous_surface_seen_from_where_the_robot_is_now():

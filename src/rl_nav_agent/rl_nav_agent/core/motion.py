@@ -104,12 +104,11 @@ def closing_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, s
     """Per sector (the observation's: fov centred ahead), the rate its nearest surface came
     closer since the previous scan, m/s (negative = closer; the mean over the sector's
     beams within NEAR of its nearest return), divided by scale and clipped to [-1, 1]; 0
-    where no beam is known or dt is not > 0. scan,
-    previous: LaserScan fields (ranges, angle_min, angle_increment, range_min,
-    range_max)."""
+    where no beam is known or dt is not > 0. scan, previous: LaserScan fields (ranges,
+    angle_min, angle_increment, range_min, range_max)."""
     out = np.zeros(sectors)
     r = np.asarray(scan['ranges'], np.float64)
-    if not dt > 0 or r.size == 0:
+    if not dt > 0 or r.size < 2 * EDGE + 1:     # too few beams for any to be interior
         return out
     before = surface_ranges(previous['ranges'], previous['angle_min'],
                             previous['angle_increment'], previous['range_min'],
