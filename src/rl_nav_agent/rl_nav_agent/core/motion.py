@@ -23,6 +23,8 @@ import math
 
 import numpy as np
 
+from rl_nav_agent.core.observation import beam_sectors
+
 MAX_SPAN = 4            # beams one surface segment may cover (longer ones are grazing)
 EDGE = 2                # beams next to a break in the current scan are unknown
 MAX_SPEED = 2.0         # m/s: a beam that reads faster saw another surface, unknown
@@ -129,11 +131,8 @@ def closing_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, s
     known = interior & np.isfinite(speed) & (np.abs(speed) <= MAX_SPEED)
     angles, _, _ = beam_directions(r.size, float(scan['angle_min']),
                                    float(scan['angle_increment']))
-    rel = (angles + math.pi) % (2 * math.pi) - math.pi
-    idx = np.floor((rel + fov / 2) / fov * sectors).astype(np.int64)
-    if fov >= 2 * math.pi - 1e-9:
-        idx %= sectors
-    known &= (idx >= 0) & (idx < sectors)
+    idx, inside = beam_sectors(angles, sectors, fov)
+    known &= inside
     # the nearest surface in each sector: its known beams within NEAR of the nearest one,
     # averaged (a lidar's range noise, over the 0.1 s between scans, is a fraction of a
     # m/s on each beam; the mean of a surface's beams is a few times steadier)

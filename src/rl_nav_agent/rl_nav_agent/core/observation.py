@@ -7,10 +7,10 @@ with passage_radius):
   sectors + 0       goal distance / max_goal_distance, clipped to [0, 1];
   sectors + 1, + 2  cos and sin of the goal bearing in the robot frame;
   sectors + 3, + 4  the previous action (policy space, [-1, 1]);
-  then              with motion_scale > 0: `sectors` closing speeds, each sector's change
-                    of distance since the previous scan moved in by odometry, m/s /
-                    motion_scale in [-1, 1], negative = coming closer (core/motion.py;
-                    0 on the episode's first step);
+  then              with motion_scale > 0: `sectors` closing speeds, how fast each
+                    sector's nearest surface came closer since the scan two steps before
+                    (moved in by odometry), m/s / motion_scale in [-1, 1], negative =
+                    coming closer (core/motion.py; 0 on the episode's first step);
   last              with passage_radius > 0: `sectors` more entries, the farthest a disc
                     of that radius could drive straight along a heading inside each
                     sector, / max_range (core/passages.py: gaps min-pooling closes).
@@ -101,6 +101,16 @@ def parse_layout(layout: str) -> ObservationConfig:
         raise ValueError(f'not an observation layout: {layout!r} ({exc})') from None
 
 
+def beam_sectors(angles: np.ndarray, sectors: int, fov: float):
+    """(index, inside): the sector (of `sectors` equal arcs over fov, centred ahead) each
+    beam angle falls in, and whether it falls in one at all."""
+    rel = (angles + math.pi) % (2 * math.pi) - math.pi   # wrap to [-pi, pi)
+    idx = np.floor((rel + fov / 2) / fov * sectors).astype(np.int64)
+    if fov >= 2 * math.pi - 1e-9:
+        idx %= sectors
+    return idx, (idx >= 0) & (idx < sectors)
+
+
 def scan_sectors(ranges, angle_min: float, angle_increment: float, range_min: float,
                  range_max: float, cfg: ObservationConfig) -> np.ndarray:
     """Min-pooled, normalised sector distances in [0, 1] from one scan."""
@@ -117,15 +127,9 @@ def scan_sectors(ranges, angle_min: float, angle_increment: float, range_min: fl
         r[valid & (r > range_max)] = np.inf         # beyond the sensor's own limit
     below = valid & (r < range_min) & np.isfinite(r)
     r[below] = 0.0                                   # too close: as REP-117's -inf
-    angles = angle_min + np.arange(n) * angle_increment
-    rel = (angles + math.pi) % (2 * math.pi) - math.pi   # wrap to [-pi, pi)
-    half = cfg.fov / 2
-    start = -half
-    idx = np.floor((rel - start) / cfg.fov * cfg.sectors).astype(np.int64)
-    inside = valid & (idx >= 0) & (idx < cfg.sectors)
-    if cfg.fov >= 2 * math.pi - 1e-9:
-        idx %= cfg.sectors
-        inside = valid
+    idx, inside = beam_sectors(angle_min + np.arange(n) * angle_increment, cfg.sectors,
+                               cfg.fov)
+    inside &= valid
     dist = np.minimum(np.where(np.isinf(r), cfg.max_range, r), cfg.max_range) / cfg.max_range
     np.minimum.at(out, idx[inside], dist[inside])
     return out
