@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from rl_nav_agent.core.inputs import odom_problem, quaternion_note, scan_problem
+from rl_nav_agent.core.inputs import map_problem, odom_problem, quaternion_note, scan_problem
 from rl_nav_common.complaints import Complaints, kind_of
 
 N = 360
@@ -62,6 +62,15 @@ def test_odometry():
     assert problem is None and unit == pytest.approx((0, 0, 1.0, 0))
     assert 'norm 7.000' in quaternion_note((0, 0, 7.0, 0))
     assert quaternion_note((0, 0, 0, 1.0)) is None
+
+
+def test_maps():
+    assert map_problem(0.05, 4, 3, 12, (-1.0, 2.0)) is None
+    assert 'resolution 0' in map_problem(0.0, 4, 3, 12, (0.0, 0.0))
+    assert 'resolution nan' in map_problem(math.nan, 4, 3, 12, (0.0, 0.0))
+    assert '11 cells for a 4 x 3 grid' in map_problem(0.05, 4, 3, 11, (0.0, 0.0))
+    assert '0 cells for a 0 x 3 grid' in map_problem(0.05, 0, 3, 0, (0.0, 0.0))
+    assert 'origin' in map_problem(0.05, 4, 3, 12, (math.inf, 0.0))
 
 
 def test_complaints_throttle_per_kind_and_count_the_hidden_ones():

@@ -16,18 +16,8 @@ from rl_nav_agent.core.task import TaskConfig
 RES = 0.05
 
 
-def room_with_wall():
-    """A 6 x 4 m room at 5 cm (rows = y): walls round it and a wall at x = 3 m with a gap
-    at the top (y 3.0 .. 3.8 m)."""
-    cells = np.zeros((80, 120), np.int8)
-    cells[[0, -1], :] = 100
-    cells[:, [0, -1]] = 100
-    cells[:60, 59:61] = 100
-    return cells
-
-
-def test_a_plan_goes_through_the_gap_clear_of_every_obstacle_and_ends_at_the_goal():
-    cells = room_with_wall()
+def test_a_plan_goes_through_the_gap_clear_of_every_obstacle_and_ends_at_the_goal(room_with_wall):
+    cells = room_with_wall
     planner = GridPlanner(cells, (0.0, 0.0), RES, radius=0.18)
     assert planner.set_goal((5.0, 1.0)) is None
     points = planner.plan((1.0, 1.0))
@@ -41,8 +31,8 @@ def test_a_plan_goes_through_the_gap_clear_of_every_obstacle_and_ends_at_the_goa
     assert tuple(again[-1]) == (5.0, 1.0)
 
 
-def test_goals_that_cannot_be_planned_to_say_why_and_a_closed_room_has_no_plan():
-    cells = room_with_wall()
+def test_goals_that_cannot_be_planned_to_say_why_and_a_closed_room_has_no_plan(room_with_wall):
+    cells = room_with_wall
     planner = GridPlanner(cells, (0.0, 0.0), RES, radius=0.18)
     assert 'outside the map' in planner.set_goal((9.0, 1.0))
     assert len(planner.plan((1.0, 1.0))) == 0

@@ -82,26 +82,16 @@ def test_an_episode_remembers_its_own_positions_and_forgets_them_at_the_next():
 
 
 # ---- progress 'path' --------------------------------------------------------------------
-def room_with_wall():
-    """6 x 4 m at 5 cm (rows = y): walls round it, a wall at x = 3 m with a gap at the top
-    (y 3.0 .. 3.8 m)."""
-    cells = np.zeros((80, 120), np.int8)
-    cells[[0, -1], :] = 100
-    cells[:, [0, -1]] = 100
-    cells[:60, 59:61] = 100
-    return cells
-
-
-def test_the_path_distance_is_the_straight_one_in_the_open_and_longer_round_a_wall():
+def test_the_path_distance_is_the_straight_one_in_the_open_and_longer_round_a_wall(room_with_wall):
     open_room = np.zeros((80, 120), np.int8)
     field = path_field(open_room, (0.0, 0.0), RES, (5.0, 1.0))
     assert field.path_distance((1.0, 1.0)) == pytest.approx(4.0, abs=0.1)
     near = [field.path_distance((1.0 + 0.02 * k, 1.0)) for k in range(10)]
     assert np.all(np.diff(near) < 0) and np.all(np.abs(np.diff(near)) < 0.05)  # smooth
-    walled = path_field(room_with_wall(), (0.0, 0.0), RES, (5.0, 1.0))
+    walled = path_field(room_with_wall, (0.0, 0.0), RES, (5.0, 1.0))
     assert walled.path_distance((1.0, 1.0)) > 2 * math.hypot(2.0, 2.0)   # via the gap
     assert math.isinf(walled.path_distance((9.0, 1.0)))          # off the map
-    assert path_field(room_with_wall(), (0.0, 0.0), RES, (3.0, 1.0)) is None   # in the wall
+    assert path_field(room_with_wall, (0.0, 0.0), RES, (3.0, 1.0)) is None   # in the wall
     assert math.isinf(GridPlanner(open_room, (0, 0), RES, 0.18).path_distance((1.0, 1.0)))
 
 
@@ -152,9 +142,9 @@ def test_an_episode_rewards_progress_along_its_potential_and_never_across_two():
     assert straight.last_path is None
 
 
-def test_a_session_gives_each_episode_the_path_of_its_map_and_goal():
+def test_a_session_gives_each_episode_the_path_of_its_map_and_goal(room_with_wall):
     session = RobotSession('', ObservationConfig(), TaskConfig(progress='path'))
-    session.take_map(room_with_wall(), (0.0, 0.0), RES)      # before any episode: kept
+    session.take_map(room_with_wall, (0.0, 0.0), RES)      # before any episode: kept
     assert session.episode.potential is None
     session.begin_reset(0.0)
     session.reset_done(3, (5.0, 1.0), (1.0, 1.0, 0.0), 7, 0, keep_goal=False)
@@ -164,7 +154,7 @@ def test_a_session_gives_each_episode_the_path_of_its_map_and_goal():
     session.set_goal((5.0, 3.0))
     assert session.episode.potential((5.0, 1.0)) == pytest.approx(2.0, abs=0.1)
     plain = RobotSession('', ObservationConfig(), TaskConfig())
-    plain.take_map(room_with_wall(), (0.0, 0.0), RES)
+    plain.take_map(room_with_wall, (0.0, 0.0), RES)
     plain.begin_reset(0.0)
     plain.reset_done(3, (5.0, 1.0), (1.0, 1.0, 0.0), 7, 0, keep_goal=False)
     assert plain.episode.potential is None

@@ -1,8 +1,10 @@
-"""Checks of incoming LaserScan and Odometry values, before they make a step (pure).
+"""Checks of incoming LaserScan, Odometry and OccupancyGrid values, before they are used
+(pure).
 
     problem, note = scan_problem(ranges, angle_min, angle_max, angle_increment, range_min,
                                  range_max, n_intensities)
     problem, quaternion = odom_problem(position, quaternion)
+    problem = map_problem(resolution, width, height, n_cells, origin)
 
 A `problem` (a sentence) means: skip the message, log why. A `note` means: use it, but say
 so (a blocked lidar, intensities of another length). Odometry with a quaternion of norm
@@ -71,4 +73,17 @@ def quaternion_note(quaternion) -> str | None:
     norm = math.sqrt(sum(q * q for q in quaternion))
     if math.isfinite(norm) and abs(norm - 1.0) > 1e-3:
         return f'orientation quaternion of norm {norm:.3f} (used normalised)'
+    return None
+
+
+def map_problem(resolution: float, width: int, height: int, n_cells: int,
+                origin) -> str | None:
+    """An occupancy grid's problem (skip it), or None: a positive finite resolution, as many
+    cells as width x height (and some), a finite origin (x, y)."""
+    if not (resolution > 0 and math.isfinite(resolution)):
+        return f'resolution {resolution} is not a positive number'
+    if width * height == 0 or n_cells != width * height:
+        return f'{n_cells} cells for a {width} x {height} grid'
+    if not all(map(math.isfinite, origin)):
+        return 'origin is not finite'
     return None

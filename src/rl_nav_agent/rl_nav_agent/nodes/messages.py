@@ -8,6 +8,7 @@ import numpy as np
 
 from rl_nav_common.stamps import stamp_ns
 from rl_nav_msgs.msg import EpisodeResult, PolicyWeights, Tensor, TrainingStats, Transition
+from rl_nav_agent.core.inputs import map_problem
 from rl_nav_agent.core.observation import yaw_from_quaternion
 from rl_nav_agent.core.session import Step
 from rl_nav_agent.core.task import collided_from_scan
@@ -18,6 +19,13 @@ def float_array(values) -> array.array:
     out = array.array('f')
     out.frombytes(np.ascontiguousarray(values, dtype=np.float32).tobytes())
     return out
+
+
+def grid_problem(msg) -> str | None:
+    """core/inputs.map_problem of a nav_msgs/OccupancyGrid."""
+    info = msg.info
+    return map_problem(info.resolution, info.width, info.height, len(msg.data),
+                       (info.origin.position.x, info.origin.position.y))
 
 
 def bundle_to_msg(bundle: PolicyBundle, stamp, trainer_id: str = '') -> PolicyWeights:

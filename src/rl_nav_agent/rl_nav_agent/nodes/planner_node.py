@@ -32,6 +32,7 @@ from rl_nav_common.qos import LATCHED
 from rl_nav_common.ros_params import declare_table
 from rl_nav_common.stamps import stamp_ns, time_msg
 from rl_nav_agent.core.plan import GridPlanner
+from rl_nav_agent.nodes.messages import grid_problem
 
 PARAMS = [
     Param('robot_radius', 0.18, "The footprint's radius, m: plans keep it plus a 6 cm "
@@ -43,17 +44,6 @@ PARAMS = [
     Param('warn_period', 5.0, 'Seconds between warnings of one kind (bad maps, goals, no '
           'path)', low=0.0),
 ]
-
-
-def map_problem(msg: OccupancyGrid) -> str | None:
-    info = msg.info
-    if not (info.resolution > 0 and math.isfinite(info.resolution)):
-        return f'resolution {info.resolution} is not a positive number'
-    if info.width * info.height == 0 or len(msg.data) != info.width * info.height:
-        return f'{len(msg.data)} cells for a {info.width} x {info.height} grid'
-    if not (math.isfinite(info.origin.position.x) and math.isfinite(info.origin.position.y)):
-        return 'origin is not finite'
-    return None
 
 
 class PlannerNode(Node):
@@ -78,7 +68,7 @@ class PlannerNode(Node):
         self.complaints.warn(kind_of(what, problem, ''), f'{what}: {problem}')
 
     def _on_map(self, msg: OccupancyGrid):
-        problem = map_problem(msg)
+        problem = grid_problem(msg)
         if problem:
             self._warn('map', problem + ': skipped')
             return

@@ -19,7 +19,7 @@ from rl_nav_agent.core.inputs import odom_problem, quaternion_note, scan_problem
 from rl_nav_agent.core.observation import yaw_from_quaternion
 from rl_nav_agent.core.step_sync import make_sync
 from rl_nav_agent.nodes.contact_watch import ContactWatch
-from rl_nav_agent.nodes.planner_node import map_problem
+from rl_nav_agent.nodes.messages import grid_problem
 
 PARTS = (('scan', LaserScan), ('odom', Odometry), ('contact', Contact))
 FAR_FUTURE_NS = 3600 * 1_000_000_000
@@ -114,7 +114,7 @@ class RobotIO:
         on_plan(points, stamp_ns(msg.header.stamp))
 
     def _on_map(self, msg: OccupancyGrid, on_map):
-        problem = map_problem(msg)
+        problem = grid_problem(msg)
         frame = msg.header.frame_id
         if problem is None and self.odom_frame and frame != self.odom_frame:
             problem = (f"frame '{frame}' is not odometry's '{self.odom_frame}' (no tf2 here: "

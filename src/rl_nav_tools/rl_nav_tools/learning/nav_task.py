@@ -136,13 +136,13 @@ class NavTask:
             self.perturber.reset(i, result.start)
         self.episodes[i].start(result.episode_id, result.goal, int(round(result.time * 1e9)))
         self.trajectories[i] = []
-        if self.task_cfg.progress == 'path':     # as agent_node does from the map message
+        if self.task_cfg.progress == 'path' or self.plan_lookahead > 0:
+            # the simulator's map, as agent_node and planner_node receive it
             cells, origin = occupancy_grid(self.sim.world_of(i), MAP_RESOLUTION)
+        if self.task_cfg.progress == 'path':
             field = path_field(cells, origin, MAP_RESOLUTION, result.goal)
             self.episodes[i].use_path(None if field is None else field.path_distance)
         if self.plan_lookahead > 0:
-            world = self.sim.world_of(i)
-            cells, origin = occupancy_grid(world, MAP_RESOLUTION)
             self.planners[i] = GridPlanner(cells, origin, MAP_RESOLUTION,
                                            self.sim.robot_cfg.radius)
             self.planners[i].set_goal(result.goal)
