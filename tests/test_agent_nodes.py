@@ -39,7 +39,6 @@ def trainer(run_dir):
                       ros_args=['-p', f'run_dir:={run_dir}', *SMALL_TRAINER])
 
 
-@pytest.mark.alone
 def test_learning_loop_restarts_and_bad_weights(ros_probe, tmp_path):
     run_dir = tmp_path / 'run'
     listen = Listener(ros_probe)

@@ -28,7 +28,6 @@ def world(ros_processes):
     ros_processes('rl_nav_agent', 'agent_node', ros_args=['-p', 'max_steps:=40'])
 
 
-@pytest.mark.alone
 def test_recording_matches_what_was_published(world, ros_probe, tmp_path):
     from rl_nav_agent.bags.replay import fill_replay_buffer, iter_messages, iter_transitions
     from rl_nav_agent.algorithms.replay_buffer import ReplayBuffer

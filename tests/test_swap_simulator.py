@@ -17,7 +17,7 @@ from test_agent_nodes import Listener, trainer
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_msgs.msg import EpisodeResult
 
-pytestmark = [pytest.mark.ros, pytest.mark.alone]
+pytestmark = pytest.mark.ros
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
