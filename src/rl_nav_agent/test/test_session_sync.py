@@ -7,7 +7,8 @@ import pytest
 
 from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.observation import ObservationConfig
-from rl_nav_agent.core.session import EpisodeSchedule, Phase, RobotSession, Step
+from rl_nav_agent.core.session import (EpisodeSchedule, Phase, RobotSession, Step,
+                                       ended_without_reset, without_reset)
 from rl_nav_agent.core.step_sync import LatestSync, StampSync, make_sync
 from rl_nav_agent.core.task import TaskConfig
 
@@ -177,3 +178,21 @@ def test_episode_schedule_seeds_limits_and_cancel():
     seeds = [drawn.next_seed() for _ in range(4)]
     assert seeds[3] is None and all(0 <= s < 1_000_000 for s in seeds[:3])
     assert drawn.exhausted() and not drawn.start_unseeded()
+
+
+def test_without_a_reset_service_a_fresh_goal_starts_else_the_goal_source_decides():
+    assert without_reset('topic', (1.0, 2.0), True) == 'start'
+    assert without_reset('parameter', (1.0, 2.0), True) == 'start'
+    assert without_reset('parameter', (1.0, 2.0), False) == 'done'
+    assert without_reset('action', None, False) == 'action'
+    assert without_reset('topic', (1.0, 2.0), False) == 'wait'
+    assert without_reset('auto', None, True) == 'wait'
+
+
+def test_the_line_of_an_episode_ended_without_a_reset_service():
+    assert ended_without_reset(outcomes.GOAL, 42, 'parameter') == \
+        'goal reached after 42 steps; no reset service: done (goal_source parameter)'
+    assert ended_without_reset(outcomes.COLLISION, 7, 'topic') == \
+        'collision after 7 steps; no reset service: robot stopped, waiting for a new goal'
+    assert ended_without_reset(outcomes.ABORTED, 3, 'topic').startswith('episode aborted')
+    assert ended_without_reset(outcomes.TIMEOUT, 400, 'topic') is None

@@ -204,6 +204,31 @@ class RobotSession:
         return summary, record
 
 
+def without_reset(goal_source: str, goal, goal_fresh: bool) -> str:
+    """What a robot with no reset service does next: 'start' an episode where it is (it
+    has a goal not yet ended), or, by goal_source, 'done' (parameter: its fixed goal was
+    reached or collided with), 'action' (the next goal comes from navigate_to_goal) or
+    'wait' for a goal on goal_pose."""
+    if goal is not None and goal_fresh:
+        return 'start'
+    return {'parameter': 'done', 'action': 'action'}.get(goal_source, 'wait')
+
+
+ENDED = {outcomes.GOAL: 'goal reached', outcomes.COLLISION: 'collision'}
+
+
+def ended_without_reset(outcome: int, steps: int, goal_source: str) -> str | None:
+    """The log line of an episode that ended with no reset service to start the next one
+    (the agent stops the robot); None after a timeout (the next episode goes on toward
+    the same goal)."""
+    if outcome == outcomes.TIMEOUT:
+        return None
+    then = ('done (goal_source parameter)' if goal_source == 'parameter'
+            else 'robot stopped, waiting for a new goal')
+    return f"{ENDED.get(outcome, 'episode aborted')} after {steps} steps; no reset " \
+        f'service: {then}'
+
+
 class EpisodeSchedule:
     """Which seed the next reset asks for: the given ones in order (evaluation), or training
     seeds drawn below the held-out range; and when the agent has run enough episodes."""

@@ -37,7 +37,8 @@ from rl_nav_common.stamps import stamp_ns, time_msg
 from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.plan import PlanFollower
 from rl_nav_agent.core.policy import Policy
-from rl_nav_agent.core.session import EpisodeSchedule, Phase, RobotSession
+from rl_nav_agent.core.session import (EpisodeSchedule, Phase, RobotSession,
+                                       ended_without_reset, without_reset)
 from rl_nav_agent.core.shield import scan_points
 from rl_nav_agent.core.task import shielded_command
 from rl_nav_agent.nodes import agent_params
@@ -51,7 +52,6 @@ from rl_nav_agent.nodes.weights_follower import WeightsFollower
 RESET_TIMEOUT = 5.0           # wall s before a reset request is sent again
 KEEP_RECORDS = 20
 KEEP_RESULTS = 1000
-WHY = {outcomes.GOAL: 'goal reached', outcomes.COLLISION: 'collision'}
 
 
 class AgentNode(Node):
@@ -134,14 +134,12 @@ class AgentNode(Node):
         if self.schedule.exhausted():
             r.phase = Phase.DONE
         elif client is None:            # no reset service: start where the robot is
-            if r.goal is not None and r.goal_fresh:
-                if self.schedule.start_unseeded():
-                    r.start_here()
-            elif self.p['goal_source'] == 'parameter':
+            then = without_reset(self.p['goal_source'], r.goal, r.goal_fresh)
+            if then == 'start' and self.schedule.start_unseeded():
+                r.start_here()
+            elif then == 'done':
                 r.phase = Phase.DONE    # fixed_goal reached (or a collision): finished
-            elif self.p['goal_source'] == 'action':
-                pass                    # the next goal comes from navigate_to_goal
-            else:
+            elif then == 'wait':
                 self.get_logger().info(
                     f"{r.ns}waiting for a{' new' if r.goal else ''} goal on "
                     f"{self.resolve_topic_name(r.ns + 'goal_pose')} (no reset service)",
@@ -269,11 +267,9 @@ class AgentNode(Node):
         # command now would make a lockstep simulator step).
         if client is None:
             self.io[r.name].command(0.0, 0.0)
-            if outcome != outcomes.TIMEOUT:
-                then = ('done (goal_source parameter)' if self.p['goal_source'] == 'parameter'
-                        else 'robot stopped, waiting for a new goal')
-                self.get_logger().info(f"{r.ns}{WHY.get(outcome, 'episode aborted')} after "
-                                       f'{msg.steps} steps; no reset service: {then}')
+            note = ended_without_reset(outcome, msg.steps, self.p['goal_source'])
+            if note:
+                self.get_logger().info(r.ns + note)
         self._request_reset(r)
 
     # ---- the end ----------------------------------------------------------------------
