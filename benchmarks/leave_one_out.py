@@ -13,6 +13,15 @@ Prints the table (markdown) and writes <runs>/leave_one_out_s<seed>.json.
     make leave-one-out                                  # every family, seed 0 (~1.5 h)
     make leave-one-out LOO_ARGS="--families maze,crowd --seed 1"
     python benchmarks/leave_one_out.py --table-only     # the table of the runs there are
+
+--core trains in one process instead (benchmarks/sample_efficiency.py: the trainer's own
+learner on the agent's own task code, a fixed step budget; the arguments after -- are
+sample_efficiency's), into <runs>/loo_core_<family>_s<seed>/, and evaluates the final
+policy on 100 held-out seeds of every family:
+
+    python benchmarks/leave_one_out.py --core --families maze,crowd -- --steps 100000 \
+        --n-step 5 --demos 200 --demo-fraction 0.5 --utd 0.42 --motion-scale 0.5 \
+        --trail-radius 2.0 --progress path
 """
 
 from __future__ import annotations
@@ -50,8 +59,23 @@ def mix_without(left_out: str, mix: dict | None = None) -> dict:
             'mix': {f: w for f, w in mix.items() if f != left_out}}
 
 
-def run_name(left_out: str, seed: int) -> str:
-    return f'loo_{left_out}_s{seed}'
+def run_name(left_out: str, seed: int, core: bool = False) -> str:
+    return f"loo_{'core_' if core else ''}{left_out}_s{seed}"
+
+
+def unseen_from_core(final: dict, episodes: int = 100) -> dict:
+    """unseen_worlds.json's shape (family -> rates) from sample_efficiency's final line's
+    'final' ({<family>_<episodes>: {'success', 'collision', 'collision_kinds'}})."""
+    out = {}
+    for family in FAMILIES:
+        point = final.get(f'{family}_{episodes}')
+        if point is None:
+            continue
+        s, c = point['success'], point['collision']
+        out[family] = {'episodes': episodes, 'success_rate': s, 'collision_rate': c,
+                       'timeout_rate': max(round(1.0 - s - c, 6), 0.0),
+                       'collision_kinds': point.get('collision_kinds', {})}
+    return out
 
 
 def row(left_out: str, unseen: dict) -> dict:
@@ -92,6 +116,22 @@ def train(run: pathlib.Path, left_out: str, seed: int, runs: pathlib.Path, demo_
     subprocess.run(cmd, check=True)
 
 
+def train_core(run: pathlib.Path, left_out: str, seed: int, core_args):
+    """sample_efficiency.py on the mix less `left_out`, into `run`: its output lines in
+    core.jsonl, the final policy's evaluation of every family in unseen_worlds.json."""
+    run.mkdir(parents=True, exist_ok=True)
+    world = run / 'world.yaml'
+    world.write_text(yaml.safe_dump(mix_without(left_out), sort_keys=False))
+    cmd = [sys.executable, str(ROOT / 'benchmarks' / 'sample_efficiency.py'), '--world',
+           str(world), '--seed', str(seed), '--final-episodes', '100', '--final-worlds',
+           ','.join(FAMILIES), '--label', run.name, *core_args]
+    print('leave_one_out:', ' '.join(cmd), flush=True)
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    (run / 'core.jsonl').write_text(out)
+    final = json.loads(out.strip().splitlines()[-1])['final']
+    (run / 'unseen_worlds.json').write_text(json.dumps(unseen_from_core(final), indent=2))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--families', default=','.join(FAMILIES),
@@ -101,7 +141,10 @@ def main(argv=None):
     ap.add_argument('--rerun', action='store_true', help='train again where a run finished')
     ap.add_argument('--table-only', action='store_true', help='no training: the table of '
                     'the runs that finished')
-    ap.add_argument('demo_args', nargs='*', help="make demo's other arguments (after --)")
+    ap.add_argument('--core', action='store_true', help='train in one process '
+                    '(benchmarks/sample_efficiency.py) instead of through make demo')
+    ap.add_argument('demo_args', nargs='*', help="make demo's (with --core: "
+                    "sample_efficiency's) other arguments, after --")
     args = ap.parse_args(argv)
     runs = pathlib.Path(args.runs)
     families = [f for f in args.families.split(',') if f]
@@ -110,18 +153,22 @@ def main(argv=None):
         ap.error(f"unknown families {unknown} (known: {', '.join(FAMILIES)})")
     rows = []
     for family in families:
-        run = runs / run_name(family, args.seed)
+        run = runs / run_name(family, args.seed, args.core)
         done = (run / 'unseen_worlds.json').exists() and (run / 'world.yaml').exists()
         if not args.table_only and (args.rerun or not done):
-            train(run, family, args.seed, runs, args.demo_args)
+            if args.core:
+                train_core(run, family, args.seed, args.demo_args)
+            else:
+                train(run, family, args.seed, runs, args.demo_args)
         if (run / 'unseen_worlds.json').exists():
             rows.append(row(family, json.loads((run / 'unseen_worlds.json').read_text())))
     if not rows:
         print('leave_one_out: no finished runs', file=sys.stderr)
         return 1
     print(table(rows, args.seed))
-    (runs / f'leave_one_out_s{args.seed}.json').write_text(json.dumps(
-        {'seed': args.seed, 'target_success': TARGET, 'rows': rows}, indent=2))
+    out = runs / f"leave_one_out_{'core_' if args.core else ''}s{args.seed}.json"
+    out.write_text(json.dumps({'seed': args.seed, 'core': args.core,
+                               'target_success': TARGET, 'rows': rows}, indent=2))
     return 0
 
 

@@ -1,7 +1,9 @@
 """benchmarks/leave_one_out.py (make leave-one-out): the mixes it trains on leave exactly one
 family out (checked by drawing seeds through the simulator's own world loader), and its
-table comes from the runs' unseen_worlds.json. The runs themselves are make demo's
-(tests/test_demo.py); the table's figures are in docs/MEASURED.md."""
+table comes from the runs' unseen_worlds.json (make demo's, or with --core, made from
+sample_efficiency.py's final line). The runs themselves are make demo's (tests/test_demo.py)
+or sample_efficiency's (tests/test_learning_core.py trains through the same core); the
+table's figures are in docs/MEASURED.md and docs/EXPERIMENTS.md."""
 
 import json
 import pathlib
@@ -67,3 +69,25 @@ def test_bad_arguments_are_refused(tmp_path, capsys):
     assert loo.main(['--runs', str(tmp_path), '--table-only']) == 1
     with pytest.raises(ValueError, match='no evaluation of maze'):
         loo.row('maze', unseen({'crowd': (1.0, 0.0)}))
+
+
+def test_a_core_run_gives_the_same_table_from_sample_efficiencys_final_line(tmp_path, capsys):
+    final = {f'{f}_100': {'success': 0.9, 'collision': 0.05, 'collision_kinds': {}}
+             for f in FAMILIES}
+    final['maze_100'] = {'success': 0.79, 'collision': 0.0, 'collision_kinds': {}}
+    final['held_out_100'] = {'success': 0.88, 'collision': 0.1}    # the mix: not a family
+    unseen_core = loo.unseen_from_core(final)
+    assert set(unseen_core) == set(FAMILIES)
+    assert unseen_core['maze'] == {'episodes': 100, 'success_rate': 0.79,
+                                   'collision_rate': 0.0, 'timeout_rate': 0.21,
+                                   'collision_kinds': {}}
+    run = tmp_path / loo.run_name('maze', 0, core=True)
+    assert run.name == 'loo_core_maze_s0'
+    run.mkdir()
+    (run / 'world.yaml').write_text(yaml.safe_dump(loo.mix_without('maze')))
+    (run / 'unseen_worlds.json').write_text(json.dumps(unseen_core))
+    assert loo.main(['--runs', str(tmp_path), '--core', '--table-only',
+                     '--families', 'maze']) == 0
+    assert '| maze | 79% | 0% | 21% | 90%, 5% | no |' in capsys.readouterr().out
+    out = json.loads((tmp_path / 'leave_one_out_core_s0.json').read_text())
+    assert out['core'] and out['rows'][0]['left_out'] == 'maze'
