@@ -78,8 +78,8 @@ def quaternion_note(quaternion) -> str | None:
 
 def map_problem(resolution: float, width: int, height: int, n_cells: int,
                 origin) -> str | None:
-    """An occupancy grid's problem (skip it), or None: a positive finite resolution, as many
-    cells as width x height (and some), a finite origin (x, y)."""
+    """An occupancy grid's problem (skip it), or None: it needs a positive finite
+    resolution, exactly width x height cells (at least one) and a finite origin (x, y)."""
     if not (resolution > 0 and math.isfinite(resolution)):
         return f'resolution {resolution} is not a positive number'
     if width * height == 0 or n_cells != width * height:
