@@ -66,6 +66,48 @@ def specs(args, out: pathlib.Path) -> dict:
     }
 
 
+def checkpoint_state(checkpoint: pathlib.Path) -> dict:
+    """What a trainer's checkpoint holds (loads, version, counts) and how many torn
+    temporaries lie beside it."""
+    from rl_nav_agent.training.checkpoint import CheckpointError, load_checkpoint
+    torn = len(list(checkpoint.parent.glob(checkpoint.name + '.*.tmp')))
+    try:
+        state = load_checkpoint(checkpoint)
+        return {'loads': True, 'version': int(state['version']),
+                'env_steps': int(state['env_steps']), 'lost': int(state.get('lost', 0)),
+                'updates': int(state['algo']['updates']), 'torn_temporaries': torn}
+    except (CheckpointError, FileNotFoundError, KeyError) as exc:
+        return {'loads': False, 'error': str(exc)[:200], 'torn_temporaries': torn}
+
+
+def newest_split(bag: pathlib.Path) -> int:
+    """The index of the recorder's newest split, -1 with none."""
+    from rl_nav_agent.bags.writer import split_index
+    return max((split_index(p) for p in bag.iterdir()), default=-1) if bag.exists() else -1
+
+
+def recovered(w: Watch, name: str, before: dict, restart_t: float, newest: int) -> bool:
+    """Whether the process `name`, restarted at restart_t, has recovered (the module's
+    docstring) by what the watch saw; before: the watch's figures at the kill; newest:
+    the recorder's newest split now."""
+    flowing = w.last_transition_t is not None and w.last_transition_t > restart_t
+    if name == 'trainer':
+        new_stats = bool(w.stats_log) and w.stats_log[-1][0] > restart_t
+        newer = w.published is not None and w.published[1] > restart_t \
+            and w.published[0] > before['published']
+        return new_stats and newer and flowing and \
+            w.acting_version is not None and w.acting_version >= w.published[0]
+    latest = w.published[0] if w.published else 0
+    acting = flowing and w.acting_version is not None and w.acting_version >= latest
+    if name == 'agent':
+        return acting and w.restarts > before['restarts']
+    if name == 'recorder':
+        return acting and newest > before['newest_split']
+    # sim: steps of the new simulator, whose clock started again from 0
+    return acting and w.last_stamp_ns is not None and before['stamp'] is not None \
+        and w.last_stamp_ns < before['stamp']
+
+
 class Chaos:
     def __init__(self, args):
         self.args = args
@@ -135,56 +177,21 @@ class Chaos:
             proc.wait(10.0)
         return proc.returncode, round(time.monotonic() - t0, 2)
 
-    def checkpoint_state(self) -> dict:
-        from rl_nav_agent.training.checkpoint import CheckpointError, load_checkpoint
-        torn = len(list(self.checkpoint.parent.glob(self.checkpoint.name + '.*.tmp')))
-        try:
-            state = load_checkpoint(self.checkpoint)
-            return {'loads': True, 'version': int(state['version']),
-                    'env_steps': int(state['env_steps']), 'lost': int(state.get('lost', 0)),
-                    'updates': int(state['algo']['updates']), 'torn_temporaries': torn}
-        except (CheckpointError, FileNotFoundError, KeyError) as exc:
-            return {'loads': False, 'error': str(exc)[:200], 'torn_temporaries': torn}
-
-    def recovered(self, name: str, before: dict, restart_t: float):
-        w = self.watch
-        flowing = w.last_transition_t is not None and w.last_transition_t > restart_t
-        if name == 'trainer':
-            new_stats = bool(w.stats_log) and w.stats_log[-1][0] > restart_t
-            newer = w.published is not None and w.published[1] > restart_t \
-                and w.published[0] > before['published']
-            return new_stats and newer and flowing and \
-                w.acting_version is not None and w.acting_version >= w.published[0]
-        latest = w.published[0] if w.published else 0
-        acting = flowing and w.acting_version is not None and w.acting_version >= latest
-        if name == 'agent':
-            return acting and w.restarts > before['restarts']
-        if name == 'recorder':
-            return acting and self.newest_split() > before['newest_split']
-        # sim: steps of the new simulator, whose clock started again from 0
-        return acting and w.last_stamp_ns is not None and before['stamp'] is not None \
-            and w.last_stamp_ns < before['stamp']
-
-    def newest_split(self) -> int:
-        from rl_nav_agent.bags.writer import split_index
-        bag = self.out / 'bag'
-        return max((split_index(p) for p in bag.iterdir()), default=-1) if bag.exists() \
-            else -1
-
     def cycle(self, index: int) -> dict:
         name, signame = self.draw()
         w = self.watch
         before = {'t': self.now(), 'sent': w.sent, 'restarts': w.restarts,
                   'published': w.published[0] if w.published else 0,
                   'stamp': w.last_stamp_ns,
-                  'newest_split': self.newest_split(), 'stats_index': len(w.stats_log),
+                  'newest_split': newest_split(self.out / 'bag'),
+                  'stats_index': len(w.stats_log),
                   'trainer_gradient_steps': w.stats.gradient_steps if w.stats else 0}
         kill_t = time.monotonic()
         code, exit_s = self.kill(name, signame)
         record = {'cycle': index, 't': before['t'], 'process': name, 'signal': signame,
                   'exit_code': code, 'exit_s': exit_s}
         if name == 'trainer':
-            record['checkpoint'] = ckpt = self.checkpoint_state()
+            record['checkpoint'] = ckpt = checkpoint_state(self.checkpoint)
             # a trainer stopped by SIGTERM checkpoints on its way out
             record['checkpoint_current'] = ckpt.get('updates', -1) >= \
                 before['trainer_gradient_steps']
@@ -197,7 +204,8 @@ class Chaos:
         self.spin(self.args.restart_delay)
         restart_t = time.monotonic()
         self.start(name)
-        took = self.wait_until(lambda: self.recovered(name, before, restart_t),
+        took = self.wait_until(lambda: recovered(w, name, before, restart_t,
+                                                 newest_split(self.out / 'bag')),
                                self.args.recovery_timeout)
         record['recovered'] = took is not None
         record['recovery_s'] = round(time.monotonic() - kill_t, 2) if took is not None \
@@ -263,7 +271,7 @@ class Chaos:
     def report(self, cycles: list[dict], codes: dict) -> dict:
         w = self.watch
         splits = read_splits(self.out / 'bag')
-        final = self.checkpoint_state()
+        final = checkpoint_state(self.checkpoint)
         criteria = run_criteria(cycles, w, splits, final, self.unplanned, codes)
         recoveries = [c['recovery_s'] for c in cycles if c['recovered']]
         report = {

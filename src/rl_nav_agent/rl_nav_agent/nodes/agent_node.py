@@ -83,27 +83,7 @@ class AgentNode(Node):
                                        readers=p['transition_readers'])
         self.publisher_id = p['publisher_id'] or (socket.gethostname()
                                                   + self.get_fully_qualified_name())
-        self.robots, self.io = [], {}
-        follows = p['plan_lookahead'] > 0 and not self.training    # plans subscribed
-        for name in p['robots']:
-            r = RobotSession(name, self.obs_cfg, self.task_cfg)
-            r.follower = PlanFollower(p['plan_lookahead'], int(p['plan_timeout'] * 1e9))
-            self.io[name] = RobotIO(self, r.ns, p, lambda e, r=r: self._on_step(r, e),
-                                    lambda x, y, r=r: self._on_goal(r, x, y), group,
-                                    r.follower.take if follows else None,
-                                    (lambda c, o, res, r=r: self._on_map(r, c, o, res))
-                                    if self.task_cfg.progress == 'path' else None)
-            if p['goal_source'] == 'parameter':
-                r.set_goal(p['fixed_goal'])
-            self.robots.append(r)
-        if p['goal_source'] == 'action':
-            if p['use_reset']:
-                raise ConfigError('parameter goal_source: action drives from where the robot '
-                                  'is; set use_reset:=false as well')
-            self.navigate = {r.name: NavigateServer(self, r, self.io[r.name])
-                             for r in self.robots}
-        else:
-            self.navigate = {}
+        self.robots, self.io, self.navigate = wire_robots(self, p, group)
         self.create_timer(0.5, self._start_idle_robots, clock=self.steady)
         self.create_timer(0.5, self.sender.flush, clock=self.steady)
         self.create_timer(0.1, self._flush_ready, clock=self.steady)   # a silent robot
@@ -213,14 +193,8 @@ class AgentNode(Node):
             self.p['exploration_noise'], self.rng)
         for (r, seen, scan), action, log_prob, raw in zip(acting, actions, log_probs, raws):
             r.act(seen.obs, seen.distance, raw, float(log_prob), self.policy.version)
-            v, w = shielded_command(self.task_cfg, action, self._shield_points(scan))
+            v, w = shielded_command(self.task_cfg, action, shield_points(self.task_cfg, scan))
             self.io[r.name].command(v, w)
-
-    def _shield_points(self, scan):
-        if self.task_cfg.shield_radius <= 0:
-            return None
-        return scan_points(scan.ranges, scan.angle_min, scan.angle_increment,
-                           scan.range_min, scan.range_max)
 
     def _flush_ready(self):
         self._act_ready(force=True)
@@ -280,6 +254,38 @@ class AgentNode(Node):
         """Send what is batched and wait (at most 2 s) for it to be acknowledged."""
         self.sender.flush_and_wait(timeout=2.0)
         return f'{self.schedule.done} episode(s) finished'
+
+
+def wire_robots(node: AgentNode, p: dict, group):
+    """A RobotSession and its RobotIO per name in p['robots'], and a navigate action server
+    per robot with goal_source 'action': (sessions, {name: io}, {name: server})."""
+    robots, io = [], {}
+    follows = p['plan_lookahead'] > 0 and not node.training    # plans subscribed
+    for name in p['robots']:
+        r = RobotSession(name, node.obs_cfg, node.task_cfg)
+        r.follower = PlanFollower(p['plan_lookahead'], int(p['plan_timeout'] * 1e9))
+        io[name] = RobotIO(node, r.ns, p, lambda e, r=r: node._on_step(r, e),
+                           lambda x, y, r=r: node._on_goal(r, x, y), group,
+                           r.follower.take if follows else None,
+                           (lambda c, o, res, r=r: node._on_map(r, c, o, res))
+                           if node.task_cfg.progress == 'path' else None)
+        if p['goal_source'] == 'parameter':
+            r.set_goal(p['fixed_goal'])
+        robots.append(r)
+    if p['goal_source'] != 'action':
+        return robots, io, {}
+    if p['use_reset']:
+        raise ConfigError('parameter goal_source: action drives from where the robot is; '
+                          'set use_reset:=false as well')
+    return robots, io, {r.name: NavigateServer(node, r, io[r.name]) for r in robots}
+
+
+def shield_points(task_cfg, scan):
+    """The scan's points for the safety shield (core/shield.py), None with no shield."""
+    if task_cfg.shield_radius <= 0:
+        return None
+    return scan_points(scan.ranges, scan.angle_min, scan.angle_increment,
+                       scan.range_min, scan.range_max)
 
 
 def main(args=None):

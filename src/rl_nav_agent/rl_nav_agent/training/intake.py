@@ -188,28 +188,10 @@ class Intake:
         her = getattr(self.learner, 'her', None)
         before = (her.mismatches, her.unlabelled) if her is not None else (0, 0)
         rejected = self.learner.take(transitions)
-        if her is not None and her.mismatches > before[0]:
-            self.complaints.warn('her mismatch', (
-                f'HER: {her.mismatches} checked transition(s) so far (the first and last of '
-                'each episode) whose original goal is recomputed differently from what the '
-                f'agent sent: {her.first_mismatch}; the agent stamps layouts that do not '
-                'describe its observation or reward'))
-        if her is not None and her.unlabelled > before[1]:
-            self.complaints.warn('her unlabelled', (
-                f'HER: {her.unlabelled} transition(s) so far learned from but not relabelled '
-                f'({her.first_unlabelled}): HER needs the observation and reward layouts '
-                'the agent stamps its transitions with (recordings from before '
-                'reward_layout have none)'))
+        if her is not None:
+            complain_of_her(self.complaints, her, *before)
         if rejected:
-            learner = self.learner
-            why = next((w for w in (why_unusable(
-                learner.obs_dim, learner.act_dim, t.observation, t.action, t.reward,
-                t.next_observation, t.log_prob if learner.on_policy else 0.0)
-                for t in transitions) if w), 'unusable')
-            t = transitions[-1]
-            self.complaints.warn(kind_of('transition', why), (
-                f'dropped {rejected} of {len(transitions)} transition(s) from '
-                f'{t.robot_id!r} (up to seq {t.sequence}): {why}'))
+            complain_of_rejected(self.complaints, self.learner, transitions, rejected)
 
     def _same_layout(self, transitions):
         learner = self.learner
@@ -278,6 +260,36 @@ class Intake:
         save_checkpoint(self.checkpoint_path, self.learner.state())
         self.last_checkpoint = self.learner.updates
         self._checkpoint_time = self.clock()
+
+
+def complain_of_her(complaints, her, mismatches: int, unlabelled: int):
+    """Warn (throttled) when HER met transitions its layouts do not describe since its
+    counts were mismatches and unlabelled."""
+    if her.mismatches > mismatches:
+        complaints.warn('her mismatch', (
+            f'HER: {her.mismatches} checked transition(s) so far (the first and last of '
+            'each episode) whose original goal is recomputed differently from what the '
+            f'agent sent: {her.first_mismatch}; the agent stamps layouts that do not '
+            'describe its observation or reward'))
+    if her.unlabelled > unlabelled:
+        complaints.warn('her unlabelled', (
+            f'HER: {her.unlabelled} transition(s) so far learned from but not relabelled '
+            f'({her.first_unlabelled}): HER needs the observation and reward layouts '
+            'the agent stamps its transitions with (recordings from before '
+            'reward_layout have none)'))
+
+
+def complain_of_rejected(complaints, learner, transitions, rejected: int):
+    """Warn (throttled per reason) that the learner rejected some of transitions, with the
+    first reason found."""
+    why = next((w for w in (why_unusable(
+        learner.obs_dim, learner.act_dim, t.observation, t.action, t.reward,
+        t.next_observation, t.log_prob if learner.on_policy else 0.0)
+        for t in transitions) if w), 'unusable')
+    t = transitions[-1]
+    complaints.warn(kind_of('transition', why), (
+        f'dropped {rejected} of {len(transitions)} transition(s) from '
+        f'{t.robot_id!r} (up to seq {t.sequence}): {why}'))
 
 
 def transitions_dropped(intake: Intake) -> int:

@@ -88,14 +88,11 @@ class LogTail:
                 and not any(noise in line for noise in NOT_EVIDENCE)]
 
 
-class Harness:
-    def __init__(self, args):
-        self.args = args
-        self.out = pathlib.Path(args.out)
-        if self.out.exists():
-            shutil.rmtree(self.out)
-        self.out.mkdir(parents=True)
-        self.launcher = Launcher(self.out / 'logs')
+class Traffic:
+    """The fuzzer's own side of DDS: it plays the agent's simulator under /fz (scan, odom,
+    goal_pose out; cmd_vel in), sends the hostile messages and drives sim_node under /fzsim."""
+
+    def __init__(self):
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
         self.node = rclpy.create_node('fuzzer', context=self.context)
@@ -117,33 +114,7 @@ class Harness:
                                       lambda m: setattr(self, 'stats', m), RELIABLE)
         self.step = 1
         self.x = 1.0
-
-    # ---- processes --------------------------------------------------------------------
-    def start(self):
-        ns = ['-r', '__ns:=/fz']
-        run_dir = self.out / 'trainer'
-        self.launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=ns + [
-            '-p', 'use_reset:=false', '-p', 'goal_source:=topic', '-p', 'use_contact:=scan',
-            '-p', f'warn_period:={WARN_PERIOD}'])
-        self.launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=ns + [
-            '-p', f'run_dir:={run_dir}', '-p', 'learning_starts:=64', '-p', 'batch_size:=32',
-            '-p', 'hidden:=[32,32]', '-p', 'publish_every:=50', '-p', 'checkpoint_every:=200',
-            '-p', 'stats_period:=0.5', '-p', f'warn_period:={WARN_PERIOD}'])
-        self.launcher.start('viz', 'rl_nav_tools', 'viz_node', ros_args=ns + [
-            '-p', 'port:=0', '-p', f'warn_period:={WARN_PERIOD}'])
-        self.launcher.start('recorder', 'rl_nav_tools', 'recorder_node', ros_args=ns + [
-            '-p', f"output:={self.out / 'bag'}", '-p', "topics:=['scan','odom']"])
-        self.launcher.start('sim', 'rl_nav_sim', 'sim_node', ros_args=[
-            '-r', '__ns:=/fzsim', '-p', f'warn_period:={WARN_PERIOD}'])
-        self.tails = {name: LogTail(self.out / 'logs' / f'{name}.log')
-                      for name in self.launcher.procs}
         self.goals = 0
-        self.new_goal()
-        deadline = time.monotonic() + 60
-        while self.node.count_subscribers('/fz/scan') < 3 or not self.sim_reset.service_is_ready():
-            if time.monotonic() > deadline:
-                raise SystemExit('fuzz: nodes did not come up; see ' + str(self.out / 'logs'))
-            self.spin(0.2)
 
     def new_goal(self):
         """A fresh goal: the agent (no reset service) starts its next episode there."""
@@ -153,29 +124,10 @@ class Harness:
         goal.pose.position.x, goal.pose.position.y = 3.0, 1.0 + 0.01 * (self.goals % 2)
         self.goal_pub.publish(goal)
 
-    def pids(self) -> dict:
-        return {name: proc.pid for name, proc in self.launcher.procs.items()}
-
-    def alive(self) -> dict:
-        return {name: self.launcher.running(name) for name in self.launcher.procs}
-
-    # ---- traffic ----------------------------------------------------------------------
     def spin(self, seconds: float):
         deadline = time.monotonic() + seconds
         while time.monotonic() < deadline:
             self.executor.spin_once(timeout_sec=min(0.02, max(deadline - time.monotonic(), 0)))
-
-    def settle(self, case, seconds: float):
-        """Spin until every node that reads the case's input has logged why it skipped it
-        (since the case began), or for at most `seconds` (a node that never says fails
-        the case's `logged` check after them); then for the nodes' warning throttle
-        (WARN_PERIOD), so that the next case's complaint, often of the same kind (two
-        stamps before the last step), is not held back by this one's."""
-        deadline = time.monotonic() + seconds
-        while not all(self.tails[r].new_complaints() for r in case.readers) and \
-                time.monotonic() < deadline:
-            self.spin(0.02)
-        self.spin(1.5 * WARN_PERIOD)
 
     def _on_cmd(self, msg: Twist):
         self.commands += 1
@@ -236,18 +188,78 @@ class Harness:
             self.spin(0.1)
         return ok and self.sim_odoms > before
 
+    def close(self):
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+class Harness:
+    def __init__(self, args):
+        self.args = args
+        self.out = pathlib.Path(args.out)
+        if self.out.exists():
+            shutil.rmtree(self.out)
+        self.out.mkdir(parents=True)
+        self.launcher = Launcher(self.out / 'logs')
+        self.t = Traffic()
+
+    # ---- processes --------------------------------------------------------------------
+    def start(self):
+        ns = ['-r', '__ns:=/fz']
+        run_dir = self.out / 'trainer'
+        self.launcher.start('agent', 'rl_nav_agent', 'agent_node', ros_args=ns + [
+            '-p', 'use_reset:=false', '-p', 'goal_source:=topic', '-p', 'use_contact:=scan',
+            '-p', f'warn_period:={WARN_PERIOD}'])
+        self.launcher.start('trainer', 'rl_nav_agent', 'trainer_node', ros_args=ns + [
+            '-p', f'run_dir:={run_dir}', '-p', 'learning_starts:=64', '-p', 'batch_size:=32',
+            '-p', 'hidden:=[32,32]', '-p', 'publish_every:=50', '-p', 'checkpoint_every:=200',
+            '-p', 'stats_period:=0.5', '-p', f'warn_period:={WARN_PERIOD}'])
+        self.launcher.start('viz', 'rl_nav_tools', 'viz_node', ros_args=ns + [
+            '-p', 'port:=0', '-p', f'warn_period:={WARN_PERIOD}'])
+        self.launcher.start('recorder', 'rl_nav_tools', 'recorder_node', ros_args=ns + [
+            '-p', f"output:={self.out / 'bag'}", '-p', "topics:=['scan','odom']"])
+        self.launcher.start('sim', 'rl_nav_sim', 'sim_node', ros_args=[
+            '-r', '__ns:=/fzsim', '-p', f'warn_period:={WARN_PERIOD}'])
+        self.tails = {name: LogTail(self.out / 'logs' / f'{name}.log')
+                      for name in self.launcher.procs}
+        self.t.new_goal()
+        deadline = time.monotonic() + 60
+        while (self.t.node.count_subscribers('/fz/scan') < 3
+               or not self.t.sim_reset.service_is_ready()):
+            if time.monotonic() > deadline:
+                raise SystemExit('fuzz: nodes did not come up; see ' + str(self.out / 'logs'))
+            self.t.spin(0.2)
+
+    def pids(self) -> dict:
+        return {name: proc.pid for name, proc in self.launcher.procs.items()}
+
+    def alive(self) -> dict:
+        return {name: self.launcher.running(name) for name in self.launcher.procs}
+
+    def settle(self, case, seconds: float):
+        """Spin until every node that reads the case's input has logged why it skipped it
+        (since the case began), or for at most `seconds` (a node that never says fails
+        the case's `logged` check after them); then for the nodes' warning throttle
+        (WARN_PERIOD), so that the next case's complaint, often of the same kind (two
+        stamps before the last step), is not held back by this one's."""
+        deadline = time.monotonic() + seconds
+        while not all(self.tails[r].new_complaints() for r in case.readers) and \
+                time.monotonic() < deadline:
+            self.t.spin(0.02)
+        self.t.spin(1.5 * WARN_PERIOD)
+
     # ---- the run ------------------------------------------------------------------------
     def run(self) -> dict:
         self.start()
-        warm = self.valid_steps(self.args.warmup)
+        warm = self.t.valid_steps(self.args.warmup)
         # the memory base once the trainer learns (its replay buffer, committed when the
         # first transition arrives, and its optimisers exist): on a slow machine the warm-up
         # can end before the trainer has taken anything, and growth would count them
         deadline = time.monotonic() + 60.0
-        while not (self.stats and self.stats.gradient_steps > 0) and \
+        while not (self.t.stats and self.t.stats.gradient_steps > 0) and \
                 time.monotonic() < deadline:
-            self.valid_steps(2)
-        self.spin(1.0)
+            self.t.valid_steps(2)
+        self.t.spin(1.0)
         base_rss = {n: rss_mb(pid) for n, pid in self.pids().items()}
         rows = []
         wanted = [c for c in CASES if not self.args.cases or any(
@@ -255,15 +267,15 @@ class Harness:
         for case in wanted:
             for tail in self.tails.values():
                 tail.mark()
-            env_steps = self.stats.env_steps if self.stats else 0
-            count = getattr(self.stats, case.counted, 0) if case.counted else 0
+            env_steps = self.t.stats.env_steps if self.t.stats else 0
+            count = getattr(self.t.stats, case.counted, 0) if case.counted else 0
             replies = []
             for _ in range(self.args.repeat):
-                replies.append(self.send(case))
-                self.spin(0.01)
+                replies.append(self.t.send(case))
+                self.t.spin(0.01)
             self.settle(case, 0.5)
-            self.new_goal()                    # a collision or goal ends the agent's episode
-            answered = self.valid_steps(self.args.after)
+            self.t.new_goal()                    # a collision or goal ends the agent's episode
+            answered = self.t.valid_steps(self.args.after)
             if {'trainer', 'sim'} & set(case.readers):   # a statistics period of the
                 self.settle(case, 1.0)             # trainer; the simulator logs as it steps
             alive = self.alive()
@@ -275,15 +287,15 @@ class Harness:
                 goes_on['viz'] = alive['viz']
             if 'trainer' in case.readers:            # (a huge batch takes a while to read)
                 deadline = time.monotonic() + 15.0
-                while not (self.stats and self.stats.env_steps > env_steps) and \
+                while not (self.t.stats and self.t.stats.env_steps > env_steps) and \
                         time.monotonic() < deadline:
-                    self.valid_steps(2)
-                goes_on['trainer'] = bool(self.stats and self.stats.env_steps > env_steps)
+                    self.t.valid_steps(2)
+                goes_on['trainer'] = bool(self.t.stats and self.t.stats.env_steps > env_steps)
                 if case.counted:                     # and it says so in its statistics
                     goes_on[case.counted] = bool(
-                        self.stats and getattr(self.stats, case.counted) > count)
+                        self.t.stats and getattr(self.t.stats, case.counted) > count)
             if 'sim' in case.readers:
-                goes_on['sim'] = self.sim_works()
+                goes_on['sim'] = self.t.sim_works()
                 answers = [r for r in replies if r is not None]
                 if answers:                       # a service: the reply says why (or what)
                     said['sim'] = said['sim'] + [
@@ -302,7 +314,7 @@ class Harness:
             'cases': rows, 'repeat': self.args.repeat, 'warmup_answered': warm,
             'rss_mb_after_warmup': {n: round(v, 1) for n, v in base_rss.items()},
             'rss_growth_mb': {n: round(end_rss[n] - base_rss[n], 1) for n in base_rss},
-            'agent_commands': self.commands, 'nonfinite_commands': self.nonfinite_commands,
+            'agent_commands': self.t.commands, 'nonfinite_commands': self.t.nonfinite_commands,
             'trainer_checkpoint_finite': trainer_finite}
         return verdict(report, self.args.max_rss_growth, len(wanted))
 
@@ -315,8 +327,7 @@ class Harness:
 
     def close(self):
         self.launcher.stop_all()
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.context)
+        self.t.close()
 
 
 def all_finite(value) -> bool:

@@ -83,6 +83,42 @@ class SimRobot:
         node.create_service(ResetEpisode, self.ns + 'reset',
                             lambda q, s: node._on_reset(self, q, s))
 
+    def take_command(self, msg, now_ns: int, complaints, max_v: float, max_w: float):
+        """A cmd_vel message (Twist or TwistStamped) received at sim time now_ns: a
+        non-finite one stops the robot, one GROSS times the limits is warned of (the core
+        clamps it); both throttled through complaints."""
+        twist = msg.twist if isinstance(msg, TwistStamped) else msg
+        v, w = twist.linear.x, twist.angular.z
+        if not (math.isfinite(v) and math.isfinite(w)):
+            self.rejected += 1
+            complaints.warn((self.ns, 'non-finite'), (
+                f'{self.ns}cmd_vel: rejected non-finite command (v={v}, w={w}); robot '
+                f'stopped ({self.rejected} rejected so far)'))
+            v, w = 0.0, 0.0
+        elif abs(v) > GROSS * max_v or abs(w) > GROSS * max_w:
+            complaints.warn((self.ns, 'gross'), (
+                f'{self.ns}cmd_vel: (v={v:g}, w={w:g}) is far beyond the limits '
+                f'({max_v} m/s, {max_w} rad/s): clamped to them'))
+        self.command, self.last_command_ns, self.fresh = (v, w), now_ns, True
+
+    def publish_map(self, world, resolution: float, frame: str, stamp):
+        """The robot's room as an occupancy grid, whenever its world changed, listened to or
+        not: a subscriber that joins later gets the current one (transient local), never
+        the room of an earlier episode."""
+        if self.map_pub is None or world is self.map_world:
+            return
+        cells, origin = occupancy_grid(world, resolution)
+        self.map_pub.publish(occupancy_msg(cells, origin, resolution, frame, stamp))
+        self.map_world = world
+
+    def messages(self, node: 'SimNodeBase'):
+        """The robot's scan, odom and contact messages, made once and filled each step."""
+        if self.msgs is None:
+            self.msgs = robot_messages(
+                node.sim.lidar_cfg, node.v['control_period'],
+                {k: node._frame(self, f'{k}_frame') for k in ('odom', 'base', 'laser')})
+        return self.msgs
+
 
 class SimNodeBase(Node):
     """The node both simulators share. A subclass's parameter table must hold REQUIRED (the
@@ -181,23 +217,8 @@ class SimNodeBase(Node):
 
     # ---- commands and stepping ----------------------------------------------------------
     def _on_cmd(self, robot: SimRobot, msg):
-        twist = msg.twist if isinstance(msg, TwistStamped) else msg
-        v, w = twist.linear.x, twist.angular.z
-        if not (math.isfinite(v) and math.isfinite(w)):
-            robot.rejected += 1
-            self.complaints.warn((robot.ns, 'non-finite'), (
-                f'{robot.ns}cmd_vel: rejected non-finite command (v={v}, w={w}); robot '
-                f'stopped ({robot.rejected} rejected so far)'))
-            v, w = 0.0, 0.0
-        elif (abs(v) > GROSS * self.v['max_linear_velocity']
-              or abs(w) > GROSS * self.v['max_angular_velocity']):
-            self.complaints.warn((robot.ns, 'gross'), (
-                f'{robot.ns}cmd_vel: (v={v:g}, w={w:g}) is far beyond the limits '
-                f"({self.v['max_linear_velocity']} m/s, "
-                f"{self.v['max_angular_velocity']} rad/s): clamped to them"))
-        robot.command = (v, w)
-        robot.last_command_ns = self.sim_time_ns()
-        robot.fresh = True
+        robot.take_command(msg, self.sim_time_ns(), self.complaints,
+                           self.v['max_linear_velocity'], self.v['max_angular_velocity'])
         if self.lockstep and all(r.fresh for r in self.robots):
             self._advance()
 
@@ -254,24 +275,8 @@ class SimNodeBase(Node):
                                             self._stamp()))
 
     def _publish_map(self, robot: SimRobot):
-        """The robot's room as an occupancy grid, whenever its world changed, listened to or
-        not: a subscriber that joins later gets the current one (transient local), never the
-        room of an earlier episode."""
-        world = self.world_of(robot.index)
-        if robot.map_pub is None or world is robot.map_world:
-            return
-        resolution = self.v['map_resolution']
-        cells, origin = occupancy_grid(world, resolution)
-        robot.map_pub.publish(occupancy_msg(cells, origin, resolution,
-                                            self._frame(robot, 'odom_frame'), self._stamp()))
-        robot.map_world = world
-
-    def _messages(self, robot: SimRobot):
-        if robot.msgs is None:
-            robot.msgs = robot_messages(
-                self.sim.lidar_cfg, self.v['control_period'],
-                {k: self._frame(robot, f'{k}_frame') for k in ('odom', 'base', 'laser')})
-        return robot.msgs
+        robot.publish_map(self.world_of(robot.index), self.v['map_resolution'],
+                          self._frame(robot, 'odom_frame'), self._stamp())
 
     def _publish(self, obs, only: SimRobot | None = None):
         stamp = self._stamp()
@@ -285,7 +290,7 @@ class SimNodeBase(Node):
                 ranges = self.perturber.scan(r.index, ranges, lidar.angle_min,
                                              lidar.angle_increment)
                 pose, twist = self.perturber.odometry(r.index, pose, twist)
-            scan, odom, contact = fill_robot_messages(self._messages(r), stamp, ranges, pose,
+            scan, odom, contact = fill_robot_messages(r.messages(self), stamp, ranges, pose,
                                                       twist, touch)
             r.scan_pub.publish(scan)
             r.odom_pub.publish(odom)
