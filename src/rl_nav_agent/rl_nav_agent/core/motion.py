@@ -144,3 +144,100 @@ def closing_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, s
     total = np.bincount(idx[near], weights=v_known[near], minlength=sectors)
     out = np.divide(total, count, out=out, where=count > 0)
     return np.clip(out / scale, -1.0, 1.0)
+
+
+CLUSTER_SPAN = 0.8      # m: a run of joined returns no wider than this is an object that
+#                         may move (a person, a cart); wider ones are walls and shelves
+SEPARATION = 0.3        # m: how much farther an object's neighbours must be
+GATE = 0.4              # m: the farthest an object's centre may move between two scans
+
+
+def _clusters(r: np.ndarray, ok: np.ndarray, c: np.ndarray, s: np.ndarray,
+              increment: float):
+    """Runs of joined returns (at least 2) no wider than CLUSTER_SPAN: their first and
+    last beam indices and their centres (k, 2) in the scan's frame."""
+    link = joined(r, ok, increment)
+    first = np.flatnonzero(ok & ~np.concatenate([[False], link]))
+    last = np.flatnonzero(ok & ~np.concatenate([link, [False]]))
+    x, y = r * c, r * s
+    # a foreground object: seen whole (not at the scan's edge), the beam beside each end
+    # missing or farther (a grazing return off the object's own edge may be either) and
+    # the one beyond that missing or farther by SEPARATION; so that neither end is where
+    # something nearer hides it, nor where range noise broke a wall into pieces
+    n = r.size
+    clear = (first >= 2) & (last <= n - 3)
+    for end, step in ((first, -1), (last, 1)):
+        near = np.clip(end + step, 0, n - 1)
+        far = np.clip(end + 2 * step, 0, n - 1)
+        clear &= ((~ok[near] | (r[near] > r[end]))
+                  & (~ok[far] | (r[far] > r[end] + SEPARATION)))
+    keep = ((last > first) & clear
+            & (np.hypot(x[last] - x[first], y[last] - y[first]) <= CLUSTER_SPAN))
+    first, last = first[keep], last[keep]
+    cx, cy = np.concatenate([[0.0], np.cumsum(x)]), np.concatenate([[0.0], np.cumsum(y)])
+    n = last - first + 1
+    centres = np.stack([(cx[last + 1] - cx[first]) / n, (cy[last + 1] - cy[first]) / n],
+                       axis=1)
+    return first, last, centres
+
+
+def tangential_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float,
+                      sectors: int, fov: float, max_range: float,
+                      scale: float) -> np.ndarray:
+    """Per sector, how fast its nearest small object (a run of returns no wider than
+    CLUSTER_SPAN) moves across the line of sight, m/s, positive counter-clockwise as the
+    robot sees it, / scale and clipped to [-1, 1]: the object's centre now against the
+    nearest centre (within GATE) of the previous scan's objects, moved into the current
+    frame by odometry, so that the robot's own motion is taken out. 0 where no object is
+    seen or matched."""
+    out = np.zeros(sectors)
+    if not dt > 0:
+        return out
+
+    def cut(sc):
+        r = np.asarray(sc['ranges'], np.float64)
+        lim = min(sc['range_max'], max_range) if sc['range_max'] > 0 else max_range
+        with np.errstate(invalid='ignore'):
+            ok = np.isfinite(r) & (r >= sc['range_min']) & (r <= lim)
+        angles, c, s = beam_directions(r.size, float(sc['angle_min']),
+                                       float(sc['angle_increment']))
+        return np.where(ok, r, 0.0), ok, angles, c, s
+
+    r, ok, angles, c, s = cut(scan)
+    first, last, centres = _clusters(r, ok, c, s, scan['angle_increment'])
+    if not first.size:
+        return out
+    r0, ok0, _, c0, s0 = cut(previous)
+    before = _clusters(r0, ok0, c0, s0, previous['angle_increment'])[2]
+    if not before.size:
+        return out
+    turn = previous_pose[2] - pose[2]
+    ct, st = math.cos(turn), math.sin(turn)
+    c1, s1 = math.cos(pose[2]), math.sin(pose[2])
+    dx, dy = previous_pose[0] - pose[0], previous_pose[1] - pose[1]
+    tx, ty = c1 * dx + s1 * dy, -s1 * dx + c1 * dy
+    before = np.stack([ct * before[:, 0] - st * before[:, 1] + tx,
+                       st * before[:, 0] + ct * before[:, 1] + ty], axis=1)
+    gap = np.hypot(centres[:, None, 0] - before[None, :, 0],
+                   centres[:, None, 1] - before[None, :, 1])
+    k = np.argmin(gap, axis=1)
+    matched = gap[np.arange(k.size), k] <= GATE
+    if not matched.any():
+        return out
+    v = (centres - before[k]) / dt
+    bearing = np.arctan2(centres[:, 1], centres[:, 0])
+    v_t = -np.sin(bearing) * v[:, 0] + np.cos(bearing) * v[:, 1]
+    # every beam of a matched object, with its object's speed; each sector takes the
+    # nearest such beam's
+    lengths = (last - first + 1)[matched]
+    beams = np.repeat(first[matched] - np.cumsum(np.concatenate([[0], lengths[:-1]])),
+                      lengths) + np.arange(lengths.sum())
+    speed = np.repeat(v_t[matched], lengths)
+    idx, inside = beam_sectors(angles[beams], sectors, fov)
+    beams, speed, idx = beams[inside], speed[inside], idx[inside]
+    order = np.lexsort((r[beams], idx))
+    idx, speed = idx[order], speed[order]
+    lead = np.ones(idx.size, bool)
+    lead[1:] = idx[1:] != idx[:-1]
+    out[idx[lead]] = speed[lead]
+    return np.clip(out / scale, -1.0, 1.0)
