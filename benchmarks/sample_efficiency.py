@@ -70,9 +70,6 @@ def main():
     ap.add_argument('--motion-scale', type=float, default=0.0,
                     help="observation: append each sector's closing speed, m/s / this "
                     '(core/motion.py; 0 = none)')
-    ap.add_argument('--mover-scale', type=float, default=0.0,
-                    help="observation: append each sector's nearest small object's speed "
-                    'across the line of sight, m/s / this (needs --motion-scale; 0 = none)')
     ap.add_argument('--trail-radius', type=float, default=0.0,
                     help='observation: append where the robot has been within this, m '
                     '(core/trail.py; 0 = none)')
@@ -100,7 +97,6 @@ def main():
                         seed=args.seed, n_step=args.n_step, demo_fraction=args.demo_fraction)
     obs_cfg = ObservationConfig(sectors=args.sectors, fov=args.fov,
                                 motion_scale=args.motion_scale,
-                                mover_scale=args.mover_scale,
                                 trail_radius=args.trail_radius,
                                 passage_radius=args.passage_radius)
     task_cfg = TaskConfig(step_cost=args.step_cost, collision_penalty=args.collision_penalty,

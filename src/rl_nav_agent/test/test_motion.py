@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from rl_nav_agent.core.episode import MOTION_STEPS, Episode
-from rl_nav_agent.core.motion import GATE, closing_speeds, surface_ranges, tangential_speeds
+from rl_nav_agent.core.motion import closing_speeds, surface_ranges
 from rl_nav_agent.core.observation import ObservationConfig, build_observation, parse_layout
 from rl_nav_agent.core.task import TaskConfig
 
@@ -161,75 +161,3 @@ def test_layout_and_episode():
         assert seen[2][at].min() == pytest.approx(-0.5, abs=0.05)
         assert seen[3][at].min() == pytest.approx(-0.5, abs=0.05)
     assert MOTION_STEPS == 2
-
-
-def across(before, after, discs_before=(), discs_after=(), dt=0.2, scale=0.5):
-    return tangential_speeds(scan_of(after, discs=discs_after),
-                             scan_of(before, discs=discs_before), before, after, dt,
-                             SECTORS, FOV, MAX_RANGE, scale)
-
-
-def sector_of(bearing):
-    return int(math.floor((bearing + FOV / 2) / FOV * SECTORS))
-
-
-@pytest.mark.parametrize('after', [(0.1, 0.0, 0.0), (0.0, 0.0, 0.4), (0.08, 0.04, -0.3)])
-def test_a_still_pole_reads_still_across_however_the_robot_moves(after):
-    pole = [((2.0, -0.8), 0.1)]
-    out = across((0.0, 0.0, 0.0), after, pole, pole)
-    assert np.abs(out).max() * 0.5 < 0.06                 # m/s, in every sector
-
-
-@pytest.mark.parametrize('v', [0.3, -0.4])
-def test_a_disc_crossing_the_line_of_sight_reads_its_speed_and_sense(v):
-    # a disc 2 m ahead moving sideways (+y: counter-clockwise as the robot sees it) at v,
-    # over the 0.2 s between the scans; the robot drives ahead meanwhile
-    out = across((0.0, 0.0, 0.0), (0.1, 0.0, 0.0), [((2.0, 0.0), 0.25)],
-                 [((2.0, 0.2 * v), 0.25)], scale=0.5)
-    # (one 1-degree beam more or less of the disc moves its centre 2 cm: 0.1 m/s)
-    k = sector_of(math.atan2(0.2 * v, 1.9))
-    assert out[k] * 0.5 == pytest.approx(v, abs=0.12)
-    # the room's walls are no objects: only the disc's sectors read anything
-    assert np.count_nonzero(out) <= 4
-
-
-def test_walls_and_the_box_read_still_far_jumps_and_no_time_read_nothing():
-    # the walls are no objects; the box's faces (0.6 and 0.8 m) are, and read still
-    assert np.abs(across((0.0, 0.0, 0.0), (0.1, 0.0, 0.1))).max() * 0.5 < 0.06
-    # a disc that jumped farther than GATE between the scans is not matched
-    assert not across((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), [((2.0, -1.0), 0.2)],
-                      [((2.0, -1.0 + GATE + 0.1), 0.2)]).any()
-    assert not across((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), dt=0.0).any()
-
-
-def test_the_layout_carries_the_across_speeds_after_the_closing_ones():
-    cfg = ObservationConfig(motion_scale=0.5, mover_scale=0.5)
-    assert cfg.dim == ObservationConfig(motion_scale=0.5).dim + SECTORS
-    assert 'm0.5u0.5' in cfg.layout and parse_layout(cfg.layout).layout == cfg.layout
-    with pytest.raises(ValueError, match='needs motion_scale'):
-        ObservationConfig(mover_scale=0.5)
-    episode = Episode(cfg, TaskConfig())
-    episode.start(0, (3.0, 0.0), 0)
-    pose = (0.0, 0.0, 0.0)
-    first = episode.observe(scan_of(pose, discs=[((2.0, 0.0), 0.25)]), pose, 0)[0]
-    assert not first[SECTORS + 5:SECTORS + 5 + 2 * SECTORS].any()    # nothing before
-
-
-def test_noisy_grazing_walls_are_no_objects():
-    # a corridor 1 m wide seen along its walls, 1 cm of range noise (kinematic_sim's): the
-    # steep walls break into short runs whose ends the noise moves; none of them is a
-    # foreground object (a nearer neighbour on one side), so nothing reads across
-    corridor = [((-4, -0.5), (5, -0.5)), ((5, -0.5), (5, 0.5)), ((5, 0.5), (-4, 0.5)),
-                ((-4, 0.5), (-4, -0.5))]
-    rng = np.random.default_rng(5)
-    worst = 0.0
-    for step in range(10):
-        before = (0.1 * step - 2.0, 0.0, 0.02 * step)
-        after = (0.1 * step - 1.9, 0.0, 0.02 * step + 0.02)
-        scans = [scan_of(pose, segments=corridor) for pose in (before, after)]
-        for scan in scans:
-            scan['ranges'] = scan['ranges'] + rng.normal(0.0, 0.01, BEAMS)
-        out = tangential_speeds(scans[1], scans[0], before, after, 0.2, SECTORS, FOV,
-                                MAX_RANGE, 0.5)
-        worst = max(worst, float(np.abs(out).max()) * 0.5)
-    assert worst < 0.06           # m/s; taken whole, these runs read 0.2-0.7 (2cecdb1)

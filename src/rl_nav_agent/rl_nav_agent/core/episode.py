@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rl_nav_agent.core.motion import closing_speeds, tangential_speeds
+from rl_nav_agent.core.motion import closing_speeds
 from rl_nav_agent.core.observation import ObservationConfig, build_observation, scan_sectors
 from rl_nav_agent.core.passages import passage_sectors
 from rl_nav_agent.core.task import StepOutcome, TaskConfig, evaluate_step
@@ -109,12 +109,6 @@ class Episode:
                 scan, self.seen[0][0], self.seen[0][1], pose,
                 (stamp_ns - self.seen[0][2]) * 1e-9, c.sectors, c.fov, c.max_range,
                 c.motion_scale)
-            if c.mover_scale > 0:
-                motion = np.concatenate([motion, np.zeros(c.sectors) if not self.seen else
-                                         tangential_speeds(
-                    scan, self.seen[0][0], self.seen[0][1], pose,
-                    (stamp_ns - self.seen[0][2]) * 1e-9, c.sectors, c.fov, c.max_range,
-                    c.mover_scale)])
             self.seen = (self.seen + [(scan, pose, stamp_ns)])[-MOTION_STEPS:]
         trail = None
         if c.trail_radius > 0:

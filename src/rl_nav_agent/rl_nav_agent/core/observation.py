@@ -45,9 +45,6 @@ class ObservationConfig:
     fov: float = 1.5 * math.pi
     # m/s, > 0: append each sector's closing speed, / this (core/motion.py); 0 = none
     motion_scale: float = 0.0
-    # m/s, > 0 (with motion_scale): append each sector's nearest small object's speed
-    # across the line of sight, / this (core/motion.py tangential_speeds); 0 = none
-    mover_scale: float = 0.0
     # m, > 0: append where the robot has been within this distance (core/trail.py); 0 = none
     trail_radius: float = 0.0
     # m, > 0: append each sector's passage for a disc of this radius (the robot's 0.18 m
@@ -64,12 +61,6 @@ class ObservationConfig:
         if not (math.isfinite(self.motion_scale) and self.motion_scale >= 0):
             raise ValueError(f'motion_scale must be a finite number >= 0, got '
                              f'{self.motion_scale}')
-        if not (math.isfinite(self.mover_scale) and self.mover_scale >= 0):
-            raise ValueError(f'mover_scale must be a finite number >= 0, got '
-                             f'{self.mover_scale}')
-        if self.mover_scale > 0 and not self.motion_scale > 0:
-            raise ValueError('mover_scale needs motion_scale > 0 (the same scans two steps '
-                             'apart)')
         if not (math.isfinite(self.trail_radius) and self.trail_radius >= 0):
             raise ValueError(f'trail_radius must be a finite number >= 0, got '
                              f'{self.trail_radius}')
@@ -79,8 +70,7 @@ class ObservationConfig:
 
     @property
     def dim(self) -> int:
-        extra = (int(self.motion_scale > 0) + int(self.mover_scale > 0)
-                 + int(self.passage_radius > 0))
+        extra = int(self.motion_scale > 0) + int(self.passage_radius > 0)
         return self.sectors * (1 + extra) + 5 + (TRAIL_DIM if self.trail_radius > 0 else 0)
 
     @property
@@ -91,7 +81,6 @@ class ObservationConfig:
         The 't0' after the field of view is a fixed token: layouts once had a time input
         there ('t1'), and the token keeps files stamped since then readable."""
         extra = ((f'm{self.motion_scale:g}' if self.motion_scale > 0 else '')
-                 + (f'u{self.mover_scale:g}' if self.mover_scale > 0 else '')
                  + (f'v{self.trail_radius:g}' if self.trail_radius > 0 else '')
                  + (f'w{self.passage_radius:g}' if self.passage_radius > 0 else ''))
         return (f's{self.sectors}r{self.max_range:g}g{self.max_goal_distance:g}'
@@ -101,7 +90,6 @@ class ObservationConfig:
 # ObservationConfig.layout's grammar, field by field
 LAYOUT = re.compile(r's(?P<sectors>[0-9]+)r(?P<max_range>[^rgf]+)g(?P<max_goal_distance>[^f]+)'
                     r'f(?P<fov>[0-9.]+)t0(m(?P<motion_scale>[0-9.e+-]+))?'
-                    r'(u(?P<mover_scale>[0-9.e+-]+))?'
                     r'(v(?P<trail_radius>[0-9.e+-]+))?'
                     r'(w(?P<passage_radius>.+))?')
 
@@ -120,7 +108,6 @@ def parse_layout(layout: str) -> ObservationConfig:
             sectors=int(m['sectors']), max_range=float(m['max_range']),
             max_goal_distance=float(m['max_goal_distance']), fov=fov,
             motion_scale=float(m['motion_scale'] or 0.0),
-            mover_scale=float(m['mover_scale'] or 0.0),
             trail_radius=float(m['trail_radius'] or 0.0),
             passage_radius=float(m['passage_radius'] or 0.0))
     except ValueError as exc:
@@ -184,8 +171,7 @@ def with_goal(obs: np.ndarray, pose, goal, cfg: ObservationConfig) -> np.ndarray
 def build_observation(sectors: np.ndarray, pose, goal, last_action,
                       cfg: ObservationConfig, motion=None, passages=None,
                       trail=None) -> np.ndarray:
-    """motion: the sectors' closing speeds (core/motion.py), with cfg.motion_scale only,
-    then (cfg.mover_scale) their objects' speeds across the line of sight;
+    """motion: the sectors' closing speeds (core/motion.py), with cfg.motion_scale only;
     trail: where the robot has been (core/trail.py), with cfg.trail_radius only;
     passages: the sectors' passages (core/passages.py), with cfg.passage_radius only."""
     if (passages is not None) != (cfg.passage_radius > 0):
@@ -197,8 +183,7 @@ def build_observation(sectors: np.ndarray, pose, goal, last_action,
     return np.concatenate([
         sectors, goal_features(pose, goal, cfg),
         np.asarray(last_action, dtype=np.float64).reshape(2),
-        [] if motion is None else np.asarray(motion, np.float64).reshape(
-            cfg.sectors * (1 + int(cfg.mover_scale > 0))),
+        [] if motion is None else np.asarray(motion, np.float64).reshape(cfg.sectors),
         [] if trail is None else np.asarray(trail, np.float64).reshape(TRAIL_DIM),
         [] if passages is None else np.asarray(passages, np.float64).reshape(cfg.sectors),
     ]).astype(np.float32)
