@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from rl_nav_agent.core.danger import NOISE, danger, sector_bearings
+from rl_nav_agent.core.danger import NOISE, danger
 from rl_nav_agent.core.episode import Episode
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.core.task import TaskConfig, evaluate_step, parse_reward_layout
@@ -28,20 +28,6 @@ def test_an_approaching_surface_costs_by_its_time_to_contact():
 
 def test_closing_speeds_within_the_readings_noise_are_no_motion():
     assert danger([0.25], [-0.9 * NOISE], 1.5, 0.2) == 0.0
-
-
-def test_the_robots_own_speed_counts_along_each_bearing_when_asked():
-    bearings = np.array([0.0, math.pi / 2, math.pi])
-    # a wall 0.7 m ahead at 0.5 m/s: 1 s; the ones beside and behind are not approached
-    d = danger([0.7, 0.3, 0.3], [0.0, 0.0, 0.0], 1.5, 0.2, 0.5, bearings)
-    assert d == pytest.approx(1 - 1.0 / 1.5)
-    assert danger([0.7, 0.3, 0.3], [0.0, 0.0, 0.0], 1.5, 0.2) == 0.0
-
-
-def test_sector_bearings_are_centred_ahead():
-    b = sector_bearings(4, 1.5 * math.pi)
-    assert b == pytest.approx([-0.5625 * math.pi, -0.1875 * math.pi,
-                               0.1875 * math.pi, 0.5625 * math.pi])
 
 
 def test_the_reward_pays_the_danger_at_its_weight():

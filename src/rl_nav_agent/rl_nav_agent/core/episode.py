@@ -11,8 +11,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-import os
-
 from rl_nav_agent.core import danger as danger_core
 from rl_nav_agent.core.motion import closing_speeds
 from rl_nav_agent.core.observation import ObservationConfig, build_observation, scan_sectors
@@ -65,8 +63,6 @@ class Episode:
         self.potential = None
         if task_cfg.ttc_weight > 0 and obs_cfg.motion_scale <= 0:
             raise ValueError('ttc_weight needs the closing speeds: motion_scale > 0')
-        self.bearings = danger_core.sector_bearings(obs_cfg.sectors, obs_cfg.fov)
-        self.own = os.environ.get('RL_NAV_TTC_OWN') == '1'    # experiment switch
 
     def start(self, episode_id: int, goal, stamp_ns: int | None):
         """stamp_ns: sim time the episode starts at; None = at its first observation."""
@@ -120,10 +116,8 @@ class Episode:
             self.seen = (self.seen + [(scan, pose, stamp_ns)])[-MOTION_STEPS:]
             t = self.task_cfg
             if t.ttc_weight > 0:
-                v = (float(self.last_action[0]) + 1.0) / 2.0 * t.max_linear_velocity
-                self.danger = danger_core.danger(
-                    sectors * c.max_range, motion * c.motion_scale, t.ttc_horizon,
-                    t.collision_distance, v if self.own else 0.0, self.bearings)
+                self.danger = danger_core.danger(sectors * c.max_range, motion * c.motion_scale,
+                                                 t.ttc_horizon, t.collision_distance)
         trail = None
         if c.trail_radius > 0:
             trail = trail_features(self.trail, pose, c.trail_radius)
