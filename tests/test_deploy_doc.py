@@ -119,9 +119,14 @@ def test_the_pages_commands_drive_the_robot_and_check_the_drivers(ros_probe, tmp
         sim_out = stop(sim)
     assert 'Traceback' not in agent_out + sim_out, agent_out[-3000:] + sim_out[-3000:]
     assert 'policy from policies/sac_random_obstacles.npz' in agent_out, agent_out[-3000:]
-    # the contract suite against the "drivers", as the page runs it
+    # the contract suite against the "drivers", as the page runs it, on this test's own
+    # domain (its simulator and agent have stopped): left to itself, scripts/run_tests.sh
+    # draws a domain from its pid, and the inherited xdist worker name shifts it again, so
+    # it could land on the other worker's domain and meet that test's simulators
+    env = {**os.environ, 'RL_NAV_TEST_DOMAIN_ID': os.environ['ROS_DOMAIN_ID']}
+    env.pop('PYTEST_XDIST_WORKER', None)
     done = subprocess.run(['bash', '-c', conformance_cmd], cwd=ROOT, capture_output=True,
-                          text=True, timeout=600)
+                          text=True, timeout=600, env=env)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-2000:]
     assert ' passed' in done.stdout
     out = pathlib.Path('/tmp/deploy_policy.onnx')
