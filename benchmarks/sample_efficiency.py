@@ -75,7 +75,7 @@ def main():
                     '(core/trail.py; 0 = none)')
     ap.add_argument('--progress', default=TaskConfig().progress, choices=PROGRESSES,
                     help="the reward's progress: the straight distance or the map's path")
-    ap.add_argument('--ttc-weight', type=float, default=0.0,
+    ap.add_argument('--ttc-weight', type=float, default=TaskConfig().ttc_weight,
                     help='reward: - this x the time-to-collision danger (core/danger.py)')
     ap.add_argument('--ttc-horizon', type=float, default=TaskConfig().ttc_horizon)
     ap.add_argument('--shield-radius', type=float, default=TaskConfig().shield_radius,

@@ -50,6 +50,8 @@ def test_bad_weights_and_a_danger_without_closing_speeds_are_refused():
         TaskConfig(ttc_weight=-1.0)
     with pytest.raises(ValueError, match='ttc_horizon'):
         TaskConfig(ttc_weight=0.3, ttc_horizon=0.0)
+    with pytest.raises(ValueError, match='dense reward'):
+        TaskConfig(ttc_weight=0.3, reward='sparse')
     with pytest.raises(ValueError, match='motion_scale'):
         Episode(ObservationConfig(), TaskConfig(ttc_weight=0.3))
 

@@ -75,6 +75,9 @@ class TaskConfig:
                 and math.isfinite(self.ttc_horizon) and self.ttc_horizon > 0):
             raise ValueError(f'ttc_weight must be >= 0 and ttc_horizon > 0 s, got '
                              f'{self.ttc_weight!r}, {self.ttc_horizon!r}')
+        if self.ttc_weight > 0 and self.reward == 'sparse':
+            raise ValueError('ttc_weight needs the dense reward: the sparse one pays only -1 a '
+                             'step and the goal, so the danger would be dropped silently')
         shield.validate(self.shield_radius, self.shield_deceleration, self.shield_reaction_time)
         if not (math.isfinite(self.footprint_margin) and self.footprint_margin >= 0):
             raise ValueError(f'footprint_margin must be >= 0 m, got {self.footprint_margin!r}')

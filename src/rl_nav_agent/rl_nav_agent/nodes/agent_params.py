@@ -86,7 +86,7 @@ PARAMS = [
     Param('ttc_weight', TaskConfig.ttc_weight, 'Dense reward: - this x the time-to-'
           "collision danger each step (1 - the shortest time at which a sector's nearest "
           "surface, at its own closing speed, would meet the robot / ttc_horizon; "
-          'core/danger.py; needs motion_scale; 0 = off)', low=0.0),
+          'core/danger.py; needs motion_scale and the dense reward; 0 = off)', low=0.0),
     Param('ttc_horizon', TaskConfig.ttc_horizon, 'Times to collision shorter than this '
           'cost (ttc_weight), s', low=1e-3),
     Param('max_steps', 400, 'Steps before an episode is truncated', low=1),
