@@ -91,8 +91,6 @@ def test_actor_hosts_train_one_learner_host_through_link_faults(tmp_path, ros_pr
         phase('actor2 gap counted')
         # 3. the learner's cable: actors go on with the last policy, updates resume after
         stats = cluster.last_stats()
-        versions = {h: cluster.records(h, 'policy_weights')[-1]['version']
-                    for h in cluster.actors}
         cluster.net.link('learner', up=False)
         cut = time.time()
 
@@ -106,6 +104,15 @@ def test_actor_hosts_train_one_learner_host_through_link_faults(tmp_path, ros_pr
                    and all(ended_during_cut(h) for h in cluster.actors), 90.0,
                    'an episode ended on every actor host during the cut')
         cut_s = time.time() - cut
+        # the weights each host held through the cut, read once the cut is in place: a
+        # message in flight as the link went down may reach the host (and its probe's file)
+        # after the moment the cut began, but nothing sent later crosses it
+        versions = {}
+        for host in cluster.actors:
+            weights = cluster.records(host, 'policy_weights')
+            crossed = [r for r in weights if r['wall'] > cut + 1.0]
+            assert not crossed, (host, crossed)
+            versions[host] = weights[-1]['version']
         for host in cluster.actors:
             clock = [(r['wall'], r['sim_s']) for r in cluster.records(host, 'clock')
                      if r['wall'] > cut]
