@@ -75,9 +75,6 @@ def main():
                     '(core/trail.py; 0 = none)')
     ap.add_argument('--progress', default=TaskConfig().progress, choices=PROGRESSES,
                     help="the reward's progress: the straight distance or the map's path")
-    ap.add_argument('--ttc-weight', type=float, default=TaskConfig().ttc_weight,
-                    help='reward: - this x the time-to-collision danger (core/danger.py)')
-    ap.add_argument('--ttc-horizon', type=float, default=TaskConfig().ttc_horizon)
     ap.add_argument('--shield-radius', type=float, default=TaskConfig().shield_radius,
                     help="the safety shield's protected disc, m (0 = off)")
     ap.add_argument('--final-episodes', type=int, default=0,
@@ -104,8 +101,7 @@ def main():
                                 passage_radius=args.passage_radius)
     task_cfg = TaskConfig(step_cost=args.step_cost, collision_penalty=args.collision_penalty,
                           max_linear_velocity=args.max_linear_velocity,
-                          shield_radius=args.shield_radius, progress=args.progress,
-                          ttc_weight=args.ttc_weight, ttc_horizon=args.ttc_horizon)
+                          shield_radius=args.shield_radius, progress=args.progress)
     demos = list(expert_transitions(args.demos, 1000 + args.seed, args.demo_noise, args.world,
                                     obs_cfg=obs_cfg, task_cfg=task_cfg)) if args.demos else []
     policy, curve = train(

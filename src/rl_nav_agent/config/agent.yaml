@@ -27,8 +27,6 @@
     goal_tolerance: 0.3
     reward: "dense"
     progress: "straight"
-    ttc_weight: 0.0
-    ttc_horizon: 1.5
     max_steps: 400
     collision_distance: 0.2
     max_linear_velocity: 0.5

@@ -11,7 +11,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rl_nav_agent.core import danger as danger_core
 from rl_nav_agent.core.motion import closing_speeds
 from rl_nav_agent.core.observation import ObservationConfig, build_observation, scan_sectors
 from rl_nav_agent.core.passages import passage_sectors
@@ -61,8 +60,6 @@ class Episode:
         self.active = False
         self.episode_id = -1
         self.potential = None
-        if task_cfg.ttc_weight > 0 and obs_cfg.motion_scale <= 0:
-            raise ValueError('ttc_weight needs the closing speeds: motion_scale > 0')
 
     def start(self, episode_id: int, goal, stamp_ns: int | None):
         """stamp_ns: sim time the episode starts at; None = at its first observation."""
@@ -82,7 +79,6 @@ class Episode:
         self.trail = []             # (x, y) of every observation so far (trail_radius)
         self.potential = None       # xy -> path length to the goal, m (progress 'path')
         self.last_path = None       # (the potential, its value) at the last observation
-        self.danger = 0.0           # core/danger.py's at the last observation (ttc_weight)
 
     def use_path(self, potential):
         """progress 'path': the episode's path lengths to its goal from here on come from
@@ -114,10 +110,6 @@ class Episode:
                 (stamp_ns - self.seen[0][2]) * 1e-9, c.sectors, c.fov, c.max_range,
                 c.motion_scale)
             self.seen = (self.seen + [(scan, pose, stamp_ns)])[-MOTION_STEPS:]
-            t = self.task_cfg
-            if t.ttc_weight > 0:
-                self.danger = danger_core.danger(sectors * c.max_range, motion * c.motion_scale,
-                                                 t.ttc_horizon, t.collision_distance)
         trail = None
         if c.trail_radius > 0:
             trail = trail_features(self.trail, pose, c.trail_radius)
@@ -149,7 +141,7 @@ class Episode:
                 math.isfinite(p_path[1]) and math.isfinite(self.last_path[1]):
             progress = p_path[1] - self.last_path[1]
         out = evaluate_step(self.task_cfg, p_distance, distance, in_contact, self.steps,
-                            progress, self.danger)
+                            progress)
         self.ret += out.reward
         tr = Transition(self.episode_id, self.steps - 1, p_obs, p_act, out.reward, obs,
                         out.terminated, out.truncated, p_version, p_logp, p_value,

@@ -58,9 +58,6 @@ class TaskConfig:
     footprint_margin: float = 0.0      # m the robot's radius exceeds the trained one's: the
     #                                    policy sees every scan range this much shorter
     progress: str = 'straight'         # the progress term's distance: 'straight' or 'path'
-    ttc_weight: float = 0.0            # per step at contact: - ttc_weight * danger
-    #                                    (core/danger.py; needs motion_scale); 0 = off
-    ttc_horizon: float = 1.5           # s: times to collision shorter than this cost
 
     def __post_init__(self):
         if self.reward not in REWARDS:
@@ -71,13 +68,6 @@ class TaskConfig:
         if self.progress == 'path' and self.reward == 'sparse':
             raise ValueError("progress 'path' needs the dense reward: the sparse one has no "
                              'progress term')
-        if not (math.isfinite(self.ttc_weight) and self.ttc_weight >= 0
-                and math.isfinite(self.ttc_horizon) and self.ttc_horizon > 0):
-            raise ValueError(f'ttc_weight must be >= 0 and ttc_horizon > 0 s, got '
-                             f'{self.ttc_weight!r}, {self.ttc_horizon!r}')
-        if self.ttc_weight > 0 and self.reward == 'sparse':
-            raise ValueError('ttc_weight needs the dense reward: the sparse one pays only -1 a '
-                             'step and the goal, so the danger would be dropped silently')
         shield.validate(self.shield_radius, self.shield_deceleration, self.shield_reaction_time)
         if not (math.isfinite(self.footprint_margin) and self.footprint_margin >= 0):
             raise ValueError(f'footprint_margin must be >= 0 m, got {self.footprint_margin!r}')
@@ -100,16 +90,13 @@ class TaskConfig:
         them (parse_reward_layout is the inverse)."""
         return (f'{self.reward}:t{self.goal_tolerance:.9g}p{self.progress_weight:.9g}'
                 f'g{self.goal_reward:.9g}c{self.collision_penalty:.9g}s{self.step_cost:.9g}'
-                + (':path' if self.progress == 'path' else '')
-                + (f':ttc{self.ttc_weight:.9g}h{self.ttc_horizon:.9g}'
-                   if self.ttc_weight > 0 else ''))
+                + (':path' if self.progress == 'path' else ''))
 
 
 REWARD_LAYOUT = re.compile(r'(?P<reward>[a-z]+):t(?P<goal_tolerance>[^p]+)'
                            r'p(?P<progress_weight>[^g]+)g(?P<goal_reward>[^c]+)'
                            r'c(?P<collision_penalty>[^s]+)s(?P<step_cost>[^:]+)'
-                           r'(:(?P<progress>path))?'
-                           r'(:ttc(?P<ttc_weight>[^h]+)h(?P<ttc_horizon>.+))?')
+                           r'(:(?P<progress>path))?')
 
 
 def parse_reward_layout(layout: str) -> TaskConfig:
@@ -120,7 +107,7 @@ def parse_reward_layout(layout: str) -> TaskConfig:
         raise ValueError(f'not a reward layout: {layout!r}')
     try:
         values = {k: float(v) for k, v in m.groupdict().items()
-                  if k not in ('reward', 'progress') and v is not None}
+                  if k not in ('reward', 'progress')}
         if not all(math.isfinite(v) for v in values.values()):
             raise ValueError('a value is not finite')
         return replace(TaskConfig(), reward=m['reward'], progress=m['progress'] or 'straight',
@@ -146,18 +133,16 @@ def collided_from_scan(ranges, range_min: float, collision_distance: float) -> b
 
 
 def evaluate_step(cfg: TaskConfig, previous_distance: float, distance: float,
-                  in_contact: bool, steps: int, progress: float | None = None,
-                  danger: float = 0.0) -> StepOutcome:
+                  in_contact: bool, steps: int, progress: float | None = None) -> StepOutcome:
     """Reward and end-of-episode flags for a step that has now been taken `steps` times.
     progress: the step's progress toward the goal, m, when not previous_distance -
-    distance (along the map's path, with progress 'path'). danger: core/danger.py's at the
-    step's end, in [0, 1] (costs ttc_weight times it, with the dense reward)."""
+    distance (along the map's path, with progress 'path')."""
     reached = distance <= cfg.goal_tolerance
     if cfg.reward == 'sparse':
         reward = 0.0 if reached else -1.0
     else:
         gained = previous_distance - distance if progress is None else progress
-        reward = cfg.progress_weight * gained - cfg.step_cost - cfg.ttc_weight * danger
+        reward = cfg.progress_weight * gained - cfg.step_cost
     if reached:
         return StepOutcome(reward + (cfg.goal_reward if cfg.reward == 'dense' else 0.0),
                            True, False, GOAL)

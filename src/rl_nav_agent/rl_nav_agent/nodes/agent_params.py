@@ -83,12 +83,6 @@ PARAMS = [
           "straight distance to the goal) or 'path' (the shortest path's length on the "
           "simulator's map, subscribed on map; training only, the policy's inputs stay "
           "mapless; the dense reward; core/task.py)", choices=PROGRESSES),
-    Param('ttc_weight', TaskConfig.ttc_weight, 'Dense reward: - this x the time-to-'
-          "collision danger each step (1 - the shortest time at which a sector's nearest "
-          "surface, at its own closing speed, would meet the robot / ttc_horizon; "
-          'core/danger.py; needs motion_scale and the dense reward; 0 = off)', low=0.0),
-    Param('ttc_horizon', TaskConfig.ttc_horizon, 'Times to collision shorter than this '
-          'cost (ttc_weight), s', low=1e-3),
     Param('max_steps', 400, 'Steps before an episode is truncated', low=1),
     Param('collision_distance', 0.2, 'Scan fallback: a range below this is a collision, m',
           low=0.0),
