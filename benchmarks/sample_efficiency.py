@@ -68,8 +68,8 @@ def main():
     ap.add_argument('--stochastic-eval', action='store_true',
                     help='also evaluate the sampled (not only the mean) policy')
     ap.add_argument('--motion-scale', type=float, default=0.0,
-                    help="observation: append each sector's closing speed, m/s / this "
-                    '(core/motion.py; 0 = none)')
+                    help="observation: append each sector's closing and lateral speeds, "
+                    'm/s / this (core/motion.py; 0 = none)')
     ap.add_argument('--trail-radius', type=float, default=0.0,
                     help='observation: append where the robot has been within this, m '
                     '(core/trail.py; 0 = none)')

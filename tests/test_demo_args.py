@@ -19,7 +19,7 @@ def test_agent_params_are_parsed_typed_and_passed_on():
     assert args.agent_overrides == {'motion_scale': 0.5, 'max_linear_velocity': 0.25,
                                     'max_steps': 300}
     obs_cfg, task_cfg = agent_configs(args.agent_overrides)
-    assert obs_cfg.motion_scale == 0.5 and obs_cfg.dim == 65  # 20 sectors x 2, 5, 20 passages
+    assert obs_cfg.motion_scale == 0.5 and obs_cfg.dim == 85  # 20 sectors x 2, 5, 2 x 20 speeds
     assert task_cfg.max_linear_velocity == 0.25 and task_cfg.max_steps == 300
     assert ros_params(args.agent_overrides) == [
         '-p', 'motion_scale:=0.5',
@@ -121,7 +121,7 @@ def test_the_motion_option_reaches_the_observation_the_demo_builds():
     args = parse(['--agent-param', 'motion_scale:=0.5'])
     obs_cfg, _ = agent_configs(args.agent_overrides)
     assert obs_cfg.motion_scale == 0.5
-    assert obs_cfg.dim == 20 * 3 + 5 and obs_cfg.layout.endswith('m0.5w0.2')
+    assert obs_cfg.dim == 20 * 4 + 5 and obs_cfg.layout.endswith('m0.5lw0.2')
     with pytest.raises(ValueError, match='minimum'):
         agent_overrides(['motion_scale:=-1'])
     with pytest.raises(SystemExit):                     # measured and not kept: gone

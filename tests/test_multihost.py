@@ -113,7 +113,6 @@ def test_actor_hosts_train_one_learner_host_through_link_faults(tmp_path, ros_pr
             crossed = [r for r in weights if r['wall'] > cut + 1.0]
             assert not crossed, (host, crossed)
             versions[host] = weights[-1]['version']
-        for host in cluster.actors:
             clock = [(r['wall'], r['sim_s']) for r in cluster.records(host, 'clock')
                      if r['wall'] > cut]
             # lockstep went on, faster than real time (sim s against the same rows' wall s)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from rl_nav_agent.core.episode import MOTION_STEPS, Episode
-from rl_nav_agent.core.motion import closing_speeds, surface_ranges
+from rl_nav_agent.core.motion import closing_speeds, lateral_speeds, objects, surface_ranges
 from rl_nav_agent.core.observation import ObservationConfig, build_observation, parse_layout
 from rl_nav_agent.core.task import TaskConfig
 
@@ -138,8 +138,10 @@ def test_the_previous_surface_seen_from_where_the_robot_is_now():
 
 def test_layout_and_episode():
     cfg = ObservationConfig(sectors=SECTORS, motion_scale=0.5)
-    assert cfg.dim == ObservationConfig(sectors=SECTORS).dim + SECTORS
-    assert 'm0.5' in cfg.layout and parse_layout(cfg.layout).motion_scale == 0.5
+    assert cfg.dim == ObservationConfig(sectors=SECTORS).dim + 2 * SECTORS
+    assert 'm0.5l' in cfg.layout and parse_layout(cfg.layout).motion_scale == 0.5
+    with pytest.raises(ValueError, match='closing speeds without lateral speeds'):
+        parse_layout(cfg.layout.replace('m0.5l', 'm0.5'))     # the layout before them
     assert 'm' not in ObservationConfig().layout.split('t0')[1]
     with pytest.raises(ValueError, match='motion_scale'):
         ObservationConfig(motion_scale=-1.0)
@@ -147,6 +149,10 @@ def test_layout_and_episode():
         build_observation(np.ones(SECTORS), (0, 0, 0), (1, 0), (0, 0),
                           ObservationConfig(sectors=SECTORS, motion_scale=0.5,
                                             passage_radius=0))
+    with pytest.raises(ValueError, match='cannot reshape'):          # closing speeds only
+        build_observation(np.ones(SECTORS), (0, 0, 0), (1, 0), (0, 0),
+                          ObservationConfig(sectors=SECTORS, motion_scale=0.5,
+                                            passage_radius=0), motion=np.zeros(SECTORS))
     episode = Episode(ObservationConfig(sectors=SECTORS, motion_scale=0.5, passage_radius=0),
                       TaskConfig())
     at = slice(SECTORS + 5, 2 * SECTORS + 5)
@@ -161,3 +167,75 @@ def test_layout_and_episode():
         assert seen[2][at].min() == pytest.approx(-0.5, abs=0.05)
         assert seen[3][at].min() == pytest.approx(-0.5, abs=0.05)
     assert MOTION_STEPS == 2
+
+
+def lateral(before, after, discs_before=(), discs_after=(), dt=0.2, scale=1.0):
+    return lateral_speeds(scan_of(after, discs=discs_after), scan_of(before, discs=discs_before),
+                          before, after, dt, SECTORS, FOV, scale)
+
+
+def test_a_disc_crossing_ahead_reads_its_lateral_speed_and_the_walls_read_none():
+    # 0.4 m/s to the robot's left, 1.5 m ahead: its range barely changes, its centre moves
+    out = lateral((0, 0, 0), (0, 0, 0), [((1.5, -0.04), 0.2)], [((1.5, 0.04), 0.2)])
+    ahead = [SECTORS // 2 - 1, SECTORS // 2]
+    assert out[ahead] == pytest.approx([0.4, 0.4], abs=0.05)
+    assert not np.delete(out, ahead).any()       # the walls and the still box read 0
+    right = lateral((0, 0, 0), (0, 0, 0), [((1.5, 0.04), 0.2)], [((1.5, -0.04), 0.2)])
+    assert right[ahead] == pytest.approx([-0.4, -0.4], abs=0.05)
+    assert lateral((0, 0, 0), (0, 0, 0), [((1.5, 0.04), 0.2)], [((1.5, -0.04), 0.2)],
+                   scale=0.2).min() == -1.0                          # / scale, clipped
+
+
+@pytest.mark.parametrize('after', [(0.1, 0.0, 0.3), (0.05, 0.02, -0.2), (0.0, 0.0, 0.4)])
+def test_still_objects_read_still_however_the_robot_moves(after):
+    # a disc and the box seen from two poses: only the robot moved (odometry takes it out)
+    discs = [((1.5, 0.5), 0.2), ((2.5, -1.0), 0.15)]
+    assert np.abs(lateral((0, 0, 0), after, discs, discs)).max() < 0.12
+    moving = lateral((0, 0, 0), after, discs, [((1.5, 0.42), 0.2), ((2.5, -1.0), 0.15)])
+    assert moving.min() == pytest.approx(-0.4, abs=0.1)    # and one moving, the same way
+
+
+def test_lateral_speeds_under_range_noise():
+    # 1 cm of range noise (kinematic_sim's) on both scans: a centre averages its beams
+    rng = np.random.default_rng(0)
+    discs = [((1.5, 0.3), 0.2), ((2.5, -1.0), 0.15)]
+    read = []
+    for _ in range(300):
+        a, b = scan_of((0.05, 0, 0.1), discs=discs), scan_of((0, 0, 0), discs=discs)
+        a['ranges'] = a['ranges'] + rng.normal(0, 0.01, BEAMS)
+        b['ranges'] = b['ranges'] + rng.normal(0, 0.01, BEAMS)
+        read.append(lateral_speeds(a, b, (0, 0, 0), (0.05, 0, 0.1), 0.2, SECTORS, FOV, 1.0))
+    read = np.abs(np.array(read))
+    assert read.mean() < 0.03 and np.quantile(read, 0.999) < 0.12     # m/s, still objects
+
+
+def test_objects_are_the_small_surfaces_and_unknown_reads_zero():
+    centres, run = objects(**{k: v for k, v in scan_of((0, 0, 0), discs=[((1.5, 0.0), 0.2)])
+                              .items()}, pose_from=(0, 0, 0), pose_to=(0, 0, 0))
+    # the disc and the box's faces, not the room's walls; the disc's centre behind its arc
+    assert any(np.hypot(*(c - (1.5, 0.0))) < 0.05 for c in centres)
+    assert (run >= 0).sum() < BEAMS // 4
+    scan = scan_of((0, 0, 0), discs=[((1.5, 0.0), 0.2)])
+    assert not lateral_speeds(scan, scan, (0, 0, 0), (0, 0, 0), 0.0, SECTORS, FOV, 1).any()
+    nothing = {**scan, 'ranges': np.full(BEAMS, np.inf)}
+    assert not lateral_speeds(scan, nothing, (0, 0, 0), (0, 0, 0), 0.2, SECTORS, FOV, 1).any()
+    assert not lateral_speeds(nothing, scan, (0, 0, 0), (0, 0, 0), 0.2, SECTORS, FOV, 1).any()
+    # 3 m/s: not found again; the box behind it, hidden in part now, is not followed
+    far = lateral((0, 0, 0), (0, 0, 0), [((1.5, -0.3), 0.2)], [((1.5, 0.3), 0.2)])
+    assert not far.any()
+
+
+def test_lateral_speeds_in_the_episode():
+    cfg = ObservationConfig(sectors=SECTORS, motion_scale=0.5, passage_radius=0)
+    episode = Episode(cfg, TaskConfig())
+    closing, across = slice(SECTORS + 5, 2 * SECTORS + 5), slice(2 * SECTORS + 5, None)
+    episode.start(0, (3.0, 0.0), 0)
+    ys = (0.0, 0.0, 0.04)                   # the disc moves 4 cm left in step 2 only
+    seen = [episode.observe(scan_of((0, 0, 0), discs=[((1.5, y), 0.25)]), (0.0, 0.0, 0.0),
+                            t * 100_000_000)[0] for t, y in enumerate(ys)]
+    assert seen[0].size == cfg.dim and not seen[0][across].any()
+    assert np.abs(seen[1][across]).max() < 0.05
+    # against the scan two steps back: 4 cm in 0.2 s, 0.2 m/s (/ 0.5) to the left, to
+    # within the beams' spacing (a beam more or less on a disc moves its centroid ~1 cm)
+    assert seen[2][across].max() == pytest.approx(0.4, abs=0.15)
+    assert np.abs(seen[2][closing]).max() < 0.2

@@ -56,7 +56,7 @@ def test_staying_put_reads_in_the_last_entry_not_as_a_direction_and_counts_clip(
 
 def test_the_trail_layout_parses_back_and_the_observation_grows_by_its_entries():
     cfg = ObservationConfig(motion_scale=0.5, trail_radius=2.0)
-    assert 'm0.5v2w0.2' in cfg.layout and parse_layout(cfg.layout).layout == cfg.layout
+    assert 'm0.5lv2w0.2' in cfg.layout and parse_layout(cfg.layout).layout == cfg.layout
     assert parse_layout(cfg.layout).trail_radius == 2.0
     assert cfg.dim == ObservationConfig(motion_scale=0.5).dim + trail.DIM
     assert parse_layout(ObservationConfig().layout).trail_radius == 0.0

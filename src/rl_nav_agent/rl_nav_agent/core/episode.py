@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rl_nav_agent.core.motion import closing_speeds
+from rl_nav_agent.core.motion import closing_speeds, lateral_speeds
 from rl_nav_agent.core.observation import ObservationConfig, build_observation, scan_sectors
 from rl_nav_agent.core.passages import passage_sectors
 from rl_nav_agent.core.task import StepOutcome, TaskConfig, evaluate_step
@@ -105,10 +105,14 @@ class Episode:
         ) if c.passage_radius > 0 else None
         motion = None
         if c.motion_scale > 0:      # against the scan MOTION_STEPS back (or the oldest)
-            motion = np.zeros(c.sectors) if not self.seen else closing_speeds(
-                scan, self.seen[0][0], self.seen[0][1], pose,
-                (stamp_ns - self.seen[0][2]) * 1e-9, c.sectors, c.fov, c.max_range,
-                c.motion_scale)
+            motion = np.zeros(2 * c.sectors)
+            if self.seen:
+                then, at = self.seen[0][0], self.seen[0][1]
+                dt = (stamp_ns - self.seen[0][2]) * 1e-9
+                motion[:c.sectors] = closing_speeds(scan, then, at, pose, dt, c.sectors, c.fov,
+                                                    c.max_range, c.motion_scale)
+                motion[c.sectors:] = lateral_speeds(scan, then, at, pose, dt, c.sectors, c.fov,
+                                                    c.motion_scale)
             self.seen = (self.seen + [(scan, pose, stamp_ns)])[-MOTION_STEPS:]
         trail = None
         if c.trail_radius > 0:

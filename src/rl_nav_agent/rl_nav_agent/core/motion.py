@@ -12,8 +12,15 @@ surface (a wall the robot just came round, nothing in range) is unknown: it read
 
 Each sector takes the mean speed of its nearest surface's beams (noise in the ranges
 averages out), divided by a scale and clipped to [-1, 1]. The episode compares each scan
-with the one two steps before it (core/episode.py), which halves the noise again. Pure
-NumPy: the agent runs it without torch.
+with the one two steps before it (core/episode.py), which halves the noise again.
+
+A beam's range shows only motion along it: a disc crossing the robot's path reads nearly
+still until it is close. Lateral speeds follow objects instead: each scan's small surfaces
+(runs of joined returns no wider than SMALL: discs, poles, people; walls are wider) are
+cut out, their centres matched between the two scans (the older moved into the current
+frame by odometry), and the centre's shift over the time between them is the object's
+velocity; each sector reads the part across its nearest return's beam. Pure NumPy: the
+agent runs it without torch.
 """
 
 from __future__ import annotations
@@ -143,4 +150,110 @@ def closing_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, s
     count = np.bincount(idx[near], minlength=sectors)
     total = np.bincount(idx[near], weights=v_known[near], minlength=sectors)
     out = np.divide(total, count, out=out, where=count > 0)
+    return np.clip(out / scale, -1.0, 1.0)
+
+
+SMALL = 0.8             # m: a surface no wider than this is an object that may move
+MATCH = 0.35            # m: the farthest an object's centre is looked for in the old scan
+MAX_LATERAL = 1.5       # m/s: an object that seems faster was matched with another one
+OCCLUDED = 0.05         # m: a return this much nearer next to a surface's end hides part of it
+
+
+def objects(ranges, angle_min: float, angle_increment: float, range_min: float,
+            range_max: float, pose_from, pose_to):
+    """The small surfaces of a scan (runs of joined returns no wider than SMALL, not partly
+    hidden behind a nearer one) as
+    (centres (k, 2) in pose_to's frame, the run each beam belongs to or -1): each centre
+    the run's centroid pushed away from the sensor by pi/4 of half its chord, where a
+    disc's centre lies behind the arc the sensor sees of it."""
+    r = np.asarray(ranges, np.float64)
+    with np.errstate(invalid='ignore'):
+        ok = np.isfinite(r) & (r >= range_min) & ((r <= range_max) if range_max > 0 else True)
+    run = np.full(r.size, -1)
+    if not ok.any():
+        return np.zeros((0, 2)), run
+    with np.errstate(invalid='ignore'):
+        link = joined(r, ok, angle_increment)
+    start = ok & np.concatenate([[True], ~link])            # a valid beam not joined back
+    ids = np.cumsum(start) - 1
+    _, c, s = beam_directions(r.size, float(angle_min), float(angle_increment))
+    turn = pose_from[2] - pose_to[2]
+    ct, st = math.cos(turn), math.sin(turn)
+    c1, s1 = math.cos(pose_to[2]), math.sin(pose_to[2])
+    dx, dy = pose_from[0] - pose_to[0], pose_from[1] - pose_to[1]
+    tx, ty = c1 * dx + s1 * dy, -s1 * dx + c1 * dy
+    rr = np.where(ok, r, 0.0)
+    x = rr * (ct * c - st * s) + tx
+    y = rr * (st * c + ct * s) + ty
+    k = int(ids[ok].max()) + 1
+    b = ids[ok]
+    n = np.bincount(b, minlength=k)
+    cx = np.bincount(b, weights=x[ok], minlength=k) / n
+    cy = np.bincount(b, weights=y[ok], minlength=k) / n
+    first = np.full(k, r.size)
+    last = np.full(k, -1)
+    beams = np.flatnonzero(ok)
+    np.minimum.at(first, b, beams)
+    np.maximum.at(last, b, beams)
+    chord = np.hypot(x[last] - x[first], y[last] - y[first])
+    # partly hidden: a nearer return just beyond either end (what is in front of it hides
+    # a part that changes as either moves, and its centroid moves with that part)
+    rv = np.where(ok, r, np.inf)
+    before = rv[np.maximum(first - 1, 0)]
+    after = rv[np.minimum(last + 1, r.size - 1)]
+    hidden = ((first > 0) & (before < r[first] - OCCLUDED)) | (
+        (last < r.size - 1) & (after < r[last] - OCCLUDED))
+    small = (chord <= SMALL) & (n >= 2) & ~hidden
+    # the centre of the disc behind the arc: its centroid, pi/4 of the radius further out
+    dist = np.maximum(np.hypot(cx - tx, cy - ty), 1e-6)
+    push = math.pi / 4 * chord / 2 / dist
+    cx, cy = cx + (cx - tx) * push, cy + (cy - ty) * push
+    keep = np.flatnonzero(small)
+    renum = np.full(k, -1)
+    renum[keep] = np.arange(keep.size)
+    run[ok] = renum[b]
+    return np.stack([cx[keep], cy[keep]], axis=1), run
+
+
+def lateral_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, sectors: int,
+                   fov: float, scale: float) -> np.ndarray:
+    """Per sector, how fast the object its nearest return belongs to moves across the
+    beam (m/s, positive = to the robot's left, counterclockwise), from the shift of its
+    centre since the previous scan with the robot's own motion taken out, divided by
+    scale and clipped to [-1, 1]; 0 where the nearest return is on a wide surface (a
+    wall), on an object not found in the previous scan, or dt is not > 0."""
+    out = np.zeros(sectors)
+    r = np.asarray(scan['ranges'], np.float64)
+    if not dt > 0 or r.size < 2:
+        return out
+    now, run = objects(r, scan['angle_min'], scan['angle_increment'], scan['range_min'],
+                       scan['range_max'], pose, pose)
+    old, _ = objects(previous['ranges'], previous['angle_min'], previous['angle_increment'],
+                     previous['range_min'], previous['range_max'], previous_pose, pose)
+    if not (len(now) and len(old)):
+        return out
+    gap = np.hypot(now[:, None, 0] - old[None, :, 0], now[:, None, 1] - old[None, :, 1])
+    match = gap.argmin(axis=1)
+    v = (now - old[match]) / dt
+    found = (gap[np.arange(len(now)), match] <= MATCH) & (np.hypot(v[:, 0], v[:, 1])
+                                                          <= MAX_LATERAL)
+    angles, c, s = beam_directions(r.size, float(scan['angle_min']),
+                                   float(scan['angle_increment']))
+    idx, inside = beam_sectors(angles, sectors, fov)
+    with np.errstate(invalid='ignore'):
+        ok = np.isfinite(r) & (r >= scan['range_min'])
+    if scan['range_max'] > 0:
+        ok &= r <= scan['range_max']
+    beams = np.flatnonzero(ok & inside)
+    if not beams.size:
+        return out
+    nearest = np.full(sectors, np.inf)
+    np.minimum.at(nearest, idx[beams], r[beams])
+    first = beams[r[beams] <= nearest[idx[beams]]]              # each sector's nearest beam
+    sec, obj = idx[first], run[first]
+    has = obj >= 0
+    has[has] &= found[obj[has]]
+    sec, beam, obj = sec[has], first[has], obj[has]
+    lateral = -v[obj, 0] * s[beam] + v[obj, 1] * c[beam]
+    out[sec] = lateral
     return np.clip(out / scale, -1.0, 1.0)

@@ -1,6 +1,6 @@
 """Observation: any LaserScan + odometry + goal -> a fixed-size vector for the policy.
 
-Layout (ObservationConfig.dim = sectors + 3 + 2, + sectors with motion_scale, + 9 with
+Layout (ObservationConfig.dim = sectors + 3 + 2, + 2 sectors with motion_scale, + 9 with
 trail_radius, + sectors with passage_radius):
   [0, sectors)      lidar sectors: the scan's field of view cut into `sectors` equal arcs,
                     min-pooled, divided by max_range (1 = nothing within max_range);
@@ -11,6 +11,10 @@ trail_radius, + sectors with passage_radius):
                     sector's nearest surface came closer since the scan two steps before
                     (moved in by odometry), m/s / motion_scale in [-1, 1], negative =
                     coming closer (core/motion.py; 0 on the episode's first step);
+  then              with motion_scale > 0: `sectors` lateral speeds, how fast the
+                    small object (a disc, a person) each sector's nearest return belongs
+                    to moves across the beam, m/s / motion_scale in [-1, 1], positive =
+                    to the robot's left (core/motion.py; 0 on walls and unmatched objects);
   then              with trail_radius > 0: 9 entries of where the robot has been this
                     episode, by its odometry: 8 bearings' share of its past path within
                     trail_radius, and how long it has stayed where it is (core/trail.py);
@@ -43,7 +47,8 @@ class ObservationConfig:
     # rad, arc covered by the sectors, centred ahead: the front 270 degrees (13.5 degrees
     # a sector; a 270-degree lidar is covered too; docs/EXPERIMENTS.md has why)
     fov: float = 1.5 * math.pi
-    # m/s, > 0: append each sector's closing speed, / this (core/motion.py); 0 = none
+    # m/s, > 0: append each sector's closing and lateral speeds, / this (core/motion.py);
+    # 0 = none
     motion_scale: float = 0.0
     # m, > 0: append where the robot has been within this distance (core/trail.py); 0 = none
     trail_radius: float = 0.0
@@ -70,7 +75,7 @@ class ObservationConfig:
 
     @property
     def dim(self) -> int:
-        extra = int(self.motion_scale > 0) + int(self.passage_radius > 0)
+        extra = 2 * int(self.motion_scale > 0) + int(self.passage_radius > 0)
         return self.sectors * (1 + extra) + 5 + (TRAIL_DIM if self.trail_radius > 0 else 0)
 
     @property
@@ -80,7 +85,7 @@ class ObservationConfig:
         same length can mean other things, e.g. 21 sectors against 20 with other ranges).
         The 't0' after the field of view is a fixed token: layouts once had a time input
         there ('t1'), and the token keeps files stamped since then readable."""
-        extra = ((f'm{self.motion_scale:g}' if self.motion_scale > 0 else '')
+        extra = ((f'm{self.motion_scale:g}l' if self.motion_scale > 0 else '')
                  + (f'v{self.trail_radius:g}' if self.trail_radius > 0 else '')
                  + (f'w{self.passage_radius:g}' if self.passage_radius > 0 else ''))
         return (f's{self.sectors}r{self.max_range:g}g{self.max_goal_distance:g}'
@@ -89,7 +94,7 @@ class ObservationConfig:
 
 # ObservationConfig.layout's grammar, field by field
 LAYOUT = re.compile(r's(?P<sectors>[0-9]+)r(?P<max_range>[^rgf]+)g(?P<max_goal_distance>[^f]+)'
-                    r'f(?P<fov>[0-9.]+)t0(m(?P<motion_scale>[0-9.e+-]+))?'
+                    r'f(?P<fov>[0-9.]+)t0(m(?P<motion_scale>[0-9.e+-]+)(?P<lateral>l?))?'
                     r'(v(?P<trail_radius>[0-9.e+-]+))?'
                     r'(w(?P<passage_radius>.+))?')
 
@@ -100,6 +105,9 @@ def parse_layout(layout: str) -> ObservationConfig:
     m = LAYOUT.fullmatch(layout)
     if m is None:
         raise ValueError(f'not an observation layout: {layout!r}')
+    if m['motion_scale'] and not m['lateral']:
+        raise ValueError(f'{layout!r} has closing speeds without lateral speeds, a layout '
+                         'of rl_nav before 2026-12-24: train again')
     try:
         fov = float(m['fov'])
         if abs(fov - 2 * math.pi) < 1e-4:       # the full circle, rounded up to 6.2832
@@ -171,7 +179,8 @@ def with_goal(obs: np.ndarray, pose, goal, cfg: ObservationConfig) -> np.ndarray
 def build_observation(sectors: np.ndarray, pose, goal, last_action,
                       cfg: ObservationConfig, motion=None, passages=None,
                       trail=None) -> np.ndarray:
-    """motion: the sectors' closing speeds (core/motion.py), with cfg.motion_scale only;
+    """motion: the sectors' closing speeds, then their lateral speeds (core/motion.py),
+    with cfg.motion_scale only;
     trail: where the robot has been (core/trail.py), with cfg.trail_radius only;
     passages: the sectors' passages (core/passages.py), with cfg.passage_radius only."""
     if (passages is not None) != (cfg.passage_radius > 0):
@@ -183,7 +192,7 @@ def build_observation(sectors: np.ndarray, pose, goal, last_action,
     return np.concatenate([
         sectors, goal_features(pose, goal, cfg),
         np.asarray(last_action, dtype=np.float64).reshape(2),
-        [] if motion is None else np.asarray(motion, np.float64).reshape(cfg.sectors),
+        [] if motion is None else np.asarray(motion, np.float64).reshape(2 * cfg.sectors),
         [] if trail is None else np.asarray(trail, np.float64).reshape(TRAIL_DIM),
         [] if passages is None else np.asarray(passages, np.float64).reshape(cfg.sectors),
     ]).astype(np.float32)

@@ -63,9 +63,10 @@ PARAMS = [
     Param('max_range', 3.5, 'Sector distances are divided by this, m', low=1e-3),
     Param('motion_scale', ObservationConfig.motion_scale, "> 0: append each sector's "
           'closing speed (how fast what it sees came closer since the previous scan, the '
-          "robot's own motion taken out by odometry; core/motion.py), m/s / this, clipped "
-          'to [-1, 1] (sectors more inputs; 0.5 for worlds with moving obstacles, '
-          'docs/LEARNING.md; 0 = none)', low=0.0),
+          "robot's own motion taken out by odometry) and lateral speed (how fast the small "
+          'object its nearest return belongs to, a disc or a person, moves across the '
+          'beam; core/motion.py), m/s / this, clipped to [-1, 1] (2 x sectors more inputs; '
+          '0.5 for worlds with moving obstacles, docs/LEARNING.md; 0 = none)', low=0.0),
     Param('trail_radius', ObservationConfig.trail_radius, '> 0: append where the robot '
           'has been this episode, by its odometry: for 8 bearings the share of its past '
           'path within this distance, m, and how long it has stayed where it is '
