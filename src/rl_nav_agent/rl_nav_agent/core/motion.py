@@ -156,8 +156,6 @@ def closing_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, s
 SMALL = 0.8             # m: a surface no wider than this is an object that may move
 MATCH = 0.35            # m: the farthest an object's centre is looked for in the old scan
 MAX_LATERAL = 1.5       # m/s: an object that seems faster was matched with another one
-ICP_STEPS = 3           # Gauss-Newton steps of the point-to-line fit
-DAMPING = 0.05          # of the fit's normal matrix, per point: an unpinned direction reads 0
 OCCLUDED = 0.05         # m: a return this much nearer next to a surface's end hides part of it
 
 
@@ -173,7 +171,7 @@ def objects(ranges, angle_min: float, angle_increment: float, range_min: float,
         ok = np.isfinite(r) & (r >= range_min) & ((r <= range_max) if range_max > 0 else True)
     run = np.full(r.size, -1)
     if not ok.any():
-        return np.zeros((0, 2)), run, np.zeros((r.size, 2))
+        return np.zeros((0, 2)), run
     with np.errstate(invalid='ignore'):
         link = joined(r, ok, angle_increment)
     start = ok & np.concatenate([[True], ~link])            # a valid beam not joined back
@@ -214,30 +212,7 @@ def objects(ranges, angle_min: float, angle_increment: float, range_min: float,
     renum = np.full(k, -1)
     renum[keep] = np.arange(keep.size)
     run[ok] = renum[b]
-    return np.stack([cx[keep], cy[keep]], axis=1), run, np.stack([x, y], axis=1)
-
-
-def shift(points: np.ndarray, line: np.ndarray) -> np.ndarray:
-    """The translation (2,) that carries the polyline `line` (m >= 2 consecutive points)
-    onto `points` (k, 2): point-to-line least squares, a few Gauss-Newton steps. A still
-    object seen from elsewhere shows other parts of the same surface, which lie on its
-    old line: no shift, where centroids would move with the visible part. A direction
-    that the surfaces' normals do not pin down (along a flat face) is damped to 0."""
-    t = np.zeros(2)
-    a, e = line[:-1], line[1:] - line[:-1]
-    length2 = np.maximum((e * e).sum(axis=1), 1e-12)
-    normal = np.stack([-e[:, 1], e[:, 0]], axis=1) / np.sqrt(length2)[:, None]
-    rows = np.arange(len(points))
-    for _ in range(ICP_STEPS):
-        p = points - t
-        rel = p[:, None, :] - a[None]
-        u = np.clip((rel * e[None]).sum(axis=2) / length2[None], 0.0, 1.0)
-        gap = rel - u[..., None] * e[None]
-        j = (gap * gap).sum(axis=2).argmin(axis=1)
-        n = normal[j]
-        off = (gap[rows, j] * n).sum(axis=1)            # signed distance off the line
-        t = t + np.linalg.solve(n.T @ n + DAMPING * len(points) * np.eye(2), n.T @ off)
-    return t
+    return np.stack([cx[keep], cy[keep]], axis=1), run
 
 
 def lateral_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, sectors: int,
@@ -251,20 +226,17 @@ def lateral_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, s
     r = np.asarray(scan['ranges'], np.float64)
     if not dt > 0 or r.size < 2:
         return out
-    now, run, xy = objects(r, scan['angle_min'], scan['angle_increment'], scan['range_min'],
-                           scan['range_max'], pose, pose)
-    old, old_run, old_xy = objects(previous['ranges'], previous['angle_min'],
-                                   previous['angle_increment'], previous['range_min'],
-                                   previous['range_max'], previous_pose, pose)
+    now, run = objects(r, scan['angle_min'], scan['angle_increment'], scan['range_min'],
+                       scan['range_max'], pose, pose)
+    old, _ = objects(previous['ranges'], previous['angle_min'], previous['angle_increment'],
+                     previous['range_min'], previous['range_max'], previous_pose, pose)
     if not (len(now) and len(old)):
         return out
     gap = np.hypot(now[:, None, 0] - old[None, :, 0], now[:, None, 1] - old[None, :, 1])
     match = gap.argmin(axis=1)
-    found = gap[np.arange(len(now)), match] <= MATCH
-    v = np.zeros((len(now), 2))
-    for i in np.flatnonzero(found):           # the matched surfaces' shift, line to points
-        v[i] = shift(xy[run == i], old_xy[old_run == match[i]]) / dt
-    found &= np.hypot(v[:, 0], v[:, 1]) <= MAX_LATERAL
+    v = (now - old[match]) / dt
+    found = (gap[np.arange(len(now)), match] <= MATCH) & (np.hypot(v[:, 0], v[:, 1])
+                                                          <= MAX_LATERAL)
     angles, c, s = beam_directions(r.size, float(scan['angle_min']),
                                    float(scan['angle_increment']))
     idx, inside = beam_sectors(angles, sectors, fov)
