@@ -52,6 +52,18 @@ def beam_directions(n: int, angle_min: float, angle_increment: float):
     return angles, np.cos(angles), np.sin(angles)
 
 
+def in_frame(r: np.ndarray, c: np.ndarray, s: np.ndarray, pose_from, pose_to):
+    """(x, y, sensor) of returns r along beams (cos c, sin s) of a scan taken at pose_from,
+    in pose_to's frame: turned by the change of heading, then shifted; sensor = where
+    pose_from's sensor lies in that frame."""
+    turn = pose_from[2] - pose_to[2]
+    ct, st = math.cos(turn), math.sin(turn)
+    c1, s1 = math.cos(pose_to[2]), math.sin(pose_to[2])
+    dx, dy = pose_from[0] - pose_to[0], pose_from[1] - pose_to[1]
+    tx, ty = c1 * dx + s1 * dy, -s1 * dx + c1 * dy
+    return r * (ct * c - st * s) + tx, r * (st * c + ct * s) + ty, (tx, ty)
+
+
 def surface_ranges(ranges, angle_min: float, angle_increment: float, range_min: float,
                    range_max: float, pose_from, pose_to, out_n: int, out_angle_min: float,
                    out_increment: float) -> np.ndarray:
@@ -67,14 +79,7 @@ def surface_ranges(ranges, angle_min: float, angle_increment: float, range_min: 
         return out
     _, c, s = beam_directions(r.size, float(angle_min), float(angle_increment))
     r = np.where(ok, r, 0.0)
-    turn = pose_from[2] - pose_to[2]
-    ct, st = math.cos(turn), math.sin(turn)
-    c1, s1 = math.cos(pose_to[2]), math.sin(pose_to[2])
-    dx, dy = pose_from[0] - pose_to[0], pose_from[1] - pose_to[1]
-    tx, ty = c1 * dx + s1 * dy, -s1 * dx + c1 * dy
-    # the returns in pose_to's frame: turned by the change of heading, then shifted
-    x = r * (ct * c - st * s) + tx
-    y = r * (st * c + ct * s) + ty
+    x, y, _ = in_frame(r, c, s, pose_from, pose_to)
     k = (np.arctan2(y, x) - out_angle_min) / out_increment       # as beam indices
     full = abs(out_n * out_increment) >= 2 * math.pi - 1e-9
     ka, kb = k[j], k[j + 1]
@@ -177,14 +182,7 @@ def objects(ranges, angle_min: float, angle_increment: float, range_min: float,
     start = ok & np.concatenate([[True], ~link])            # a valid beam not joined back
     ids = np.cumsum(start) - 1
     _, c, s = beam_directions(r.size, float(angle_min), float(angle_increment))
-    turn = pose_from[2] - pose_to[2]
-    ct, st = math.cos(turn), math.sin(turn)
-    c1, s1 = math.cos(pose_to[2]), math.sin(pose_to[2])
-    dx, dy = pose_from[0] - pose_to[0], pose_from[1] - pose_to[1]
-    tx, ty = c1 * dx + s1 * dy, -s1 * dx + c1 * dy
-    rr = np.where(ok, r, 0.0)
-    x = rr * (ct * c - st * s) + tx
-    y = rr * (st * c + ct * s) + ty
+    x, y, (tx, ty) = in_frame(np.where(ok, r, 0.0), c, s, pose_from, pose_to)
     k = int(ids[ok].max()) + 1
     b = ids[ok]
     n = np.bincount(b, minlength=k)
