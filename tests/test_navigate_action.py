@@ -41,9 +41,19 @@ class Navigator:
         goal.pose.header.frame_id = frame
         goal.pose.pose.position.x, goal.pose.pose.position.y = float(x), float(y)
         goal.time_allowance.sec = int(allowance)
-        future = self.client.send_goal_async(goal, feedback_callback=self._feedback)
-        handle = wait_for(lambda: future.done() and future.result(), 20.0,
-                          message='the goal accepted')
+        # wait_for_server sees the server's side matched, not whether the server has yet
+        # discovered this client's response reader: an answer sent before it has is lost
+        # (once in a fresh-clone CI run, the first goal after start-up). Asked again then,
+        # the server takes the new goal (pre-empting the old if it ran): 3 tries of 8 s
+        for attempt in range(3):
+            future = self.client.send_goal_async(goal, feedback_callback=self._feedback)
+            try:
+                handle = wait_for(lambda: future.done() and future.result(), 8.0,
+                                  message='the goal accepted')
+                break
+            except AssertionError:
+                if attempt == 2:
+                    raise
         assert handle.accepted
         return handle
 
