@@ -38,6 +38,14 @@ MAX_SPEED = 2.0         # m/s: a beam that reads faster saw another surface, unk
 NEAR = 0.25             # m: a sector's nearest surface, beyond its nearest return
 
 
+def valid(r: np.ndarray, range_min: float, range_max: float) -> np.ndarray:
+    """Which returns are ranges at all: finite, at least range_min and, where range_max is
+    > 0, at most range_max (as core/observation.py reads a scan)."""
+    with np.errstate(invalid='ignore'):
+        ok = np.isfinite(r) & (r >= range_min)
+        return ok & (r <= range_max) if range_max > 0 else ok
+
+
 def joined(r: np.ndarray, ok: np.ndarray, increment: float) -> np.ndarray:
     """Whether consecutive returns lie on one surface (n - 1 entries): both valid and the
     range jumps by less than 5 cm + the spacing of the beams there."""
@@ -71,8 +79,8 @@ def surface_ranges(ranges, angle_min: float, angle_increment: float, range_min: 
     out_increment apart) to the surface a scan taken at pose_from saw; NaN where a beam
     meets none of it. Consecutive returns are joined where they lie on one surface."""
     r = np.asarray(ranges, np.float64)
+    ok = valid(r, range_min, range_max)
     with np.errstate(invalid='ignore'):
-        ok = np.isfinite(r) & (r >= range_min) & ((r <= range_max) if range_max > 0 else True)
         j = np.flatnonzero(joined(r, ok, angle_increment))
     out = np.full(out_n, np.nan)
     if not j.size:
@@ -129,7 +137,7 @@ def closing_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, s
                             previous['range_max'], previous_pose, pose, r.size,
                             scan['angle_min'], scan['angle_increment'])
     limit = min(scan['range_max'], max_range) if scan['range_max'] > 0 else max_range
-    ok = np.isfinite(r) & (r >= scan['range_min']) & (r <= limit)
+    ok = valid(r, scan['range_min'], limit)
     with np.errstate(invalid='ignore'):
         link = joined(r, ok, scan['angle_increment'])
         speed = (r - before) / dt
@@ -172,14 +180,14 @@ def objects(ranges, angle_min: float, angle_increment: float, range_min: float,
     the run's centroid pushed away from the sensor by pi/4 of half its chord, where a
     disc's centre lies behind the arc the sensor sees of it."""
     r = np.asarray(ranges, np.float64)
-    with np.errstate(invalid='ignore'):
-        ok = np.isfinite(r) & (r >= range_min) & ((r <= range_max) if range_max > 0 else True)
+    ok = valid(r, range_min, range_max)
     run = np.full(r.size, -1)
     if not ok.any():
         return np.zeros((0, 2)), run
     with np.errstate(invalid='ignore'):
         link = joined(r, ok, angle_increment)
     start = ok & np.concatenate([[True], ~link])            # a valid beam not joined back
+    end = ok & np.concatenate([~link, [True]])              # nor joined on: runs are contiguous
     ids = np.cumsum(start) - 1
     _, c, s = beam_directions(r.size, float(angle_min), float(angle_increment))
     x, y, (tx, ty) = in_frame(np.where(ok, r, 0.0), c, s, pose_from, pose_to)
@@ -188,11 +196,7 @@ def objects(ranges, angle_min: float, angle_increment: float, range_min: float,
     n = np.bincount(b, minlength=k)
     cx = np.bincount(b, weights=x[ok], minlength=k) / n
     cy = np.bincount(b, weights=y[ok], minlength=k) / n
-    first = np.full(k, r.size)
-    last = np.full(k, -1)
-    beams = np.flatnonzero(ok)
-    np.minimum.at(first, b, beams)
-    np.maximum.at(last, b, beams)
+    first, last = np.flatnonzero(start), np.flatnonzero(end)
     chord = np.hypot(x[last] - x[first], y[last] - y[first])
     # partly hidden: a nearer return just beyond either end (what is in front of it hides
     # a part that changes as either moves, and its centroid moves with that part)
@@ -238,11 +242,7 @@ def lateral_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, s
     angles, c, s = beam_directions(r.size, float(scan['angle_min']),
                                    float(scan['angle_increment']))
     idx, inside = beam_sectors(angles, sectors, fov)
-    with np.errstate(invalid='ignore'):
-        ok = np.isfinite(r) & (r >= scan['range_min'])
-    if scan['range_max'] > 0:
-        ok &= r <= scan['range_max']
-    beams = np.flatnonzero(ok & inside)
+    beams = np.flatnonzero(valid(r, scan['range_min'], scan['range_max']) & inside)
     if not beams.size:
         return out
     nearest = np.full(sectors, np.inf)
