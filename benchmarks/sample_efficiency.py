@@ -15,6 +15,7 @@ the cores; wall time is reported but is not the point (make demo gives wall-cloc
 """
 
 import argparse
+import dataclasses
 import json
 import pathlib
 import sys
@@ -77,6 +78,12 @@ def main():
                     help="the reward's progress: the straight distance or the map's path")
     ap.add_argument('--shield-radius', type=float, default=TaskConfig().shield_radius,
                     help="the safety shield's protected disc, m (0 = off)")
+    ap.add_argument('--evasion-horizon', type=float, default=TaskConfig().evasion_horizon,
+                    help='evasion among moving objects in training and evaluation, s '
+                    '(core/evasion.py; 0 = off)')
+    ap.add_argument('--final-evasion-horizons', default='',
+                    help='comma-separated evasion horizons (s) the final policy is also '
+                    'evaluated at, in every final world (evasion at deployment only)')
     ap.add_argument('--final-episodes', type=int, default=0,
                     help='also evaluate the final policy on this many held-out seeds '
                     '(deterministic; the first --eval-episodes of them are the curve\'s)')
@@ -101,7 +108,8 @@ def main():
                                 passage_radius=args.passage_radius)
     task_cfg = TaskConfig(step_cost=args.step_cost, collision_penalty=args.collision_penalty,
                           max_linear_velocity=args.max_linear_velocity,
-                          shield_radius=args.shield_radius, progress=args.progress)
+                          shield_radius=args.shield_radius, progress=args.progress,
+                          evasion_horizon=args.evasion_horizon)
     demos = list(expert_transitions(args.demos, 1000 + args.seed, args.demo_noise, args.world,
                                     obs_cfg=obs_cfg, task_cfg=task_cfg)) if args.demos else []
     policy, curve = train(
@@ -116,6 +124,11 @@ def main():
         for world in filter(None, args.final_worlds.split(',')):
             final[f'{world}_{args.final_episodes}'] = evaluate(
                 policy, args.final_episodes, obs_cfg, world, task_cfg=task_cfg)
+        for h in filter(None, args.final_evasion_horizons.split(',')):
+            evading = dataclasses.replace(task_cfg, evasion_horizon=float(h))
+            for world in [args.world, *filter(None, args.final_worlds.split(','))]:
+                final[f'{world}_{args.final_episodes}_evasion{h}'] = evaluate(
+                    policy, args.final_episodes, obs_cfg, world, task_cfg=evading)
     print(json.dumps({'label': args.label, 'final': final, 'config': vars(args)}),
           flush=True)
 

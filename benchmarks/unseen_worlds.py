@@ -6,13 +6,17 @@ it, deterministic and unchanged, on the first --episodes held-out seeds of each 
 the simulator core (rl_nav_tools/learning/nav_task.py: sim_node's physics and lidar, the agent's
 observation and episode code). Prints one JSON line per (run, world), a markdown table,
 and a table of the collisions by kind (still obstacle, moving obstacle, struck from
-behind, struck while stopped).
+behind, struck while stopped). --evasion-horizons evaluates each run at each of these
+agent `evasion_horizon` values (core/evasion.py; a row per run and value) instead of the
+run's own.
 
     python benchmarks/unseen_worlds.py runs/d200s0 runs/d200s1 runs/d200s2
     python benchmarks/unseen_worlds.py policies/sac_random_obstacles.npz   # a policy file
+    python benchmarks/unseen_worlds.py runs/mixed_lat_s0 --evasion-horizons 0,2.5
 """
 
 import argparse
+import dataclasses
 import json
 import pathlib
 import sys
@@ -35,17 +39,26 @@ def main():
                     '(.npz, with the observation layout they carry)')
     ap.add_argument('--worlds', default=','.join(FAMILIES))
     ap.add_argument('--episodes', type=int, default=100)
+    ap.add_argument('--evasion-horizons', default='',
+                    help="comma-separated evasion_horizon values, s (0 = off; '' = the run's)")
     args = ap.parse_args()
+    horizons = [float(h) for h in args.evasion_horizons.split(',') if h.strip()]
     torch.set_num_threads(1)
     worlds = args.worlds.split(',')
     rows = {}
-    for run in args.runs:
-        policy, obs_cfg, task_cfg = load_run(run)
-        for world in worlds:
-            result = evaluate(policy, args.episodes, obs_cfg, world=world, task_cfg=task_cfg)
-            print(json.dumps({'run': run, 'world': world, 'episodes': args.episodes,
-                              **result}), flush=True)
-            rows.setdefault(run, {})[world] = result
+    for path in args.runs:
+        policy, obs_cfg, run_task = load_run(path)
+        for h in horizons or [None]:
+            task_cfg = run_task if h is None else dataclasses.replace(run_task,
+                                                                      evasion_horizon=h)
+            run = path if h is None else f'{path} (evasion {h:g} s)'
+            for world in worlds:
+                result = evaluate(policy, args.episodes, obs_cfg, world=world,
+                                  task_cfg=task_cfg)
+                print(json.dumps({'run': run, 'world': world, 'episodes': args.episodes,
+                                  'evasion_horizon': task_cfg.evasion_horizon, **result}),
+                      flush=True)
+                rows.setdefault(run, {})[world] = result
     print('\n| run | ' + ' | '.join(worlds) + ' |')
     print('| --- |' + ' --- |' * len(worlds))
     for run, results in rows.items():

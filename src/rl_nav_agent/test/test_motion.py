@@ -210,7 +210,7 @@ def test_lateral_speeds_under_range_noise():
 
 
 def test_objects_are_the_small_surfaces_and_unknown_reads_zero():
-    centres, run = objects(**{k: v for k, v in scan_of((0, 0, 0), discs=[((1.5, 0.0), 0.2)])
+    centres, run, _ = objects(**{k: v for k, v in scan_of((0, 0, 0), discs=[((1.5, 0.0), 0.2)])
                               .items()}, pose_from=(0, 0, 0), pose_to=(0, 0, 0))
     # the disc and the box's faces, not the room's walls; the disc's centre behind its arc
     assert any(np.hypot(*(c - (1.5, 0.0))) < 0.05 for c in centres)

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rl_nav_agent.core.motion import closing_speeds, lateral_speeds
+from rl_nav_agent.core.motion import closing_speeds, lateral_of, track
 from rl_nav_agent.core.observation import ObservationConfig, build_observation, scan_sectors
 from rl_nav_agent.core.passages import passage_sectors
 from rl_nav_agent.core.task import StepOutcome, TaskConfig, evaluate_step
@@ -60,6 +60,7 @@ class Episode:
         self.active = False
         self.episode_id = -1
         self.potential = None
+        self.tracked = self.scan = None
 
     def start(self, episode_id: int, goal, stamp_ns: int | None):
         """stamp_ns: sim time the episode starts at; None = at its first observation."""
@@ -75,7 +76,10 @@ class Episode:
         self.prev = None            # (obs, action, log_prob, value, version, distance, pose,
         #                             last_path) of the step awaiting its outcome
         self.last_action = np.zeros(self.act_dim, np.float32)
-        self.seen = []              # (scan, pose, stamp_ns) of the last steps (motion_scale)
+        self.seen = []              # (scan, pose, stamp_ns) of the last steps (motion_scale,
+        #                             evasion_horizon)
+        self.tracked = None         # the last scan's tracked objects (motion.track) and
+        self.scan = None            # that scan, for evasion (core/evasion.py)
         self.trail = []             # (x, y) of every observation so far (trail_radius)
         self.potential = None       # xy -> path length to the goal, m (progress 'path')
         self.last_path = None       # (the potential, its value) at the last observation
@@ -104,15 +108,20 @@ class Episode:
             scan['range_max'], c.sectors, c.fov, c.max_range, c.passage_radius,
         ) if c.passage_radius > 0 else None
         motion = None
-        if c.motion_scale > 0:      # against the scan MOTION_STEPS back (or the oldest)
-            motion = np.zeros(2 * c.sectors)
+        evading = self.task_cfg.evasion_horizon > 0
+        if c.motion_scale > 0 or evading:   # against the scan MOTION_STEPS back (or the oldest)
+            motion = np.zeros(2 * c.sectors) if c.motion_scale > 0 else None
+            self.tracked = None
             if self.seen:
                 then, at = self.seen[0][0], self.seen[0][1]
                 dt = (stamp_ns - self.seen[0][2]) * 1e-9
-                motion[:c.sectors] = closing_speeds(scan, then, at, pose, dt, c.sectors, c.fov,
-                                                    c.max_range, c.motion_scale)
-                motion[c.sectors:] = lateral_speeds(scan, then, at, pose, dt, c.sectors, c.fov,
+                self.tracked = track(scan, then, at, pose, dt)
+                if motion is not None:
+                    motion[:c.sectors] = closing_speeds(scan, then, at, pose, dt, c.sectors,
+                                                        c.fov, c.max_range, c.motion_scale)
+                    motion[c.sectors:] = lateral_of(scan, self.tracked, c.sectors, c.fov,
                                                     c.motion_scale)
+            self.scan = scan
             self.seen = (self.seen + [(scan, pose, stamp_ns)])[-MOTION_STEPS:]
         trail = None
         if c.trail_radius > 0:

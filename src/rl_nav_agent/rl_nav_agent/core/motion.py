@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import functools
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -176,14 +177,14 @@ def objects(ranges, angle_min: float, angle_increment: float, range_min: float,
             range_max: float, pose_from, pose_to):
     """The small surfaces of a scan (runs of joined returns no wider than SMALL, not partly
     hidden behind a nearer one) as
-    (centres (k, 2) in pose_to's frame, the run each beam belongs to or -1): each centre
-    the run's centroid pushed away from the sensor by pi/4 of half its chord, where a
-    disc's centre lies behind the arc the sensor sees of it."""
+    (centres (k, 2) in pose_to's frame, the run each beam belongs to or -1, half chords
+    (k,) m): each centre the run's centroid pushed away from the sensor by pi/4 of half
+    its chord, where a disc's centre lies behind the arc the sensor sees of it."""
     r = np.asarray(ranges, np.float64)
     ok = valid(r, range_min, range_max)
     run = np.full(r.size, -1)
     if not ok.any():
-        return np.zeros((0, 2)), run
+        return np.zeros((0, 2)), run, np.zeros(0)
     with np.errstate(invalid='ignore'):
         link = joined(r, ok, angle_increment)
     start = ok & np.concatenate([[True], ~link])            # a valid beam not joined back
@@ -214,7 +215,48 @@ def objects(ranges, angle_min: float, angle_increment: float, range_min: float,
     renum = np.full(k, -1)
     renum[keep] = np.arange(keep.size)
     run[ok] = renum[b]
-    return np.stack([cx[keep], cy[keep]], axis=1), run
+    return np.stack([cx[keep], cy[keep]], axis=1), run, chord[keep] / 2
+
+
+@dataclass(frozen=True)
+class Tracked:
+    """A scan's small objects, followed from the previous scan (track)."""
+    centres: np.ndarray         # (k, 2) m, in the current pose's frame
+    velocities: np.ndarray      # (k, 2) m/s, in that frame, the robot's own motion out
+    radii: np.ndarray           # (k,) m: half the chord the scan sees of each
+    found: np.ndarray           # (k,) bool: matched in the previous scan (else v is 0)
+    run: np.ndarray             # (beams,) the object each beam belongs to, or -1
+
+    @staticmethod
+    def none(beams: int) -> 'Tracked':
+        return Tracked(np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0), np.zeros(0, bool),
+                       np.full(beams, -1))
+
+
+def track(scan: dict, previous: dict, previous_pose, pose, dt: float) -> Tracked:
+    """The scan's small objects (objects) with their velocities: each centre matched with
+    the nearest centre of the previous scan's (moved into this frame by odometry) within
+    MATCH, its shift over dt; an object not matched so, or that seems faster than
+    MAX_LATERAL (matched with another one), is not found. Nothing is found where dt is
+    not > 0."""
+    r = np.asarray(scan['ranges'], np.float64)
+    if not dt > 0 or r.size < 2:
+        return Tracked.none(r.size)
+    now, run, radii = objects(r, scan['angle_min'], scan['angle_increment'],
+                              scan['range_min'], scan['range_max'], pose, pose)
+    old, _, _ = objects(previous['ranges'], previous['angle_min'],
+                        previous['angle_increment'], previous['range_min'],
+                        previous['range_max'], previous_pose, pose)
+    v = np.zeros_like(now)
+    found = np.zeros(len(now), bool)
+    if len(now) and len(old):
+        gap = np.hypot(now[:, None, 0] - old[None, :, 0], now[:, None, 1] - old[None, :, 1])
+        match = gap.argmin(axis=1)
+        v = (now - old[match]) / dt
+        found = (gap[np.arange(len(now)), match] <= MATCH) & (
+            np.hypot(v[:, 0], v[:, 1]) <= MAX_LATERAL)
+        v[~found] = 0.0
+    return Tracked(now, v, radii, found, run)
 
 
 def lateral_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, sectors: int,
@@ -224,21 +266,18 @@ def lateral_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, s
     centre since the previous scan with the robot's own motion taken out, divided by
     scale and clipped to [-1, 1]; 0 where the nearest return is on a wide surface (a
     wall), on an object not found in the previous scan, or dt is not > 0."""
+    return lateral_of(scan, track(scan, previous, previous_pose, pose, dt), sectors, fov,
+                      scale)
+
+
+def lateral_of(scan: dict, tracked: Tracked, sectors: int, fov: float,
+               scale: float) -> np.ndarray:
+    """lateral_speeds of the scan's tracked objects (track)."""
     out = np.zeros(sectors)
     r = np.asarray(scan['ranges'], np.float64)
-    if not dt > 0 or r.size < 2:
+    if not tracked.found.any():
         return out
-    now, run = objects(r, scan['angle_min'], scan['angle_increment'], scan['range_min'],
-                       scan['range_max'], pose, pose)
-    old, _ = objects(previous['ranges'], previous['angle_min'], previous['angle_increment'],
-                     previous['range_min'], previous['range_max'], previous_pose, pose)
-    if not (len(now) and len(old)):
-        return out
-    gap = np.hypot(now[:, None, 0] - old[None, :, 0], now[:, None, 1] - old[None, :, 1])
-    match = gap.argmin(axis=1)
-    v = (now - old[match]) / dt
-    found = (gap[np.arange(len(now)), match] <= MATCH) & (np.hypot(v[:, 0], v[:, 1])
-                                                          <= MAX_LATERAL)
+    run, found, v = tracked.run, tracked.found, tracked.velocities
     angles, c, s = beam_directions(r.size, float(scan['angle_min']),
                                    float(scan['angle_increment']))
     idx, inside = beam_sectors(angles, sectors, fov)

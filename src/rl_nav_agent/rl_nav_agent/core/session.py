@@ -22,7 +22,7 @@ from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.episode import Episode, EpisodeSummary, Transition
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.core.plan import PlanFollower, path_field
-from rl_nav_agent.core.task import TaskConfig
+from rl_nav_agent.core.task import TaskConfig, shielded_command
 
 START_TOLERANCE = 0.05        # m: the first observation of an episode is at its start
 # A first observation older than its reset by less than this was delivered late; by more,
@@ -186,6 +186,12 @@ class RobotSession:
 
     def act(self, obs, distance: float, action, log_prob: float, version: int):
         self.episode.act(obs, distance, action, log_prob, math.nan, version)
+
+    def command(self, action, points) -> tuple[float, float]:
+        """The (v, w) to send for the policy's action: the task's mapping, evasion of what
+        the episode's last scan showed moving, the shield over points (core/task.py)."""
+        return shielded_command(self.task_cfg, action, points, self.episode.tracked,
+                                self.episode.scan)
 
     def next_sequence(self) -> int:
         self.sequence += 1

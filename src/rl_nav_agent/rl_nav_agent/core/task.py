@@ -6,8 +6,10 @@ reward = progress_weight * (previous goal distance - goal distance)
          - step_cost          every step
 or, with reward 'sparse' (as in the HER study): 0 when the goal is reached, -1 otherwise,
 and - collision_penalty on contact as well.
-The action mapping can end in a safety shield (shield_radius > 0, core/shield.py) that
-slows the robot where the scan shows it could not stop in time.
+The action mapping can end in evasion (evasion_horizon > 0, core/evasion.py), which turns
+a command that would meet a moving object within that horizon into one that keeps clear,
+and in a safety shield (shield_radius > 0, core/shield.py) that slows the robot where the
+scan shows it could not stop in time.
 Truncation (time limit) is kept apart from termination: learners bootstrap through it.
 A collision comes from the simulator's contact signal when it has one, else from the scan
 (any valid range closer than collision_distance).
@@ -26,7 +28,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from rl_nav_agent.core import shield
+from rl_nav_agent.core import evasion, shield
 from rl_nav_agent.core.outcomes import ABORTED, COLLISION, GOAL, TIMEOUT  # noqa: F401
 
 
@@ -58,6 +60,8 @@ class TaskConfig:
     footprint_margin: float = 0.0      # m the robot's radius exceeds the trained one's: the
     #                                    policy sees every scan range this much shorter
     progress: str = 'straight'         # the progress term's distance: 'straight' or 'path'
+    evasion_horizon: float = 0.0       # s a command is rolled out against moving objects
+    #                                    (core/evasion.py); 0 = off
 
     def __post_init__(self):
         if self.reward not in REWARDS:
@@ -69,6 +73,9 @@ class TaskConfig:
             raise ValueError("progress 'path' needs the dense reward: the sparse one has no "
                              'progress term')
         shield.validate(self.shield_radius, self.shield_deceleration, self.shield_reaction_time)
+        if not (math.isfinite(self.evasion_horizon) and 0 <= self.evasion_horizon <= 10):
+            raise ValueError('evasion_horizon must be in [0, 10] s, got '
+                             f'{self.evasion_horizon!r}')
         if not (math.isfinite(self.footprint_margin) and self.footprint_margin >= 0):
             raise ValueError(f'footprint_margin must be >= 0 m, got {self.footprint_margin!r}')
 
@@ -163,10 +170,17 @@ def action_to_command(cfg: TaskConfig, action) -> tuple[float, float]:
     return v, a1 * cfg.max_angular_velocity
 
 
-def shielded_command(cfg: TaskConfig, action, points) -> tuple[float, float]:
-    """action_to_command, then the safety shield (core/shield.py) when shield_radius > 0;
-    points: the step's scan_points. (v, w)."""
+def shielded_command(cfg: TaskConfig, action, points, tracked=None,
+                     scan=None) -> tuple[float, float]:
+    """action_to_command, then evasion (core/evasion.py) when evasion_horizon > 0, then the
+    safety shield (core/shield.py) when shield_radius > 0; points: the step's scan_points;
+    tracked, scan: the step's tracked objects (Episode.tracked) and its LaserScan fields.
+    (v, w)."""
     v, w = action_to_command(cfg, action)
+    if cfg.evasion_horizon > 0 and tracked is not None:
+        v, w, _ = evasion.evade(v, w, tracked, scan, cfg.collision_distance,
+                                cfg.evasion_horizon, cfg.max_linear_velocity,
+                                cfg.max_angular_velocity)
     if cfg.shield_radius <= 0 or v <= 0:
         return v, w
     return shield.shield_command(v, w, points, cfg.shield_radius, cfg.shield_deceleration,

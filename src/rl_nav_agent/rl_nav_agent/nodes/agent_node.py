@@ -40,7 +40,6 @@ from rl_nav_agent.core.policy import Policy
 from rl_nav_agent.core.session import (EpisodeSchedule, Phase, RobotSession,
                                        ended_without_reset, without_reset)
 from rl_nav_agent.core.shield import scan_points
-from rl_nav_agent.core.task import shielded_command
 from rl_nav_agent.nodes import agent_params
 from rl_nav_agent.nodes.agent_params import PARAMS  # noqa: F401 (the node's table)
 from rl_nav_agent.nodes.messages import episode_result_msg, step_from_msgs, transition_msg
@@ -193,7 +192,7 @@ class AgentNode(Node):
             self.p['exploration_noise'], self.rng)
         for (r, seen, scan), action, log_prob, raw in zip(acting, actions, log_probs, raws):
             r.act(seen.obs, seen.distance, raw, float(log_prob), self.policy.version)
-            v, w = shielded_command(self.task_cfg, action, shield_points(self.task_cfg, scan))
+            v, w = r.command(action, shield_points(self.task_cfg, scan))
             self.io[r.name].command(v, w)
 
     def _flush_ready(self):

@@ -93,6 +93,11 @@ PARAMS = [
           'this radius (the footprint plus a margin, m) around the scan origin stops short '
           'of every scan point, braking at 2.5 m/s^2 after one 0.1 s control step; 0 = off '
           '(the policy acts unfiltered)', low=0.0),
+    Param('evasion_horizon', 0.0, 'Evasion: the command is rolled out this long (s) '
+          'against the objects the scan shows moving, at their present velocities, and one '
+          'that would come within 0.23 m of one is turned into the nearest command of a fan '
+          'that keeps clear of them and of the walls (core/evasion.py); 0 = off',
+          low=0.0, high=10.0),
     Param('footprint_margin', 0.0, "How much the robot's footprint radius exceeds the one "
           'the policy was trained for, m: the policy sees every scan range this much '
           'shorter (docs/ROBUSTNESS.md; 0 = as trained)', low=0.0, high=1.0),

@@ -158,8 +158,9 @@ class NavTask:
         commands = np.zeros((self.n_robots, 2))
         for i, (obs, distance) in enumerate(self._last):
             self.episodes[i].act(obs, distance, actions[i], 0.0, math.nan, 0)
+            episode = self.episodes[i]
             commands[i] = shielded_command(self.task_cfg, np.clip(actions[i], -1.0, 1.0),
-                                           self._points[i])
+                                           self._points[i], episode.tracked, episode.scan)
         if self.perturber is None:
             o = self.sim.step(commands)
         else:
