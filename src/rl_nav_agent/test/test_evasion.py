@@ -110,3 +110,16 @@ def test_the_task_applies_it_when_on_and_the_episode_tracks_without_motion_input
     assert episode.tracked.velocities[episode.tracked.found][0] == pytest.approx(
         (-0.4, 0.0), abs=0.15)
     assert Episode(cfg, TaskConfig()).tracked is None
+
+
+def test_a_surface_that_shows_more_of_itself_is_not_taken_for_a_mover():
+    # a box's face coming into view (or out of the shadow of another) moves the centre of
+    # what the scan sees of it, as a mover's would: its chord gives it away
+    old = scan_of((0, 0, 0), OPEN + [((1.5, -0.15), (1.5, 0.15))])
+    now = scan_of((0, 0, 0), OPEN + [((1.5, -0.15), (1.5, 0.35))])
+    tracked = track(now, old, (0, 0, 0), (0, 0, 0), 0.2)
+    assert tracked.found.sum() == 1
+    i = int(np.flatnonzero(tracked.found)[0])
+    assert np.hypot(*tracked.velocities[i]) > 0.3 and tracked.grown[i] > evasion.SAME_SIZE
+    assert not len(evasion.moving(tracked)[0])
+    assert evasion.evade(V, 0.0, tracked, now, RADIUS, HORIZON, V, W) == (V, 0.0, False)

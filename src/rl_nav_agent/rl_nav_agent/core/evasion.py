@@ -21,13 +21,16 @@ import numpy as np
 
 from rl_nav_agent.core.motion import Tracked, beam_directions, valid
 
-MOVING = 0.15           # m/s: slower objects are taken to be still (a centroid's jitter)
+MOVING = 0.25           # m/s: slower objects are taken to be still (a centroid's jitter)
 MARGIN = 0.23           # m of free space kept from a moving object
 WALL_MARGIN = 0.01      # m of free space a fan command keeps from the other returns
 STATIC_HORIZON = 1.0    # s of a fan command's roll-out checked against the other returns
 REACH = 1.5             # m: returns farther never matter to the wall check
 BESIDE = 0.15           # m: returns this near a moving object's edge are that object
 MIN_RADIUS = 0.1        # m: an object is taken to be at least this large
+SAME_SIZE = 0.05        # m: an object whose half chord changed more than this since the
+#                         scan it is matched in shows another part of itself (a box's
+#                         face coming into view moves its centre): taken to be still
 STEP = 0.1              # s between the roll-out's checks
 SPEEDS, TURNS = 6, 11
 
@@ -54,7 +57,7 @@ def rollout(commands: np.ndarray, horizon: float):
 def moving(tracked: Tracked):
     """(centres (m, 2), velocities (m, 2), radii (m,)) of the tracked objects that move."""
     speed = np.hypot(tracked.velocities[:, 0], tracked.velocities[:, 1])
-    keep = tracked.found & (speed > MOVING)
+    keep = tracked.found & (speed > MOVING) & (np.abs(tracked.grown) <= SAME_SIZE)
     return (tracked.centres[keep], tracked.velocities[keep],
             np.maximum(tracked.radii[keep], MIN_RADIUS))
 

@@ -226,11 +226,12 @@ class Tracked:
     radii: np.ndarray           # (k,) m: half the chord the scan sees of each
     found: np.ndarray           # (k,) bool: matched in the previous scan (else v is 0)
     run: np.ndarray             # (beams,) the object each beam belongs to, or -1
+    grown: np.ndarray           # (k,) m its half chord grew by since the match (0 if none)
 
     @staticmethod
     def none(beams: int) -> 'Tracked':
         return Tracked(np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0), np.zeros(0, bool),
-                       np.full(beams, -1))
+                       np.full(beams, -1), np.zeros(0))
 
 
 def track(scan: dict, previous: dict, previous_pose, pose, dt: float) -> Tracked:
@@ -244,11 +245,12 @@ def track(scan: dict, previous: dict, previous_pose, pose, dt: float) -> Tracked
         return Tracked.none(r.size)
     now, run, radii = objects(r, scan['angle_min'], scan['angle_increment'],
                               scan['range_min'], scan['range_max'], pose, pose)
-    old, _, _ = objects(previous['ranges'], previous['angle_min'],
-                        previous['angle_increment'], previous['range_min'],
-                        previous['range_max'], previous_pose, pose)
+    old, _, old_radii = objects(previous['ranges'], previous['angle_min'],
+                                previous['angle_increment'], previous['range_min'],
+                                previous['range_max'], previous_pose, pose)
     v = np.zeros_like(now)
     found = np.zeros(len(now), bool)
+    grown = np.zeros(len(now))
     if len(now) and len(old):
         gap = np.hypot(now[:, None, 0] - old[None, :, 0], now[:, None, 1] - old[None, :, 1])
         match = gap.argmin(axis=1)
@@ -256,7 +258,8 @@ def track(scan: dict, previous: dict, previous_pose, pose, dt: float) -> Tracked
         found = (gap[np.arange(len(now)), match] <= MATCH) & (
             np.hypot(v[:, 0], v[:, 1]) <= MAX_LATERAL)
         v[~found] = 0.0
-    return Tracked(now, v, radii, found, run)
+        grown = np.where(found, radii - old_radii[match], 0.0)
+    return Tracked(now, v, radii, found, run, grown)
 
 
 def lateral_speeds(scan: dict, previous: dict, previous_pose, pose, dt: float, sectors: int,
