@@ -200,7 +200,7 @@ def test_the_line_of_an_episode_ended_without_a_reset_service():
 
 def test_the_command_evades_what_the_sessions_scans_show_coming():
     # agent_node's path: the session's command for the policy's action, full speed ahead,
-    # with a disc coming head on at 0.4 m/s over three steps 0.1 s apart
+    # with a disc coming head on at 0.5 m/s over three steps 0.1 s apart
     from test_motion import scan_of
     walls = [((-6, -6), (6, -6)), ((6, -6), (6, 6)), ((6, 6), (-6, 6)), ((-6, 6), (-6, -6))]
     commands = {}
@@ -209,7 +209,7 @@ def test_the_command_evades_what_the_sessions_scans_show_coming():
         r.begin_reset(0.0)
         r.reset_done(1, (5.0, 0.0), (0.0, 0.0), 1, 0, keep_goal=False)
         for k in range(3):
-            scan = scan_of((0, 0, 0), walls, discs=[((1.7 - 0.04 * k, 0.0), 0.2)])
+            scan = scan_of((0, 0, 0), walls, discs=[((1.7 - 0.05 * k, 0.0), 0.2)])
             seen = r.observe(Step(k * 100 * MS, (0.0, 0.0, 0.0), scan, False))
             r.act(seen.obs, seen.distance, np.array([1.0, 0.0]), -1.0, 1)
         commands[horizon] = r.command(np.array([1.0, 0.0]), None)
