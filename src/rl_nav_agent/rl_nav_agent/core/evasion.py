@@ -80,8 +80,7 @@ def evade(v: float, w: float, tracked: Tracked | None, scan: dict, radius: float
     if room[0] >= MARGIN:
         return v, w, False
     clear = clear_of_walls(x, y, t, scan, centres, radii, radius)
-    safe = clear & (room >= MARGIN)
-    safe[0] = False
+    safe = clear & (room >= MARGIN)               # never the command itself: room[0] < MARGIN
     if safe.any():
         distance = np.abs(commands[:, 0] - v) / max(max_v, 1e-9) + np.abs(
             commands[:, 1] - w) / max(max_w, 1e-9)
