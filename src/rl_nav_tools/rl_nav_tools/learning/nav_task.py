@@ -157,8 +157,8 @@ class NavTask:
         actions = np.asarray(actions, np.float32).reshape(self.n_robots, 2)
         commands = np.zeros((self.n_robots, 2))
         for i, (obs, distance) in enumerate(self._last):
-            self.episodes[i].act(obs, distance, actions[i], 0.0, math.nan, 0)
             episode = self.episodes[i]
+            episode.act(obs, distance, actions[i], 0.0, math.nan, 0)
             commands[i] = shielded_command(self.task_cfg, np.clip(actions[i], -1.0, 1.0),
                                            self._points[i], episode.tracked, episode.scan)
         if self.perturber is None:
