@@ -165,7 +165,8 @@ def test_actor_hosts_train_one_learner_host_through_link_faults(tmp_path, ros_pr
     finally:
         codes = cluster.stop()
         root_after, ran = root_counters(), time.monotonic() - t0
-    assert all(code == 0 for code in codes.values()), (codes, cluster.log('trainer')[-3000:])
+    failed = {name: code for name, code in codes.items() if code != 0}
+    assert not failed, (failed, {name: cluster.log(name)[-1500:] for name in failed})
     # The root namespace's interfaces carried nothing of what the links did: no more than
     # this process's own LOCALHOST discovery on lo, measured now that the hosts are gone.
     time.sleep(3.0)
