@@ -19,8 +19,9 @@ still until it is close. Lateral speeds follow objects instead: each scan's smal
 (runs of joined returns no wider than SMALL: discs, poles, people; walls are wider) are
 cut out, their centres matched between the two scans (the older moved into the current
 frame by odometry), and the centre's shift over the time between them is the object's
-velocity; each sector reads the part across its nearest return's beam. Pure NumPy: the
-agent runs it without torch.
+velocity; each sector reads the part across its nearest return's beam. The followed
+objects themselves (track: centres, velocities, sizes) are what evasion rolls the robot's
+command out against (core/evasion.py). Pure NumPy: the agent runs it without torch.
 """
 
 from __future__ import annotations
