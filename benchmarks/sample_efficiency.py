@@ -121,12 +121,13 @@ def main():
     if args.final_episodes:
         final[f'held_out_{args.final_episodes}'] = evaluate(
             policy, args.final_episodes, obs_cfg, args.world, task_cfg=task_cfg)
-        for world in filter(None, args.final_worlds.split(',')):
+        worlds = [w for w in args.final_worlds.split(',') if w]
+        for world in worlds:
             final[f'{world}_{args.final_episodes}'] = evaluate(
                 policy, args.final_episodes, obs_cfg, world, task_cfg=task_cfg)
         for h in filter(None, args.final_evasion_horizons.split(',')):
             evading = dataclasses.replace(task_cfg, evasion_horizon=float(h))
-            for world in [args.world, *filter(None, args.final_worlds.split(','))]:
+            for world in [args.world, *worlds]:
                 final[f'{world}_{args.final_episodes}_evasion{h}'] = evaluate(
                     policy, args.final_episodes, obs_cfg, world, task_cfg=evading)
     print(json.dumps({'label': args.label, 'final': final, 'config': vars(args)}),

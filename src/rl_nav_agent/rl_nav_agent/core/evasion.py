@@ -19,7 +19,8 @@ import math
 
 import numpy as np
 
-from rl_nav_agent.core.motion import Tracked, beam_directions, valid
+from rl_nav_agent.core.motion import Tracked
+from rl_nav_agent.core.shield import scan_points
 
 MOVING = 0.25           # m/s: slower objects are taken to be still (a centroid's jitter)
 MARGIN = 0.23           # m of free space kept from a moving object
@@ -94,12 +95,12 @@ def evade(v: float, w: float, tracked: Tracked | None, scan: dict, radius: float
 
 
 def clear_of_walls(x, y, t, scan: dict, centres, radii, radius: float) -> np.ndarray:
-    """(C,) whether each roll-out keeps radius + WALL_MARGIN from the scan's returns within
-    REACH that are not on a moving object, over its first STATIC_HORIZON s."""
-    r = np.asarray(scan['ranges'], np.float64)
-    _, c, s = beam_directions(r.size, float(scan['angle_min']), float(scan['angle_increment']))
-    keep = valid(r, scan['range_min'], scan['range_max']) & (r < REACH)
-    px, py = r[keep] * c[keep], r[keep] * s[keep]
+    """(C,) whether each roll-out keeps radius + WALL_MARGIN from the scan's points within
+    REACH (shield.scan_points) that are not on a moving object, over its first
+    STATIC_HORIZON s."""
+    points = scan_points(scan['ranges'], scan['angle_min'], scan['angle_increment'],
+                         scan['range_min'], scan['range_max'], REACH)
+    px, py = points[:, 0], points[:, 1]
     if px.size:
         near = np.hypot(px[:, None] - centres[None, :, 0], py[:, None] - centres[None, :, 1])
         on_mover = (near <= radii.max() + BESIDE).any(axis=1)
