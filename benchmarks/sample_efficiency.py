@@ -27,6 +27,7 @@ for package in ('rl_nav_tools', 'rl_nav_agent', 'rl_nav_sim', 'rl_nav_common'):
     sys.path.insert(0, str(ROOT / 'src' / package))
 
 from rl_nav_agent.core.observation import ObservationConfig  # noqa: E402
+from rl_nav_agent.core.policy_file import save_policy  # noqa: E402
 from rl_nav_agent.core.task import PROGRESSES, TaskConfig  # noqa: E402
 from rl_nav_agent.training.learner import LearnerConfig  # noqa: E402
 from rl_nav_common.episodes import EVAL_EPISODES  # noqa: E402
@@ -92,6 +93,9 @@ def main():
     ap.add_argument('--final-worlds', default='',
                     help='comma-separated worlds the final policy is also evaluated in, on '
                     '--final-episodes held-out seeds each (e.g. moving_obstacles,crowd)')
+    ap.add_argument('--save-policy', default='',
+                    help='write the final policy to this policy file (.npz; '
+                    'benchmarks/unseen_worlds.py and the agent take it)')
     ap.add_argument('--label', default='')
     args = ap.parse_args()
     if not 0 <= args.final_episodes <= EVAL_EPISODES:
@@ -118,6 +122,10 @@ def main():
         eval_every=args.eval_every, eval_episodes=args.eval_episodes,
         stochastic_eval=args.stochastic_eval, world=args.world)
     final = dict(curve[-1])
+    if args.save_policy:
+        bundle = dataclasses.replace(policy.bundle, observation_layout=obs_cfg.layout)
+        save_policy(bundle, args.save_policy, provenance={
+            'tool': 'benchmarks/sample_efficiency.py', 'config': vars(args)})
     if args.final_episodes:
         final[f'held_out_{args.final_episodes}'] = evaluate(
             policy, args.final_episodes, obs_cfg, args.world, task_cfg=task_cfg)

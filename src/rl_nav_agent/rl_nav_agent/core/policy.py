@@ -31,7 +31,7 @@ class Policy:
         self.version = 0
         self.layout = ''          # ObservationConfig.layout this policy's user builds
         self.algorithm = 'random'
-        self.actor = None
+        self.actor = self.bundle = None
         self.mean = self.std = None
         self.clip = 10.0
         self.rng = np.random.default_rng(seed)
@@ -51,7 +51,7 @@ class Policy:
             actor = import_actor(bundle, self.obs_dim, self.act_dim)
         else:
             actor = NumpyActor.from_bundle(bundle, self.obs_dim, self.act_dim)
-        self.actor = actor
+        self.actor, self.bundle = actor, bundle     # the bundle: to save what acts
         if bundle.obs_mean is not None and len(bundle.obs_mean):
             self.mean = np.asarray(bundle.obs_mean, np.float32)
             self.std = np.sqrt(np.asarray(bundle.obs_var, np.float32) + 1e-8)
