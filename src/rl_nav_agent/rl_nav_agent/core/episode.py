@@ -125,7 +125,7 @@ class Episode:
             self.seen = (self.seen + [(scan, pose, stamp_ns)])[-MOTION_STEPS:]
         trail = None
         if c.trail_radius > 0:
-            trail = trail_features(self.trail, pose, c.trail_radius, scan)
+            trail = trail_features(self.trail, pose, c.trail_radius)
             self.trail.append((float(pose[0]), float(pose[1])))
         obs = build_observation(sectors, pose, self.goal if steer is None else steer,
                                 self.last_action, c, motion, passages, trail)

@@ -27,28 +27,7 @@ STAY_RADIUS = 0.5         # m
 DIM = TRAIL_SECTORS + 1
 
 
-import os
-VISIBLE = float(os.environ.get('RL_NAV_TRAIL_VISIBLE', '0'))   # prototype: margin, m; 0 = off
-
-
-def visible(scan, bearing, d, margin):
-    """Which past positions (bearing in the robot frame, distance d) the scan sees: nearer
-    than the beam nearest their bearing reads, + margin (outside its arc: kept)."""
-    r = np.asarray(scan['ranges'], np.float64)
-    r = np.where(np.isfinite(r), r, np.inf)
-    inc = scan['angle_increment']
-    n = len(r)
-    b = (bearing - scan['angle_min']) % (2 * math.pi)
-    k = np.rint(b / inc).astype(np.int64)
-    full = n * inc >= 2 * math.pi - 1e-6
-    k = k % n if full else k
-    inside = (k >= 0) & (k < n)
-    out = np.ones(len(d), bool)
-    out[inside] = d[inside] < r[k[inside]] + margin
-    return out
-
-
-def trail_features(past_xy, pose, radius: float, scan=None) -> np.ndarray:
+def trail_features(past_xy, pose, radius: float) -> np.ndarray:
     """(DIM,) the trail inputs of the positions past_xy ((n, 2), oldest first, odometry
     frame) seen from pose (x, y, yaw)."""
     out = np.zeros(DIM)
@@ -61,10 +40,6 @@ def trail_features(past_xy, pose, radius: float, scan=None) -> np.ndarray:
     old = slice(0, max(len(pts) - SKIP_STEPS, 0))
     dx, dy, d = dx[old], dy[old], d[old]
     near = (d < radius) & (d > NEAR)
-    if VISIBLE > 0 and scan is not None and near.any():
-        idx = np.flatnonzero(near)
-        seen = visible(scan, np.arctan2(dy[idx], dx[idx]) - pose[2], d[idx], VISIBLE)
-        near[idx[~seen]] = False
     if near.any():
         width = 2 * math.pi / TRAIL_SECTORS
         bearing = np.arctan2(dy[near], dx[near]) - pose[2]
