@@ -25,3 +25,10 @@ def test_at_the_tasks_steps_it_counts_what_evaluate_counts(capsys):
     failed = [line for line in capsys.readouterr().out.splitlines() if '"seed"' in line]
     assert len(failed) == 6 - summary['goals_within_400']
     assert summary['trapped'] <= len(failed)
+
+
+def test_the_expert_drives_the_same_episodes_without_a_policy(capsys):
+    summary = maze_traps.main(['--expert', '--world', 'maze', '--episodes', '4'])
+    assert summary['run'] == 'expert' and summary['goals_within_400'] == 4, summary
+    assert summary['trapped'] == 0 and 0.3 < summary['speed'] < 0.5, summary
+    assert 0 < summary['goal_steps_median'] <= summary['goal_steps_p95'] <= 400
