@@ -10,9 +10,9 @@ only: the policy stays mapless) is read at the start, at its best and at the end
 
 Prints one line per episode that did not reach its goal within the task's steps, then a
 JSON line: goals within the task's steps and within --max-steps, collisions, the episodes
-**trapped** (never --gain m of path nearer than where they started), the steps to the goals
-(median, 95th percentile), the mean speed over the ground and the share of steps slower than
-SLOW (turning on the spot, hesitating).
+**trapped** (timed out, never --gain m of path nearer than where they started), the steps to
+the goals (median, 95th percentile), the mean speed over the ground and the share of steps
+slower than SLOW (turning on the spot, hesitating).
 """
 
 import argparse
@@ -101,7 +101,7 @@ def main(argv=None) -> dict:
         f'goals_within_{limit}': sum(r['steps'] <= limit for r in goal),
         f'goals_within_{args.max_steps}': len(goal),
         'collisions': sum(r['outcome'] == 'collision' for r in rows),
-        'trapped': sum(r['outcome'] != 'goal' and r['best_m'] > r['start_m'] - args.gain
+        'trapped': sum(r['outcome'] == 'timeout' and r['best_m'] > r['start_m'] - args.gain
                        for r in rows),
         'goal_steps_median': float(np.median(steps)),
         'goal_steps_p95': round(float(np.percentile(steps, 95)), 1),

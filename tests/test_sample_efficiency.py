@@ -24,6 +24,8 @@ def test_the_saved_policy_carries_the_layout_and_scores_what_the_run_printed(tmp
     final = json.loads(out.strip().splitlines()[-1])['final']
     policy, obs_cfg, _ = load_run(str(path))
     assert obs_cfg.trail_radius == 2.0 and obs_cfg.motion_scale == 0.5
+    # the final version, the one the run evaluated last, not an earlier one
+    assert policy.bundle.gradient_steps == final['updates'] > 0, final
     again = evaluate(policy, 4, obs_cfg, 'maze')
     assert (again['success'], again['collision']) == (final['success'], final['collision'])
     assert again['collision_kinds'] == final['collision_kinds']
