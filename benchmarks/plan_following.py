@@ -3,9 +3,10 @@
 
 For each world, the policy (deterministic, unchanged) drives the first --episodes held-out
 seeds twice in the simulator core (rl_nav_tools/learning/nav_task.py): steering for the
-goal alone, and steering for the point --lookahead m along a plan that core/plan.py's
-GridPlanner makes on the world's map (sim_node's map message, 5 cm) and remakes every 1 s,
-as planner_node and agent_node do over topics. Episodes get --max-steps (the paths are
+goal alone, and steering along a plan (core/plan.py's steering_point, --lookahead m) that
+core/plan.py's GridPlanner makes on the world's map (sim_node's map message, 5 cm; with
+--source scans on the grid the robot's own scans make, core/scan_map.py) and remakes every
+1 s, as planner_node and agent_node do over topics. Episodes get --max-steps (the paths are
 long). Prints one JSON line per (world, lookahead) and a markdown table.
 
     python benchmarks/plan_following.py                       # the shipped policy
@@ -36,6 +37,8 @@ def main():
     ap.add_argument('--episodes', type=int, default=100)
     ap.add_argument('--lookahead', type=float, default=1.5, help='m along the plan')
     ap.add_argument('--max-steps', type=int, default=1500, help='steps before a timeout')
+    ap.add_argument('--source', choices=('map', 'scans'), default='map',
+                    help="what plans are made on (planner_node's map_source)")
     args = ap.parse_args()
     torch.set_num_threads(1)
     policy, obs_cfg, task_cfg = load_run(args.run)
@@ -44,16 +47,18 @@ def main():
     for world in args.worlds.split(','):
         for lookahead in (0.0, args.lookahead):
             result = evaluate(policy, args.episodes, obs_cfg, world=world, task_cfg=task_cfg,
-                              plan_lookahead=lookahead)
+                              plan_lookahead=lookahead, plan_source=args.source)
             result['timeout'] = round(1.0 - result['success'] - result['collision'], 4)
             row = {'run': args.run, 'world': world, 'plan_lookahead': lookahead,
+                   'plan_source': args.source,
                    'episodes': args.episodes, 'max_steps': args.max_steps, **result}
             print(json.dumps(row), flush=True)
             rows.append(row)
     print('\n| world | plan | success | collision | timeout |')
     print('| --- | --- | --- | --- | --- |')
     for r in rows:
-        plan = f"lookahead {r['plan_lookahead']} m" if r['plan_lookahead'] else 'none'
+        plan = (f"on the {r['plan_source']}, lookahead {r['plan_lookahead']} m"
+                if r['plan_lookahead'] else 'none')
         print(f"| {r['world']} | {plan} | {r['success']:.0%} | {r['collision']:.0%} | "
               f"{r['timeout']:.0%} |")
     return 0

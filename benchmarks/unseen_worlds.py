@@ -8,11 +8,14 @@ observation and episode code). Prints one JSON line per (run, world), a markdown
 and a table of the collisions by kind (still obstacle, moving obstacle, struck from
 behind, struck while stopped). --evasion-horizons evaluates each run at each of these
 agent `evasion_horizon` values (core/evasion.py; a row per run and value) instead of the
-run's own.
+run's own. --plan scans steers each policy along plans made on nothing but its own scans
+(core/scan_map.py, as planner_node's map_source scans; --plan map: on the world's map),
+--plan-lookahead m along them (the agent's plan_lookahead).
 
     python benchmarks/unseen_worlds.py runs/d200s0 runs/d200s1 runs/d200s2
     python benchmarks/unseen_worlds.py policies/sac_random_obstacles.npz   # a policy file
     python benchmarks/unseen_worlds.py runs/mixed_lat_s0 --evasion-horizons 0,2.5
+    python benchmarks/unseen_worlds.py runs/mixed_s0 --evasion-horizons 2.5 --plan scans
 """
 
 import argparse
@@ -41,7 +44,13 @@ def main():
     ap.add_argument('--episodes', type=int, default=100)
     ap.add_argument('--evasion-horizons', default='',
                     help="comma-separated evasion_horizon values, s (0 = off; '' = the run's)")
+    ap.add_argument('--plan', choices=('none', 'scans', 'map'), default='none',
+                    help='steer along plans made on the robot\'s own scans or on the map')
+    ap.add_argument('--plan-lookahead', type=float, default=1.5,
+                    help='m along the plan (agent plan_lookahead)')
     args = ap.parse_args()
+    plan = {} if args.plan == 'none' else {'plan_lookahead': args.plan_lookahead,
+                                           'plan_source': args.plan}
     horizons = [float(h) for h in args.evasion_horizons.split(',') if h.strip()]
     torch.set_num_threads(1)
     worlds = args.worlds.split(',')
@@ -52,11 +61,14 @@ def main():
             task_cfg = run_task if h is None else dataclasses.replace(run_task,
                                                                       evasion_horizon=h)
             run = path if h is None else f'{path} (evasion {h:g} s)'
+            if plan:
+                run += f' (plans on {args.plan}, {args.plan_lookahead:g} m)'
             for world in worlds:
                 result = evaluate(policy, args.episodes, obs_cfg, world=world,
-                                  task_cfg=task_cfg)
+                                  task_cfg=task_cfg, **plan)
                 print(json.dumps({'run': run, 'world': world, 'episodes': args.episodes,
-                                  'evasion_horizon': task_cfg.evasion_horizon, **result}),
+                                  'evasion_horizon': task_cfg.evasion_horizon,
+                                  'plan': args.plan, **result}),
                       flush=True)
                 rows.setdefault(run, {})[world] = result
     print('\n| run | ' + ' | '.join(worlds) + ' |')

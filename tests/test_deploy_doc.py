@@ -61,7 +61,7 @@ def test_every_parameter_on_the_page_is_the_nodes_with_a_valid_value():
             assert not unknown, f'{node} has no parameter {unknown}: {command}'
             check_values({**defaults(table), **values}, table)     # raises with the reason
             seen += len(values)
-    assert seen >= 11          # the sim command 1, the agent command 7, the plan's 3
+    assert seen >= 16          # the sim command 1, the agent command 7, the plans' 3 + 5
 
 
 def test_the_plan_commands_are_the_ones_test_planner_node_runs():
@@ -69,6 +69,16 @@ def test_the_plan_commands_are_the_ones_test_planner_node_runs():
     assert planner_cmd == 'source env.sh && planner_node'
     for command, node, args in ((sim_cmd, 'sim_node', test_planner_node.SIM_ARGS),
                                 (agent_cmd, 'agent_node', test_planner_node.AGENT_ARGS)):
+        assert command.startswith(f'source env.sh && {node} --ros-args'), command
+        assert node_params(command) == node_params(f'{node} ' + shlex.join(args)), command
+
+
+def test_the_mapless_plan_commands_are_the_ones_test_planner_node_runs():
+    sim_cmd, planner_cmd, agent_cmd = commands()[6:9]
+    for command, node, args in ((sim_cmd, 'sim_node', test_planner_node.SCAN_SIM_ARGS),
+                                (planner_cmd, 'planner_node',
+                                 test_planner_node.SCAN_PLANNER_ARGS),
+                                (agent_cmd, 'agent_node', test_planner_node.SCAN_AGENT_ARGS)):
         assert command.startswith(f'source env.sh && {node} --ros-args'), command
         assert node_params(command) == node_params(f'{node} ' + shlex.join(args)), command
 

@@ -1,8 +1,9 @@
 """The shipped policy in the large worlds, in the simulator core (nav_task.py, as
 benchmarks/plan_following.py measures it): on held-out seeds where it times out steering
-for the goal alone, it reaches the goal along a plan made on the world's map; and the
-planner on sim_node's map message keeps the footprint clear of the world's geometry and
-finds a path exactly when the expert's field says one exists."""
+for the goal alone, it reaches the goal along a plan made on the world's map, and in mazes
+along a plan made on nothing but its own scans (core/scan_map.py); and the planner on
+sim_node's map message keeps the footprint clear of the world's geometry and finds a path
+exactly when the expert's field says one exists."""
 
 import numpy as np
 import pytest
@@ -18,7 +19,7 @@ from rl_nav_sim.environment.planning import CostToGo
 from rl_nav_sim.environment.sampling import clearance
 from rl_nav_sim.physics.simulator import Simulator
 from rl_nav_tools.learning.core_training import evaluate
-from test_planner_node import SEEDS
+from test_planner_node import MAZE_TIMEOUTS, SEEDS
 
 
 @pytest.fixture(scope='module')
@@ -37,6 +38,18 @@ def test_a_plan_takes_the_shipped_policy_to_goals_it_times_out_on_alone(shipped)
                      plan_lookahead=1.5)
     assert (alone['success'], alone['collision']) == (0.0, 0.0), alone    # timeouts
     assert (along['success'], along['collision']) == (1.0, 0.0), along
+
+
+def test_a_plan_on_its_own_scans_takes_the_shipped_policy_out_of_mazes_it_times_out_in(
+        shipped):
+    policy, obs_cfg = shipped
+    alone = evaluate(policy, len(MAZE_TIMEOUTS), obs_cfg, 'maze', seeds=MAZE_TIMEOUTS)
+    along = evaluate(policy, len(MAZE_TIMEOUTS), obs_cfg, 'maze', seeds=MAZE_TIMEOUTS,
+                     plan_lookahead=1.5, plan_source='scans')
+    assert (alone['success'], alone['collision']) == (0.0, 0.0), alone    # timeouts
+    assert (along['success'], along['collision']) == (1.0, 0.0), along
+    with pytest.raises(ValueError, match='plan_source'):
+        evaluate(policy, 1, obs_cfg, 'maze', plan_lookahead=1.5, plan_source='lidar')
 
 
 @pytest.mark.parametrize('world', ['maze_large', 'office_large'])

@@ -2,7 +2,8 @@
 large maze where the shipped policy alone times out (tests/test_plan_following.py shows
 that in the core), the stack with sim_node's map reaches every goal; the planner's plans
 are in the map's frame and end at the goal, and it refuses goals in another frame or inside
-an obstacle with the reason."""
+an obstacle with the reason. With map_source scans it needs no map: planned on what the
+robot's own scans have shown, the stack leaves mazes the policy alone times out in."""
 
 import pytest
 from geometry_msgs.msg import PoseStamped
@@ -14,6 +15,15 @@ from rl_nav_msgs.msg import EpisodeResult
 
 pytestmark = pytest.mark.ros
 SEEDS = [1000002, 1000004]        # the policy alone times out on both (1,500 steps)
+# the first 20 held-out mazes: the shipped policy alone times out on these four (400 steps)
+MAZE_TIMEOUTS = [1000003, 1000004, 1000009, 1000015]
+# docs/DEPLOY.md's commands without a map. In real time (5x): the planner keeps up with the
+# robot, as on a robot. In lockstep the simulator steps as fast as the agent answers, and
+# the plans, made beside it, arrive steps late; there two of these four fail one run in two
+SCAN_SIM_ARGS = ['-p', 'world:=maze', '-p', 'publish_map:=false', '-p', 'mode:=realtime',
+                 '-p', 'real_time_factor:=5.0']
+SCAN_PLANNER_ARGS = ['-p', 'map_source:=scans']
+SCAN_AGENT_ARGS = ['-p', 'policy_file:=policies/sac_random_obstacles.npz']
 # docs/DEPLOY.md's plan commands (tests/test_deploy_doc.py checks the page against these)
 SIM_ARGS = ['-p', 'world:=maze_large']
 AGENT_ARGS = ['-p', 'policy_file:=policies/sac_random_obstacles.npz', '-p', 'max_steps:=1500']
@@ -60,6 +70,39 @@ def test_the_agent_follows_the_planners_plan_to_goals_it_cannot_find_alone(ros_p
                      message=f'{why!r}\n{planner.output()[-2000:]}')
         wait_for(lambda: plans and not plans[-1].poses, 10.0,
                  message='an empty plan: the agent steers for the goal itself')
+    finally:
+        for proc in (agent, planner, sim):
+            if proc is not None:
+                proc.stop()
+    assert 'Traceback' not in planner.output() + agent.output(), planner.output()[-3000:]
+
+
+def test_with_map_source_scans_the_planner_needs_no_map_and_leads_out_of_mazes(ros_probe):
+    """sim_node without its map message; planner_node plans on the grid it builds from
+    scan and odom: the shipped policy reaches the goals of the four mazes it times out in
+    alone (tests/test_plan_following.py's MAZE_TIMEOUTS, in the core)."""
+    seeds = MAZE_TIMEOUTS
+    node = ros_probe.node
+    plans, results = [], []
+    node.create_subscription(Path, 'plan', plans.append, LATCHED)
+    node.create_subscription(EpisodeResult, 'episode_results', results.append, STREAM)
+    sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=SCAN_SIM_ARGS)
+    planner = RosProcess('rl_nav_agent', 'planner_node', ros_args=SCAN_PLANNER_ARGS)
+    agent = None
+    try:
+        wait_for(lambda: 'planning on /scan' in planner.output(), 60.0,
+                 message=f'the planner starting\n{planner.output()[-2000:]}')
+        agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+            *SCAN_AGENT_ARGS, '-p', f'episode_seeds:={seeds}', '-p', f'episodes:={len(seeds)}'])
+        wait_for(lambda: len(results) >= len(seeds), 300.0,
+                 message=f'{len(seeds)} episodes\n{agent.output()[-2000:]}\n'
+                 f'{planner.output()[-2000:]}')
+        assert [r.world_seed for r in results] == seeds
+        assert all(r.outcome == EpisodeResult.OUTCOME_GOAL_REACHED for r in results), \
+            ([(r.world_seed, r.outcome, r.steps) for r in results], planner.output()[-3000:])
+        assert 'no free path' not in planner.output()
+        made = [p for p in plans if p.poses]
+        assert len(made) >= 5 and {p.header.frame_id for p in made} == {'odom'}
     finally:
         for proc in (agent, planner, sim):
             if proc is not None:

@@ -4,4 +4,5 @@
     robot_radius: 0.18
     resolution: 0.1
     replan_period: 1.0
+    map_source: map
     warn_period: 5.0

@@ -2,10 +2,12 @@
 -> plan) and agent_node (plan -> cmd_vel) with the defaults of config/*.yaml
 (ros2 launch rl_nav_agent navigate.launch.py). The robot or simulator offers the topics of
 docs/CONTRACT.md and a map (nav_msgs/OccupancyGrid on map, e.g. the simulators'
-publish_map or a map server); goals come on goal_pose (docs/DEPLOY.md).
+publish_map or a map server), or with map_source:=scans none (plans on what the robot's
+scans have shown); goals come on goal_pose (docs/DEPLOY.md).
 
     ros2 launch rl_nav_agent navigate.launch.py policy_file:=policies/sac_random_obstacles.npz
     ros2 launch rl_nav_agent navigate.launch.py use_sim_time:=false   # a real robot
+    ros2 launch rl_nav_agent navigate.launch.py policy_file:=... map_source:=scans   # no map
 """
 
 import os
@@ -28,9 +30,12 @@ def generate_launch_description():
                               description='follow /clock (false on a real robot)'),
         DeclareLaunchArgument('plan_lookahead', default_value='1.5',
                               description='m along the plan the policy steers for'),
+        DeclareLaunchArgument('map_source', default_value='map',
+                              description="plans on the map topic ('map') or on the "
+                              "robot's own scans ('scans')"),
         Node(package='rl_nav_agent', executable='planner_node', name='planner',
-             output='screen', parameters=[os.path.join(config, 'planner.yaml'),
-                                          {'use_sim_time': sim_time}]),
+             output='screen', parameters=[os.path.join(config, 'planner.yaml'), {
+                 'use_sim_time': sim_time, 'map_source': arg('map_source')}]),
         Node(package='rl_nav_agent', executable='agent_node', name='agent', output='screen',
              parameters=[os.path.join(config, 'agent.yaml'), {
                  'policy_file': arg('policy_file'), 'use_sim_time': sim_time,

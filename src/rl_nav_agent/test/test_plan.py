@@ -9,7 +9,7 @@ import pytest
 
 from rl_nav_agent.core.episode import Episode
 from rl_nav_agent.core.observation import ObservationConfig, goal_features
-from rl_nav_agent.core.plan import GridPlanner, PlanFollower, lookahead_point
+from rl_nav_agent.core.plan import GridPlanner, PlanFollower, lookahead_point, steering_point
 from rl_nav_agent.core.session import RobotSession, Step
 from rl_nav_agent.core.task import TaskConfig
 
@@ -62,22 +62,34 @@ def test_the_lookahead_point_is_along_the_path_beyond_the_robot():
     assert lookahead_point(path[-1:], (4.0, 0.0), 1.5)[0] == pytest.approx((5.0, 0.0))
 
 
+def test_the_steering_point_has_the_lookahead_bearing_and_the_paths_length_left():
+    corner = np.array([(0.0, 0.0), (0.0, 1.0), (0.0, 2.0), (1.0, 2.0), (2.0, 2.0), (3.0, 2.0)])
+    point, off = steering_point(corner, (0.1, 0.0), 1.0)       # 1 m along: (0, 1); 5 m left
+    assert off == pytest.approx(0.1)
+    assert math.hypot(point[0] - 0.1, point[1]) == pytest.approx(5.0)
+    assert math.atan2(point[1], point[0] - 0.1) == pytest.approx(math.atan2(1.0, -0.1))
+    # past the corner the lookahead point is the goal: shown as it is
+    assert steering_point(corner, (1.0, 2.0), 3.0)[0] == pytest.approx((3.0, 2.0))
+    assert steering_point(corner[-1:], (2.0, 2.0), 1.0)[0] == pytest.approx((3.0, 2.0))
+
+
 def test_the_follower_uses_fresh_plans_to_its_goal_that_it_is_near():
     path = np.stack([np.linspace(0, 5, 51), np.zeros(51)], 1)
     follower = PlanFollower(lookahead=1.0, timeout_ns=2_000_000_000)
     assert follower.subgoal((0.0, 0.0), (5.0, 0.0), 0) is None       # no plan yet
     follower.take(path, 1_000_000_000)
-    assert follower.subgoal((0.0, 0.0), (5.0, 0.0), 2_000_000_000) == pytest.approx((1.0, 0.0))
+    # the lookahead point's bearing at the path's length left: here the goal itself
+    assert follower.subgoal((0.0, 0.0), (5.0, 0.0), 2_000_000_000) == pytest.approx((5.0, 0.0))
     assert follower.subgoal((0.0, 0.0), (5.0, 0.0), 3_500_000_000) is None    # stale
     assert follower.subgoal((0.0, 0.0), (5.0, 2.0), 2_000_000_000) is None    # other goal
     assert follower.subgoal((2.0, 1.5), (5.0, 0.0), 2_000_000_000) is None    # left it
     # made before this episode began: from the last episode's pose, or on its map
     assert follower.subgoal((0.0, 0.0), (5.0, 0.0), 2_000_000_000, 1_500_000_000) is None
     assert follower.subgoal((0.0, 0.0), (5.0, 0.0), 2_000_000_000, 1_000_000_000) \
-        == pytest.approx((1.0, 0.0))
+        == pytest.approx((5.0, 0.0))
     ageless = PlanFollower(lookahead=1.0, timeout_ns=0)
     ageless.take(path, 0)
-    assert ageless.subgoal((0.0, 0.0), (5.0, 0.0), 10**15) == pytest.approx((1.0, 0.0))
+    assert ageless.subgoal((0.0, 0.0), (5.0, 0.0), 10**15) == pytest.approx((5.0, 0.0))
     off = PlanFollower(lookahead=0.0, timeout_ns=2_000_000_000)
     off.take(path, 0)
     assert off.subgoal((0.0, 0.0), (5.0, 0.0), 0) is None
@@ -96,7 +108,8 @@ def test_the_policy_sees_the_subgoal_and_the_episode_keeps_its_goal():
     r.set_goal((3.0, 2.0))
     assert r.start_here()
     seen = r.observe(Step(0, (0.0, 0.0, 0.0), scan(), False))
-    toward = goal_features((0.0, 0.0, 0.0), (0.0, 2.0), cfg)
+    # toward the point 1 m along (0, 1), as far off as the path is long (5 m)
+    toward = goal_features((0.0, 0.0, 0.0), (0.0, 5.0), cfg)
     assert seen.obs[cfg.sectors:cfg.sectors + 3] == pytest.approx(toward, abs=1e-6)
     assert seen.distance == pytest.approx(math.hypot(3.0, 2.0))     # rewards: the goal's
     plain = Episode(cfg, TaskConfig())

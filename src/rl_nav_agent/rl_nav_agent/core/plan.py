@@ -1,5 +1,6 @@
-"""A global plan for the mapless policy: planned on a map's occupancy grid, followed by a
-subgoal a lookahead distance along it.
+"""A global plan for the mapless policy: planned on an occupancy grid (a map's, or the one
+the robot builds from its own scans: core/scan_map.py), followed by a subgoal in the
+bearing of the point a lookahead distance along it, shown at the path's remaining length.
 
     planner = GridPlanner(cells, origin, map_resolution, robot_radius)
     problem = planner.set_goal((x, y))       # None, or why there is no plan to that goal
@@ -12,11 +13,11 @@ subgoal a lookahead distance along it.
     steer = follower.subgoal(pose, goal, now_ns, since_ns)   # None: stale, made before
     #                               the episode began (since_ns), for another goal, or left
 
-Pure NumPy: planner_node runs the first on the map message, the agent the second on the
-plan message; the in-process task (rl_nav_tools/learning/nav_task.py) runs both the same way.
-path_field makes the planner whose path_distance the reward's progress 'path' reads
-(core/task.py), in agent_node from the map message and in the in-process task from the
-simulator's occupancy grid.
+Pure NumPy: planner_node runs the first on the map message (or on its scan map), the agent
+the second on the plan message; the in-process task (rl_nav_tools/learning/nav_task.py)
+runs both the same way. path_field makes the planner whose path_distance the reward's
+progress 'path' reads (core/task.py), in agent_node from the map message and in the
+in-process task from the simulator's occupancy grid.
 """
 
 from __future__ import annotations
@@ -138,21 +139,43 @@ def path_field(cells, origin, map_resolution: float, goal) -> GridPlanner | None
 def lookahead_point(points: np.ndarray, xy, lookahead: float) -> tuple[tuple, float]:
     """(the point `lookahead` m along the path beyond its point nearest to xy, or its end;
     the distance from xy to that nearest point)."""
+    point, off, _ = _along(points, xy, lookahead)
+    return point, off
+
+
+def steering_point(points: np.ndarray, xy, lookahead: float) -> tuple[tuple, float]:
+    """(what the policy is shown as its goal: the bearing of the lookahead point, at the
+    length of path left from the point nearest to xy; the distance from xy to that point).
+    The policy meets a way round as it meets a far goal: shown the lookahead point itself
+    (1.5 m off, past a corner) it drives at it as at a goal in the open, into the corner
+    (docs/EXPERIMENTS.md)."""
+    point, off, left = _along(points, xy, lookahead)
+    seen = math.hypot(point[0] - xy[0], point[1] - xy[1])
+    if seen < 1e-6 or left <= seen:
+        return point, off
+    scale = left / seen
+    return (float(xy[0] + (point[0] - xy[0]) * scale),
+            float(xy[1] + (point[1] - xy[1]) * scale)), off
+
+
+def _along(points: np.ndarray, xy, lookahead: float) -> tuple[tuple, float, float]:
+    """lookahead_point's two, and the path's length from the point nearest to xy."""
     d = np.hypot(points[:, 0] - xy[0], points[:, 1] - xy[1])
     k = int(np.argmin(d))
     ahead = np.cumsum(np.hypot(*np.diff(points[k:], axis=0).T)) if k + 1 < len(points) \
         else np.zeros(0)
     beyond = int(np.searchsorted(ahead, lookahead))
     j = min(k + beyond + 1, len(points) - 1) if len(ahead) else k
-    return (float(points[j, 0]), float(points[j, 1])), float(d[k])
+    left = float(ahead[-1]) if len(ahead) else 0.0
+    return (float(points[j, 0]), float(points[j, 1])), float(d[k]), left
 
 
 @dataclass
 class PlanFollower:
-    """The subgoal along the last plan received, while that plan is usable: made since the
-    episode began (a plan of the previous episode's pose, or of its map, is not), no older
-    than timeout_ns (step time; 0: any age), ending at the current goal, and the robot within
-    MAX_DEVIATION of it. lookahead 0: plans are ignored."""
+    """The subgoal along the last plan received (steering_point), while that plan is
+    usable: made since the episode began (a plan of the previous episode's pose, or of its
+    map, is not), no older than timeout_ns (step time; 0: any age), ending at the current
+    goal, and the robot within MAX_DEVIATION of it. lookahead 0: plans are ignored."""
     lookahead: float
     timeout_ns: int
     points: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
@@ -174,5 +197,5 @@ class PlanFollower:
     def subgoal(self, pose, goal, now_ns: int, since_ns: int = 0) -> tuple | None:
         if not self.usable(goal, now_ns, since_ns):
             return None
-        point, off = lookahead_point(self.points, pose, self.lookahead)
+        point, off = steering_point(self.points, pose, self.lookahead)
         return point if off <= MAX_DEVIATION else None

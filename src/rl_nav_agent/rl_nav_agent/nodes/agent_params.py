@@ -32,9 +32,10 @@ PARAMS = [
           choices=('auto', 'topic', 'parameter', 'action')),
     Param('fixed_goal', [0.0, 0.0], "Goal x, y in the odometry frame, m, with goal_source "
           "'parameter'", length=2),
-    Param('plan_lookahead', 1.5, 'When evaluating: steer for the point this far along the '
-          'last global plan (nav_msgs/Path on plan, e.g. from planner_node; docs/DEPLOY.md) '
-          'instead of the goal, m; the plan must end at the goal; 0 = plans are ignored '
+    Param('plan_lookahead', 1.5, 'When evaluating: steer toward the point this far along '
+          'the last global plan (nav_msgs/Path on plan, e.g. from planner_node; docs/DEPLOY.md'
+          '), shown to the policy as far off as the plan is long, instead of the goal, m; '
+          'the plan must end at the goal; 0 = plans are ignored '
           '(training ignores them: rewards are for the goal)', low=0.0),
     Param('plan_timeout', 0.0, "A plan stamped more than this before the step's scan is "
           'stale: the policy steers for the goal itself again, s (0 = a plan stays in use '

@@ -26,6 +26,7 @@ import numpy as np
 from rl_nav_agent.core.episode import Episode
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.core.plan import GridPlanner, PlanFollower, path_field
+from rl_nav_agent.core.scan_map import ScanMap
 from rl_nav_agent.core.shield import scan_points
 from rl_nav_agent.core.task import TaskConfig, action_to_command, shielded_command
 from rl_nav_common.episodes import EVAL_SEED_BASE
@@ -42,6 +43,7 @@ from rl_nav_tools.learning.kinematic_core import KinematicCore
 MAP_RESOLUTION = 0.05       # sim_node's map_resolution default
 REPLAN_STEPS = 10           # planner_node's replan_period default at the 0.1 s step
 CORES = ('sim_node', 'kinematic_sim')
+PLAN_SOURCES = ('map', 'scans')   # plans on the simulator's map, or on the robot's own scans
 
 
 def make_core(core: str, world: str, n_robots: int, seed: int, robot: dict, lidar: dict):
@@ -59,7 +61,7 @@ class NavTask:
     def __init__(self, world: str = 'random_obstacles', seed: int = 0,
                  obs_cfg: ObservationConfig = ObservationConfig(),
                  task_cfg: TaskConfig = TaskConfig(), n_robots: int = 1,
-                 plan_lookahead: float = 0.0,
+                 plan_lookahead: float = 0.0, plan_source: str = 'map',
                  perturbation: PerturbationConfig = PerturbationConfig(),
                  core: str = 'sim_node', robot: dict | None = None, lidar: dict | None = None):
         """core: 'sim_node' (pymunk) or 'kinematic_sim'; robot, lidar: fields of that
@@ -69,7 +71,10 @@ class NavTask:
         self.perturber = (Perturber(perturbation, n_robots, self.sim.config.control_period,
                                     np.random.default_rng([seed, 3]))
                           if perturbation.active() else None)
-        self.plan_lookahead = plan_lookahead
+        if plan_source not in PLAN_SOURCES:
+            raise ValueError(f'plan_source must be one of {PLAN_SOURCES}, got {plan_source!r}')
+        self.plan_lookahead, self.plan_source = plan_lookahead, plan_source
+        self.scan_maps = [None] * n_robots
         self.planners = [None] * n_robots
         self.followers = [PlanFollower(plan_lookahead, 10**18) for _ in range(n_robots)]
         self.n_robots = n_robots
@@ -123,9 +128,20 @@ class NavTask:
                                           self.lidar.range_max)
         self.trajectories[i].append(pose)
         steer = None
+        grid = self.scan_maps[i]
+        if grid is not None:
+            grid.cover(pose)
+            grid.add(ranges, self.lidar.angle_min, self.lidar.angle_increment,
+                     self.lidar.range_max, pose)
+            if len(self.trajectories[i]) % REPLAN_STEPS == 1:
+                planner = GridPlanner(grid.cells(), grid.origin, grid.resolution,
+                                      self.sim.robot_cfg.radius)
+                planned = planner.set_goal(self.episodes[i].goal) is None
+                self.followers[i].take(planner.plan(pose) if planned else np.zeros((0, 2)), 0)
         if self.planners[i] is not None:
             if len(self.trajectories[i]) % REPLAN_STEPS == 1:
                 self.followers[i].take(self.planners[i].plan(pose), 0)
+        if self.plan_lookahead > 0:
             steer = self.followers[i].subgoal(pose, self.episodes[i].goal, 0)
         obs, distance = self.episodes[i].observe(scan, pose, int(round(o.time * 1e9)), steer)
         return obs, distance, bool(o.contact[i])
@@ -138,13 +154,16 @@ class NavTask:
             self.perturber.reset(i, result.start)
         self.episodes[i].start(result.episode_id, result.goal, int(round(result.time * 1e9)))
         self.trajectories[i] = []
-        if self.task_cfg.progress == 'path' or self.plan_lookahead > 0:
+        if self.task_cfg.progress == 'path' or (self.plan_lookahead > 0
+                                                and self.plan_source == 'map'):
             # the simulator's map, as agent_node and planner_node receive it
             cells, origin = occupancy_grid(self.sim.world_of(i), MAP_RESOLUTION)
         if self.task_cfg.progress == 'path':
             field = path_field(cells, origin, MAP_RESOLUTION, result.goal)
             self.episodes[i].use_path(None if field is None else field.path_distance)
-        if self.plan_lookahead > 0:
+        if self.plan_lookahead > 0 and self.plan_source == 'scans':
+            self.scan_maps[i] = ScanMap.around(result.start, result.goal)
+        elif self.plan_lookahead > 0:
             self.planners[i] = GridPlanner(cells, origin, MAP_RESOLUTION,
                                            self.sim.robot_cfg.radius)
             self.planners[i].set_goal(result.goal)

@@ -1,0 +1,105 @@
+"""An occupancy grid the robot builds from its own scans and odometry, for planning where no
+map is given (issue #30: a mapless policy in a maze does not remember the dead ends it has
+seen). Unknown cells count as free, as a planner that explores optimistically treats them:
+a plan on this grid runs through what the robot has not seen yet and around what it has.
+
+    grid = ScanMap.around(start, goal)          # a box about both, in the odometry frame
+    grid.add(ranges, angle_min, angle_increment, range_max, pose)    # each scan
+    cells = grid.cells()      # nav_msgs/OccupancyGrid's layout: 100, 0 (seen free), -1
+
+Each scan adds HIT to the cell of every return and takes MISS off every cell its beams
+crossed, the score held to [LOW, HIGH]; a cell is occupied from OCCUPIED on. A wall seen once
+is an obstacle; a moving obstacle's old cells are cleared by the beams that later pass them.
+Pure NumPy (core/plan.py's GridPlanner plans on cells()).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+HIT, MISS = 1.0, 0.4
+LOW, HIGH, OCCUPIED = -2.0, 3.0, 0.5
+MAX_BEAMS = 2048           # beams drawn of a scan (a denser one is thinned evenly)
+MAX_REACH = 8.0            # m of each beam drawn (a longer-range lidar's far returns are not)
+MARGIN = 4.0               # m about the start and goal: the box a plan may use
+
+
+class ScanMap:
+    def __init__(self, origin, size, resolution: float = 0.1):
+        if not (resolution > 0 and math.isfinite(resolution)):
+            raise ValueError(f'scan map resolution must be a positive number, got {resolution}')
+        self.origin = (float(origin[0]), float(origin[1]))
+        self.resolution = float(resolution)
+        self.cols = max(int(math.ceil(size[0] / resolution)), 1)
+        self.rows = max(int(math.ceil(size[1] / resolution)), 1)
+        self.score = np.zeros(self.rows * self.cols)
+        self._steps = None
+
+    @classmethod
+    def around(cls, *points, margin: float = MARGIN, resolution: float = 0.1) -> ScanMap:
+        xy = np.asarray([p[:2] for p in points], float)
+        low, high = xy.min(axis=0) - margin, xy.max(axis=0) + margin
+        return cls(low, high - low, resolution)
+
+    def holds(self, xy, inset: float = 0.0) -> bool:
+        """Whether xy lies in the box, at least inset m inside its edges."""
+        return (self.origin[0] + inset <= xy[0] <= self.origin[0] + self.cols
+                * self.resolution - inset and self.origin[1] + inset <= xy[1]
+                <= self.origin[1] + self.rows * self.resolution - inset)
+
+    def cover(self, xy, inset: float = 1.0, margin: float = MARGIN) -> bool:
+        """Grow the box, keeping what was seen, when xy is nearer than inset to its edge (a
+        robot that went round far): to margin about xy. Whether it grew."""
+        if self.holds(xy, inset):
+            return False
+        res = self.resolution
+        left = max(math.ceil((self.origin[0] - (xy[0] - margin)) / res), 0)
+        below = max(math.ceil((self.origin[1] - (xy[1] - margin)) / res), 0)
+        right = max(math.ceil((xy[0] + margin - self.origin[0]) / res) - self.cols, 0)
+        above = max(math.ceil((xy[1] + margin - self.origin[1]) / res) - self.rows, 0)
+        grid = np.zeros((self.rows + below + above, self.cols + left + right))
+        grid[below:below + self.rows, left:left + self.cols] = self.score.reshape(
+            self.rows, self.cols)
+        self.origin = (self.origin[0] - left * res, self.origin[1] - below * res)
+        self.rows, self.cols = grid.shape
+        self.score = grid.ravel()
+        return True
+
+    def _flat(self, x, y):
+        i = np.floor((x - self.origin[0]) / self.resolution).astype(np.int64)
+        j = np.floor((y - self.origin[1]) / self.resolution).astype(np.int64)
+        inside = (i >= 0) & (i < self.cols) & (j >= 0) & (j < self.rows)
+        return (j * self.cols + i)[inside]
+
+    def add(self, ranges, angle_min: float, angle_increment: float, range_max: float, pose):
+        """One scan (REP-117 ranges: +inf nothing within range_max, nan / -inf no reading)
+        from the sensor at pose (x, y, yaw), drawn out to MAX_REACH at most."""
+        r = np.asarray(ranges, float)
+        angles = pose[2] + angle_min + angle_increment * np.arange(len(r))
+        if len(r) > MAX_BEAMS:                      # a denser scan: every k-th beam
+            k = -(-len(r) // MAX_BEAMS)
+            r, angles = r[::k], angles[::k]
+        reach = min(float(range_max), MAX_REACH)
+        hit = np.isfinite(r) & (r < range_max) & (r <= reach)
+        free_to = np.where(hit, r, np.where(np.isposinf(r) | np.isfinite(r), reach, 0.0))
+        n = int(reach / self.resolution)
+        if self._steps is None or len(self._steps) != n:
+            self._steps = (np.arange(n) + 0.5) * self.resolution
+        c, s = np.cos(angles), np.sin(angles)
+        t = self._steps[None, :]
+        crossed = t < (free_to[:, None] - self.resolution)
+        miss = np.unique(self._flat((pose[0] + c[:, None] * t)[crossed],
+                                    (pose[1] + s[:, None] * t)[crossed]))
+        hits = np.unique(self._flat(pose[0] + c[hit] * r[hit], pose[1] + s[hit] * r[hit]))
+        self.score[miss] -= MISS
+        self.score[hits] += HIT + MISS * np.isin(hits, miss)   # a return's cell: no miss
+        np.clip(self.score, LOW, HIGH, out=self.score)
+
+    def cells(self) -> np.ndarray:
+        """int8 [row, column]: 100 occupied, 0 seen free, -1 not seen."""
+        out = np.full(self.score.shape, -1, np.int8)
+        out[self.score < 0] = 0
+        out[self.score >= OCCUPIED] = 100
+        return out.reshape(self.rows, self.cols)
