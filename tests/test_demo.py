@@ -3,6 +3,7 @@ simulator), evaluates in a clean one of the same kind and in the other one, and 
 re-evaluate a run folder without training."""
 
 import json
+import shutil
 
 import pytest
 from pagecheck import check_page
@@ -10,6 +11,7 @@ from rosharness import RosProcess
 
 from rl_nav_agent.core.observation import ObservationConfig
 from rl_nav_agent.training.tensorboard_log import read_scalars
+from rl_nav_tools.run import demo
 
 pytestmark = [pytest.mark.ros, pytest.mark.alone]
 
@@ -63,8 +65,10 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(short_run):
     assert all(w['episodes'] == 2 for w in summary['unseen_worlds'].values())
     assert all(sum(w['collision_kinds'].values()) == round(w['collision_rate'] * 2)
                for w in summary['unseen_worlds'].values())
-    # neither evasion nor the shield is on: no command was changed
+    # neither evasion nor the shield is on: no command was changed; no plan steered it
     assert all(w['commands_changed'] == 0.0 for w in summary['unseen_worlds'].values())
+    assert all(w['plan'] == 'none' and w['plan_steered'] == 0.0
+               for w in summary['unseen_worlds'].values())
     for w in summary['unseen_worlds'].values():        # a picture of a failure per family
         assert (w['failure'] is None) == (w['success_rate'] == 1.0), w
         if w['failure']:
@@ -105,6 +109,24 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(short_run):
         '--runs', str(tmp_path), '--name', 'nothing_here', '--eval-only'])
     assert missing.wait(timeout=120) != 0
     assert 'nothing_here/checkpoint.pt to evaluate' in missing.output()
+
+
+def test_the_unseen_worlds_are_driven_along_plans_on_the_robots_own_scans(short_run, tmp_path):
+    """--eval-plan scans: the short run's policy in every family, steered along plans made
+    on nothing but its own scans (the demo's function, in this process)."""
+    runs, _, _ = short_run
+    run = tmp_path / 'planned'
+    run.mkdir()
+    shutil.copy(runs / 'short' / 'checkpoint.pt', run / 'checkpoint.pt')
+    args = demo.parse(['--unseen-episodes', '1', '--eval-plan', 'scans',
+                       '--eval-agent-param', 'plan_lookahead:=2.0'])
+    summary = {}
+    demo.evaluate_unseen(run, args, summary)
+    worlds = json.loads((run / 'unseen_worlds.json').read_text())
+    assert worlds == summary['unseen_worlds'] and len(worlds) == 6
+    for w in worlds.values():
+        assert w['plan'] == 'scans' and w['plan_lookahead'] == 2.0 and w['episodes'] == 1
+        assert 0.5 < w['plan_steered'] <= 1.0, w      # the plan, not the goal, was shown
 
 
 def test_demo_stops_early_only_once_the_target_holds_in_two_disjoint_windows(short_run):

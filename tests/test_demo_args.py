@@ -9,7 +9,7 @@ import pytest
 
 from rl_nav_tools.run.demo import agent_configs, agent_overrides, eval_overrides, parse
 from rl_nav_tools.run.demo import RANDOMISATION, ros_params, sim_overrides, trained_overrides
-from rl_nav_tools.run.demo import trained_world, trainer_overrides
+from rl_nav_tools.run.demo import trained_world, trainer_overrides, unseen_plan
 
 
 def test_agent_params_are_parsed_typed_and_passed_on():
@@ -160,3 +160,18 @@ def test_eval_only_evaluates_in_the_world_the_run_trained_in():
     assert trained_world(again, {'world': 'mixed'}) == 'mixed'
     assert trained_world(again, {}) == 'random_obstacles'          # a run before summaries
     assert trained_world(parse(['--eval-only', '--world', 'maze']), {'world': 'mixed'}) == 'maze'
+
+
+def test_the_unseen_worlds_plan_option_and_its_lookahead(capsys):
+    """--eval-plan: NavTask's plan options for the unseen-world evaluation, at the agent's
+    plan_lookahead (its default, or --eval-agent-param's); refused where plans are off."""
+    assert unseen_plan(parse([])) == {}
+    on_scans = parse(['--eval-plan', 'scans'])
+    assert unseen_plan(on_scans) == {'plan_source': 'scans', 'plan_lookahead': 1.5}
+    longer = parse(['--eval-plan', 'map', '--eval-agent-param', 'plan_lookahead:=3.0'])
+    assert unseen_plan(longer) == {'plan_source': 'map', 'plan_lookahead': 3.0}
+    with pytest.raises(SystemExit):
+        parse(['--eval-plan', 'scans', '--eval-agent-param', 'plan_lookahead:=0'])
+    assert '--eval-plan scans needs a plan_lookahead above 0' in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        parse(['--eval-plan', 'costmap'])

@@ -1,5 +1,5 @@
 """make fuzz, short: every hostile case of rl_nav_harness/fuzz/cases.py sent three times to
-the real nodes (agent, trainer, viz, recorder under a fake simulator; sim_node for its own
+the real nodes (agent, trainer, planner, viz, recorder under a fake simulator; sim_node for its own
 inputs). Each node must survive, log why, and go on with the next valid message; nothing
 non-finite may reach the commands or the learner; memory must stay bounded."""
 

@@ -5,6 +5,8 @@ are in the map's frame and end at the goal, and it refuses goals in another fram
 an obstacle with the reason. With map_source scans it needs no map: planned on what the
 robot's own scans have shown, the stack leaves mazes the policy alone times out in."""
 
+import contextlib
+
 import pytest
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
@@ -29,26 +31,42 @@ SIM_ARGS = ['-p', 'world:=maze_large']
 AGENT_ARGS = ['-p', 'policy_file:=policies/sac_random_obstacles.npz', '-p', 'max_steps:=1500']
 
 
-def test_the_agent_follows_the_planners_plan_to_goals_it_cannot_find_alone(ros_probe):
-    node = ros_probe.node
-    plans, results, goals = [], [], []
+@contextlib.contextmanager
+def plan_stack(node, sim_args, planner_args, agent_args, seeds, started, timeout):
+    """sim_node, planner_node and, once the planner has logged `started` (the stack's order,
+    as docs/DEPLOY.md starts it: the planner is up before the agent drives), agent_node on
+    `seeds`; yields (plans, results, planner, agent) once every episode has ended, and
+    stops the three however the checks end."""
+    plans, results = [], []
     node.create_subscription(Path, 'plan', plans.append, LATCHED)
     node.create_subscription(EpisodeResult, 'episode_results', results.append, STREAM)
-    node.create_subscription(PoseStamped, 'goal_pose', goals.append, LATCHED)
-    sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=SIM_ARGS)
-    planner = RosProcess('rl_nav_agent', 'planner_node')
+    sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=sim_args)
+    planner = RosProcess('rl_nav_agent', 'planner_node', ros_args=planner_args)
     agent = None
     try:
-        # the stack's order, as docs/DEPLOY.md starts it: the planner is up before the agent
-        # drives (a plan made on any episode's map, from its first odometry, on any core)
-        wait_for(lambda: 'planning on' in planner.output(), 60.0,
+        wait_for(lambda: started in planner.output(), 60.0,
                  message=f'the planner starting\n{planner.output()[-2000:]}')
         agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
-            *AGENT_ARGS, '-p', f'episode_seeds:={SEEDS}', '-p', f'episodes:={len(SEEDS)}'])
-        wait_for(lambda: len(results) >= len(SEEDS), 600.0,
-                 message=f'{len(SEEDS)} episodes\n{agent.output()[-2000:]}\n'
+            *agent_args, '-p', f'episode_seeds:={seeds}', '-p', f'episodes:={len(seeds)}'])
+        wait_for(lambda: len(results) >= len(seeds), timeout,
+                 message=f'{len(seeds)} episodes\n{agent.output()[-2000:]}\n'
                  f'{planner.output()[-2000:]}')
-        assert [r.world_seed for r in results] == SEEDS
+        assert [r.world_seed for r in results] == seeds
+        yield plans, results, planner, agent
+    finally:
+        for proc in (agent, planner, sim):
+            if proc is not None:
+                proc.stop()
+    assert 'Traceback' not in planner.output() + agent.output(), planner.output()[-3000:]
+
+
+def test_the_agent_follows_the_planners_plan_to_goals_it_cannot_find_alone(ros_probe):
+    node = ros_probe.node
+    goals = []
+    node.create_subscription(PoseStamped, 'goal_pose', goals.append, LATCHED)
+    # a plan made on any episode's map, from its first odometry, on any core
+    with plan_stack(node, SIM_ARGS, [], AGENT_ARGS, SEEDS, 'planning on', 600.0) as (
+            plans, results, planner, _):
         assert all(r.outcome == EpisodeResult.OUTCOME_GOAL_REACHED for r in results), \
             [(r.world_seed, r.outcome, r.steps) for r in results]
         made = [p for p in plans if p.poses]
@@ -70,41 +88,16 @@ def test_the_agent_follows_the_planners_plan_to_goals_it_cannot_find_alone(ros_p
                      message=f'{why!r}\n{planner.output()[-2000:]}')
         wait_for(lambda: plans and not plans[-1].poses, 10.0,
                  message='an empty plan: the agent steers for the goal itself')
-    finally:
-        for proc in (agent, planner, sim):
-            if proc is not None:
-                proc.stop()
-    assert 'Traceback' not in planner.output() + agent.output(), planner.output()[-3000:]
 
 
 def test_with_map_source_scans_the_planner_needs_no_map_and_leads_out_of_mazes(ros_probe):
     """sim_node without its map message; planner_node plans on the grid it builds from
     scan and odom: the shipped policy reaches the goals of the four mazes it times out in
     alone (tests/test_plan_following.py's MAZE_TIMEOUTS, in the core)."""
-    seeds = MAZE_TIMEOUTS
-    node = ros_probe.node
-    plans, results = [], []
-    node.create_subscription(Path, 'plan', plans.append, LATCHED)
-    node.create_subscription(EpisodeResult, 'episode_results', results.append, STREAM)
-    sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=SCAN_SIM_ARGS)
-    planner = RosProcess('rl_nav_agent', 'planner_node', ros_args=SCAN_PLANNER_ARGS)
-    agent = None
-    try:
-        wait_for(lambda: 'planning on /scan' in planner.output(), 60.0,
-                 message=f'the planner starting\n{planner.output()[-2000:]}')
-        agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
-            *SCAN_AGENT_ARGS, '-p', f'episode_seeds:={seeds}', '-p', f'episodes:={len(seeds)}'])
-        wait_for(lambda: len(results) >= len(seeds), 300.0,
-                 message=f'{len(seeds)} episodes\n{agent.output()[-2000:]}\n'
-                 f'{planner.output()[-2000:]}')
-        assert [r.world_seed for r in results] == seeds
+    with plan_stack(ros_probe.node, SCAN_SIM_ARGS, SCAN_PLANNER_ARGS, SCAN_AGENT_ARGS,
+                    MAZE_TIMEOUTS, 'planning on /scan', 300.0) as (plans, results, planner, _):
         assert all(r.outcome == EpisodeResult.OUTCOME_GOAL_REACHED for r in results), \
             ([(r.world_seed, r.outcome, r.steps) for r in results], planner.output()[-3000:])
         assert 'no free path' not in planner.output()
         made = [p for p in plans if p.poses]
         assert len(made) >= 5 and {p.header.frame_id for p in made} == {'odom'}
-    finally:
-        for proc in (agent, planner, sim):
-            if proc is not None:
-                proc.stop()
-    assert 'Traceback' not in planner.output() + agent.output(), planner.output()[-3000:]

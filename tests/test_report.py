@@ -33,6 +33,7 @@ SUMMARY = {
                                'collision_kinds': {'still obstacle': 2, 'moving obstacle': 0,
                                                    'struck from behind': 0,
                                                    'struck while stopped': 1},
+                               'plan': 'scans', 'plan_lookahead': 1.5, 'plan_steered': 0.97,
                                'failure': {'seed': 1_000_004, 'outcome': 'timeout',
                                            'file': 'unseen_maze_timeout_1000004.png'}}},
     'demo_args': {'name': 'r', 'seed': 3, 'hidden': '128,128'},
@@ -69,6 +70,7 @@ def test_report_shows_the_summarys_figures_in_a_real_browser(tmp_path):
     assert ('training simulator perturbed</td><td>randomise_perturbations True, wheel_slip 0.1'
             ' (evaluations clean)') in page
     assert '<td>still obstacle 2, struck while stopped 1</td>' in page
+    assert "held-out seeds, steered along plans made on the robot's own scans" in page
     # a picture of the first failure of each family, embedded
     assert '<h3>The first failure in each family</h3>' in page
     assert '<figcaption>maze: timeout, seed 1000004</figcaption>' in page

@@ -170,6 +170,7 @@ class PlannerNode(Node):
     def _on_odom(self, msg: Odometry):
         position = msg.pose.pose.position
         if not (math.isfinite(position.x) and math.isfinite(position.y)):
+            self._warn('odom', 'position is not finite: skipped')
             return
         t = stamp_ns(msg.header.stamp)
         if self.scans:

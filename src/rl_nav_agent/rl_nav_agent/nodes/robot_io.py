@@ -3,6 +3,7 @@ the step matcher fed by the subscriptions."""
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
@@ -49,9 +50,8 @@ class RobotIO:
         for part, kind in PARTS:
             node.create_subscription(kind, ns + part, lambda m, k=part: self._on_part(k, m),
                                      qos)
-        node.create_subscription(
-            PoseStamped, ns + 'goal_pose',
-            lambda m: on_goal(m.pose.position.x, m.pose.position.y), LATCHED)
+        node.create_subscription(PoseStamped, ns + 'goal_pose',
+                                 lambda m: self._on_goal(m, on_goal), LATCHED)
         if on_plan is not None:
             node.create_subscription(Path, ns + 'plan',
                                      lambda m: self._on_plan(m, on_plan), PLAN)
@@ -61,6 +61,13 @@ class RobotIO:
         self.reset_client = (node.create_client(ResetEpisode, ns + 'reset',
                                                 callback_group=callback_group)
                              if p['use_reset'] else None)
+
+    def _on_goal(self, msg: PoseStamped, on_goal):
+        x, y = msg.pose.position.x, msg.pose.position.y
+        if not (math.isfinite(x) and math.isfinite(y)):
+            self._complain('goal_pose', f'position ({x}, {y}) is not finite')
+            return
+        on_goal(x, y)
 
     def _complain(self, what: str, problem: str, skipped: bool = True):
         self.complaints.warn(kind_of(what, problem, str(skipped)),

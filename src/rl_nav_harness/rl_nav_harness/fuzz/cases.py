@@ -5,7 +5,9 @@ the message, and builds it (`make(stamp_ns)`). The harness (fuzz/harness.py) sen
 case to live nodes and checks that they survive, log why and go on.
 
 Targets (relative to the fuzzed namespace):
-  scan, odom         agent_node (and viz_node, recorder_node read them too)
+  scan, odom         agent_node, planner_node (map_source scans; viz_node and recorder_node
+                     read them too)
+  goal_pose          agent_node, planner_node, viz_node
   policy_weights     agent_node
   transitions, transition_batches   trainer_node
   cmd_vel, reset     sim_node (under its own namespace)
@@ -17,7 +19,7 @@ import dataclasses
 import math
 from typing import Callable
 
-from geometry_msgs.msg import Twist
+from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 
@@ -172,7 +174,19 @@ def reset(**fields):
     return make
 
 
-SCAN_READERS = ('agent', 'viz')
+SCAN_READERS = ('agent', 'viz', 'planner')
+
+
+def goal(x: float, y: float):
+    def make(stamp_ns):
+        msg = PoseStamped()
+        msg.header.frame_id = 'odom'
+        msg.pose.position.x, msg.pose.position.y = x, y
+        msg.pose.orientation.w = 1.0
+        return stamp_of(msg, stamp_ns)
+    return make
+
+
 CASES = [
     # LaserScan
     Case('scan_increment_zero', 'scan', SCAN_READERS, 'angle_increment 0',
@@ -184,8 +198,8 @@ CASES = [
     Case('scan_angle_max_inconsistent', 'scan', SCAN_READERS,
          'angle_max inconsistent with the beam count', _scan(angle_max=0.5), paired=True),
     Case('scan_zero_beams', 'scan', SCAN_READERS, '0 beams', _scan(ranges=[]), paired=True),
-    Case('scan_million_beams', 'scan', ('agent',), '10^6 beams (4 MB; viz_node reads scans '
-         'best-effort, which may drop a message this big)',
+    Case('scan_million_beams', 'scan', ('agent',), '10^6 beams (4 MB; viz_node and '
+         'planner_node read scans best-effort, which may drop a message this big)',
          _scan(ranges=[2.0] * 1_000_000, angle_increment=2 * math.pi / 1_000_000),
          paired=True),
     Case('scan_all_nan', 'scan', SCAN_READERS, 'ranges all NaN', _scan(ranges=[NAN] * BEAMS),
@@ -211,6 +225,11 @@ CASES = [
     Case('odom_stamp_zero', 'odom', ('agent',), 'stamp 0', _odom(stamp=lambda ns: 0)),
     Case('odom_time_backwards', 'odom', ('agent',), 'stamp 5 s back in time',
          _odom(stamp=lambda ns: max(ns - 5 * 10**9, 1))),
+    # goals
+    Case('goal_nan', 'goal_pose', ('agent', 'planner', 'viz'), 'NaN position',
+         goal(NAN, 1.0)),
+    Case('goal_inf', 'goal_pose', ('agent', 'planner', 'viz'), 'infinite position',
+         goal(3.0, -INF)),
     # PolicyWeights (from a real trainer's message, one field spoilt)
     Case('weights_wrong_shapes', 'policy_weights', ('agent',), 'a tensor of the wrong shape',
          weights(_wrong_shape)),

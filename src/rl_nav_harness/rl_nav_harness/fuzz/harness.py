@@ -2,9 +2,10 @@
 
     fuzz --out runs/fuzz [--repeat 20] [--cases scan_,odom_nan_pose]
 
-Starts real processes (runs/fuzz/logs/): agent_node, trainer_node, viz_node and
-recorder_node under the namespace /fz, with this program as their simulator (it publishes
-scan, odom and goal_pose and reads the agent's cmd_vel), and sim_node under /fzsim. After a
+Starts real processes (runs/fuzz/logs/): agent_node, trainer_node, planner_node (planning
+on scans), viz_node and recorder_node under the namespace /fz, with this program as their
+simulator (it publishes scan, odom and goal_pose and reads the agent's cmd_vel and the
+planner's plans), and sim_node under /fzsim. After a
 warm-up of valid steps it sends each case of fuzz/cases.py `--repeat` times, then valid
 steps again, and checks for every case:
 
@@ -12,7 +13,8 @@ steps again, and checks for every case:
   logged     each node that reads the input wrote a warning or error line meanwhile (the
              line is in the table: why it skipped the message);
   goes on    the agent answers the next valid steps with finite commands, the trainer
-             keeps taking the agent's transitions, sim_node steps and resets on valid input;
+             keeps taking the agent's transitions, the planner plans for the next goal,
+             sim_node steps and resets on valid input;
   bounded    no process grew by more than --max-rss-growth MB over the whole run;
   finite     every command the agent sent is finite, and the trainer's checkpoint at the
              end holds only finite numbers (nothing non-finite reached the learner).
@@ -35,7 +37,7 @@ import time
 
 import rclpy
 from geometry_msgs.msg import PoseStamped, Twist
-from nav_msgs.msg import Odometry
+from nav_msgs.msg import Odometry, Path
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import LaserScan
 
@@ -50,6 +52,8 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 TYPES = {'scan': LaserScan, 'odom': Odometry, 'policy_weights': PolicyWeights,
          'transitions': Transition, 'transition_batches': TransitionBatch}
 STEP_NS = 100_000_000          # 0.1 s of fake simulator time per step
+OPEN_RANGE = 3.0               # every valid beam's range, m: the goal, 1.5-2 m ahead, is in
+#                                the open, so the planner finds a plan to it
 WARN_PERIOD = 0.1              # the nodes' warning throttle, short: cases follow closely
 
 
@@ -107,9 +111,11 @@ class Traffic:
         self.sim_reset = self.node.create_client(ResetEpisode, '/fzsim/reset')
         self.commands, self.nonfinite_commands = 0, 0
         self.sim_odoms = 0
+        self.plans = 0                  # plans the planner published
         self.stats = None
         self.node.create_subscription(Twist, '/fz/cmd_vel', self._on_cmd, RELIABLE)
         self.node.create_subscription(Odometry, '/fzsim/odom', self._on_sim_odom, RELIABLE)
+        self.node.create_subscription(Path, '/fz/plan', self._on_plan, RELIABLE)
         self.node.create_subscription(TrainingStats, '/fz/training_stats',
                                       lambda m: setattr(self, 'stats', m), RELIABLE)
         self.step = 1
@@ -137,6 +143,9 @@ class Traffic:
     def _on_sim_odom(self, _):
         self.sim_odoms += 1
 
+    def _on_plan(self, msg: Path):
+        self.plans += len(msg.poses) > 0
+
     def stamp(self) -> int:
         return self.step * STEP_NS
 
@@ -148,7 +157,7 @@ class Traffic:
             before = self.commands
             self.x = 1.0 + 0.5 * math.sin(self.step / 50.0)
             stamp = self.stamp()
-            self.pubs['scan'].publish(valid_scan(stamp))
+            self.pubs['scan'].publish(valid_scan(stamp, value=OPEN_RANGE))
             self.pubs['odom'].publish(valid_odom(stamp, self.x, 1.0))
             self.step += 1
             deadline = time.monotonic() + 0.5
@@ -166,12 +175,15 @@ class Traffic:
         if case.target == 'cmd_vel':
             self.sim_cmd.publish(case.make(stamp))
             return None
+        if case.target == 'goal_pose':          # replaced by the next valid goal (latched)
+            self.goal_pub.publish(case.make(stamp))
+            return None
         msg = case.make(stamp)
         self.pubs[case.target].publish(msg)
         if case.paired:                   # the other half of the step, valid
             other = 'odom' if case.target == 'scan' else 'scan'
             self.pubs[other].publish(valid_odom(stamp, self.x, 1.0) if other == 'odom'
-                                     else valid_scan(stamp))
+                                     else valid_scan(stamp, value=OPEN_RANGE))
             self.step += 1
         return None
 
@@ -214,6 +226,8 @@ class Harness:
             '-p', f'run_dir:={run_dir}', '-p', 'learning_starts:=64', '-p', 'batch_size:=32',
             '-p', 'hidden:=[32,32]', '-p', 'publish_every:=50', '-p', 'checkpoint_every:=200',
             '-p', 'stats_period:=0.5', '-p', f'warn_period:={WARN_PERIOD}'])
+        self.launcher.start('planner', 'rl_nav_agent', 'planner_node', ros_args=ns + [
+            '-p', 'map_source:=scans', '-p', f'warn_period:={WARN_PERIOD}'])
         self.launcher.start('viz', 'rl_nav_tools', 'viz_node', ros_args=ns + [
             '-p', 'port:=0', '-p', f'warn_period:={WARN_PERIOD}'])
         self.launcher.start('recorder', 'rl_nav_tools', 'recorder_node', ros_args=ns + [
@@ -224,7 +238,7 @@ class Harness:
                       for name in self.launcher.procs}
         self.t.new_goal()
         deadline = time.monotonic() + 60
-        while (self.t.node.count_subscribers('/fz/scan') < 3
+        while (self.t.node.count_subscribers('/fz/scan') < 4
                or not self.t.sim_reset.service_is_ready()):
             if time.monotonic() > deadline:
                 raise SystemExit('fuzz: nodes did not come up; see ' + str(self.out / 'logs'))
@@ -275,6 +289,7 @@ class Harness:
                 self.t.spin(0.01)
             self.settle(case, 0.5)
             self.t.new_goal()                    # a collision or goal ends the agent's episode
+            plans = self.t.plans
             answered = self.t.valid_steps(self.args.after)
             if {'trainer', 'sim'} & set(case.readers):   # a statistics period of the
                 self.settle(case, 1.0)             # trainer; the simulator logs as it steps
@@ -285,6 +300,8 @@ class Harness:
                 goes_on['agent'] = answered >= self.args.after // 2
             if 'viz' in case.readers:
                 goes_on['viz'] = alive['viz']
+            if 'planner' in case.readers:            # a plan for the new goal
+                goes_on['planner'] = self.t.plans > plans
             if 'trainer' in case.readers:            # (a huge batch takes a while to read)
                 deadline = time.monotonic() + 15.0
                 while not (self.t.stats and self.t.stats.env_steps > env_steps) and \

@@ -34,7 +34,9 @@ def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = Observa
     judges it so, by its odometry, as on a robot; with a perturbation, goal_error_m is the
     mean true distance from the goal where it did (drifting odometry puts it elsewhere).
     collision_kinds: how many collisions of each kind (collisions.py); commands_changed:
-    the share of steps whose command evasion or the shield changed. keep_failure: also
+    the share of steps whose command evasion or the shield changed; plan_steered: the share
+    of observations that showed the policy a plan's steering point (plan_lookahead > 0)
+    instead of the goal. keep_failure: also
     first_failure, the first episode that did not reach its goal ({'seed', 'outcome',
     'poses', 'goal'}; None if all did), for a picture of it."""
     env = NavTask(world, seed=12345, obs_cfg=obs_cfg, task_cfg=task_cfg, **task)
@@ -63,7 +65,8 @@ def evaluate(policy: Policy, episodes: int, obs_cfg: ObservationConfig = Observa
     result = {'success': counts[outcomes.GOAL] / len(chosen),
               'collision': counts[outcomes.COLLISION] / len(chosen),
               'collision_kinds': kinds,
-              'commands_changed': round(env.changed / max(env.steps, 1), 4)}
+              'commands_changed': round(env.changed / max(env.steps, 1), 4),
+              'plan_steered': round(env.planned / max(env.observed, 1), 4)}
     if keep_failure:
         result['first_failure'] = failure
     if env.perturber is not None:

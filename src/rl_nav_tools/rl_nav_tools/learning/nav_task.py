@@ -88,6 +88,7 @@ class NavTask:
         self._points = [np.zeros((0, 2))] * n_robots   # the last scan's points (the shield)
         self.steps = self.changed = 0    # steps taken, and those whose command evasion or
         #                                  the shield changed (all robots, all episodes)
+        self.observed = self.planned = 0   # observations made, and those steered along a plan
 
     act_dim = 2                 # (linear, angular) velocity commands in [-1, 1]
 
@@ -143,6 +144,8 @@ class NavTask:
                 self.followers[i].take(self.planners[i].plan(pose), 0)
         if self.plan_lookahead > 0:
             steer = self.followers[i].subgoal(pose, self.episodes[i].goal, 0)
+        self.observed += 1
+        self.planned += steer is not None
         obs, distance = self.episodes[i].observe(scan, pose, int(round(o.time * 1e9)), steer)
         return obs, distance, bool(o.contact[i])
 

@@ -41,6 +41,7 @@ from rl_nav_tools.run.stop_validation import ValidationGate
 
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 SIMULATORS = ('sim_node', 'kinematic_sim')
+PLAN_CHOICES = ('none', 'scans', 'map')      # --eval-plan: NavTask's plan_source, or none
 DEFAULT_WORLD = 'random_obstacles'
 # agent_node parameters that runs before 2026-12-22 recorded in summary.json, and the value
 # agent_node now always has: such a run evaluates unchanged when it used that value
@@ -94,6 +95,11 @@ def parse(argv):
     ap.add_argument('--unseen-episodes', type=int, default=100,
                     help='held-out episodes per world family not trained on, evaluated in '
                     'the simulator core after the ROS evaluations; 0 = skip')
+    ap.add_argument('--eval-plan', default='none', choices=PLAN_CHOICES,
+                    help='the unseen-world evaluation steers the policy along global plans '
+                    "(the agent's plan_lookahead, from --eval-agent-param or its default): "
+                    "'scans' made on the robot's own scans as planner_node map_source:=scans "
+                    "does (no map), 'map' on the world's map; 'none' drives for the goal")
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--hidden', default='128,128', help='hidden layer widths')
     ap.add_argument('--nice', type=int, default=5, help='lower the CPU priority of sim and '
@@ -149,6 +155,9 @@ def parse(argv):
         ap.error(f'--validate-episodes ({args.validate_episodes}) must be in '
                  f'[0, {VALIDATION_EPISODES}] and --validate-wait ({args.validate_wait}) '
                  'at least 0')
+    if args.eval_plan != 'none' and plan_lookahead(args.eval_agent_param) <= 0:
+        ap.error(f'--eval-plan {args.eval_plan} needs a plan_lookahead above 0 (the agent '
+                 'ignores plans at 0)')
     if args.world is None and not args.eval_only:
         args.world = DEFAULT_WORLD
     try:
@@ -161,6 +170,23 @@ def parse(argv):
     except ValueError as exc:
         ap.error(str(exc))
     return args
+
+
+def plan_lookahead(eval_agent_param) -> float:
+    """The plan lookahead the evaluations run with: --eval-agent-param's, else the
+    agent's default (m)."""
+    from rl_nav_agent.nodes.agent_params import PARAMS
+    from rl_nav_common.param_table import defaults
+    given = agent_overrides([p for p in eval_agent_param if p.startswith('plan_lookahead:=')])
+    return float(given.get('plan_lookahead', defaults(PARAMS)['plan_lookahead']))
+
+
+def unseen_plan(args) -> dict:
+    """NavTask's plan options of the unseen-world evaluation ({} without --eval-plan)."""
+    if args.eval_plan == 'none':
+        return {}
+    return {'plan_source': args.eval_plan,
+            'plan_lookahead': plan_lookahead(args.eval_agent_param)}
 
 
 def trained_world(args, summary: dict) -> str:
@@ -610,7 +636,8 @@ def main(argv=None):
 def evaluate_unseen(run: pathlib.Path, args, summary: dict):
     """The same policy on the world families it did not train in (all of them after
     training on the mix; simulator core, the first --unseen-episodes held-out seeds of
-    each): unseen_worlds.json and the summary."""
+    each; with --eval-plan, steered along plans made on the robot's own scans or the map,
+    as agent_node is by planner_node): unseen_worlds.json and the summary."""
     if args.unseen_episodes <= 0:
         return
     from rl_nav_tools.learning.core_training import evaluate
@@ -618,16 +645,22 @@ def evaluate_unseen(run: pathlib.Path, args, summary: dict):
     from rl_nav_tools.run.rendering import render_record
     obs_cfg, task_cfg = agent_configs(args.eval_agent_overrides)
     policy = policy_from_checkpoint(run / 'checkpoint.pt', obs_cfg.dim)
+    plan = unseen_plan(args)
+    along = (f", along plans on {'its own scans' if args.eval_plan == 'scans' else 'the map'}"
+             if plan else '')
     results = {}
     for world in (w for w in FAMILIES if w != args.world):
         r = evaluate(policy, args.unseen_episodes, obs_cfg, world, task_cfg,
-                     keep_failure=True)
+                     keep_failure=True, **plan)
         results[world] = {'episodes': args.unseen_episodes, 'success_rate': r['success'],
                           'collision_rate': r['collision'],
                           'timeout_rate': round(max(1.0 - r['success'] - r['collision'],
                                                     0.0), 6),     # never -0.0
                           'collision_kinds': r['collision_kinds'],
-                          'commands_changed': r['commands_changed'], 'failure': None}
+                          'commands_changed': r['commands_changed'],
+                          'plan': args.eval_plan, 'plan_lookahead': plan.get(
+                              'plan_lookahead', 0.0), 'plan_steered': r['plan_steered'],
+                          'failure': None}
         failed = r['first_failure']
         if failed is not None and failed['poses']:     # a picture of the first failure
             name = f"unseen_{world}_{failed['outcome']}_{failed['seed']}.png"
@@ -636,7 +669,7 @@ def evaluate_unseen(run: pathlib.Path, args, summary: dict):
             results[world]['failure'] = {'seed': failed['seed'],
                                          'outcome': failed['outcome'], 'file': name}
         print(f"demo: unseen world {world}: {r['success']:.0%} success, "
-              f"{r['collision']:.0%} collision ({args.unseen_episodes} episodes, core)",
+              f"{r['collision']:.0%} collision ({args.unseen_episodes} episodes, core{along})",
               flush=True)
     (run / 'unseen_worlds.json').write_text(json.dumps(results, indent=2))
     summary['unseen_worlds'] = results

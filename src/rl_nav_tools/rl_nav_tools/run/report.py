@@ -161,8 +161,12 @@ def _unseen(run: pathlib.Path, summary: dict) -> str:
                             f"{f['seed']}") + f"<figcaption>{html.escape(w)}: "
         f"{html.escape(f['outcome'])}, seed {f['seed']}</figcaption></figure>"
         for w, f in ((w, worlds[w].get('failure')) for w in worlds) if f)
+    plans = {w.get('plan', 'none') for w in worlds.values()} - {'none'}
+    made_on = {'scans': "the robot's own scans", 'map': "the world's map"}
+    along = ''.join(f', steered along plans made on {made_on.get(p, html.escape(p))} (demo '
+                    '--eval-plan)' for p in sorted(plans))
     return ('<h2>World families not trained on</h2><p>Same policy, simulator core, '
-            'held-out seeds; collisions by kind: what the robot hit and how '
+            f'held-out seeds{along}; collisions by kind: what the robot hit and how '
             '(learning/collisions.py).</p><table><tr><th>world</th><th>episodes</th>'
             '<th>success</th><th>collision</th><th>timeout</th><th>collisions by kind</th>'
             '</tr>' + rows + '</table>' + ('<h3>The first failure in each family</h3>'
