@@ -54,6 +54,7 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(short_run):
     assert summary['cross_eval']['episodes'] == 2
     cross = json.loads((run / 'cross_eval.json').read_text())
     assert cross['collision_signal'] == 'contact topic'
+    assert summary['eval']['plan_steered'] == cross['plan_steered'] == 0.0   # no planner
     assert cross['seeds'] == json.loads((run / 'eval.json').read_text())['seeds'] == \
         [1_000_000, 1_000_001]                                 # the same held-out episodes
     for name in ('checkpoint.pt', 'metrics.csv', 'learning_curve.png', 'trajectory.png'):
@@ -96,12 +97,18 @@ def test_demo_trains_evaluates_in_both_simulators_and_reevaluates(short_run):
     again = RosProcess('rl_nav_tools', 'demo', args=[
         '--runs', str(tmp_path), '--name', 'short', '--eval-only', '--eval-episodes', '2',
         '--sim', 'kinematic_sim', '--cross-eval', 'none', '--unseen-episodes', '0',
-        '--eval-agent-param', 'evasion_horizon:=2.5'])
+        '--eval-agent-param', 'evasion_horizon:=2.5', '--eval-plan', 'scans'])
     assert again.wait(timeout=300) == 0, again.output()[-3000:]
     after = json.loads((run / 'summary.json').read_text())
     assert 'eval_agent_params' in summary and not summary['eval_agent_params']
-    assert after['eval_agent_params'] == {'evasion_horizon': 2.5}   # as the node read it
-    assert 'evaluations add the agent parameters evasion_horizon:=2.5' in again.output()
+    # as the node read them: --eval-plan's lockstep plan waiting added
+    assert after['eval_agent_params'] == {'evasion_horizon': 2.5, 'plan_timeout': 1.5,
+                                          'plan_wait': 0.3}
+    assert 'evaluations add the agent parameters plan_timeout:=1.5, plan_wait:=0.3, ' \
+        'evasion_horizon:=2.5' in again.output()
+    # planner_node on the robot's own scans beside the evaluation, and its plans steered
+    assert 'planning on /scan' in (run / 'logs' / 'planner.log').read_text()
+    assert after['eval']['plan_steered'] > 0.5, after['eval']
     assert after['env_steps'] == summary['env_steps']          # training figures kept
     assert after['eval_simulator'] == 'kinematic_sim' and after['eval']['episodes'] == 2
     assert 'unseen_worlds' not in after                   # not redone: no stale figures

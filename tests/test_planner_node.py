@@ -19,13 +19,15 @@ pytestmark = pytest.mark.ros
 SEEDS = [1000002, 1000004]        # the policy alone times out on both (1,500 steps)
 # the first 20 held-out mazes: the shipped policy alone times out on these four (400 steps)
 MAZE_TIMEOUTS = [1000003, 1000004, 1000009, 1000015]
-# docs/DEPLOY.md's commands without a map. In real time (5x): the planner keeps up with the
-# robot, as on a robot. In lockstep the simulator steps as fast as the agent answers, and
-# the plans, made beside it, arrive steps late; there two of these four fail one run in two
-SCAN_SIM_ARGS = ['-p', 'world:=maze', '-p', 'publish_map:=false', '-p', 'mode:=realtime',
-                 '-p', 'real_time_factor:=5.0']
+# docs/DEPLOY.md's commands without a map. In lockstep the simulator steps as fast as the
+# agent answers, and plans made beside it would arrive many steps late (two of these four
+# goals were lost one run in two): plan_wait holds a step whose plan is older than
+# plan_timeout (a replan_period and a half) until a fresh one comes, as on a robot in real
+# time
+SCAN_SIM_ARGS = ['-p', 'world:=maze', '-p', 'publish_map:=false']
 SCAN_PLANNER_ARGS = ['-p', 'map_source:=scans']
-SCAN_AGENT_ARGS = ['-p', 'policy_file:=policies/sac_random_obstacles.npz']
+SCAN_AGENT_ARGS = ['-p', 'policy_file:=policies/sac_random_obstacles.npz',
+                   '-p', 'plan_timeout:=1.5', '-p', 'plan_wait:=0.3']
 # docs/DEPLOY.md's plan commands (tests/test_deploy_doc.py checks the page against these)
 SIM_ARGS = ['-p', 'world:=maze_large']
 AGENT_ARGS = ['-p', 'policy_file:=policies/sac_random_obstacles.npz', '-p', 'max_steps:=1500']

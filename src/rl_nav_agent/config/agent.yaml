@@ -13,6 +13,7 @@
     fixed_goal: [0.0, 0.0]
     plan_lookahead: 1.5
     plan_timeout: 0.0
+    plan_wait: 0.0
     sensor_qos: "reliable"
     cmd_vel_type: "twist"
     sync: "stamp"

@@ -188,9 +188,14 @@ class PlanFollower:
     def clear(self):
         self.points, self.stamp_ns = np.zeros((0, 2)), -1
 
+    def fresh(self, now_ns: int, since_ns: int = 0) -> bool:
+        """The last plan (an empty one too: the planner's answer that it has none) was
+        made since since_ns and is no older than timeout_ns at now_ns."""
+        return self.stamp_ns >= since_ns and (self.timeout_ns <= 0
+                                              or now_ns - self.stamp_ns <= self.timeout_ns)
+
     def usable(self, goal, now_ns: int, since_ns: int = 0) -> bool:
-        return (self.lookahead > 0 and len(self.points) > 0 and self.stamp_ns >= since_ns
-                and (self.timeout_ns <= 0 or now_ns - self.stamp_ns <= self.timeout_ns)
+        return (self.lookahead > 0 and len(self.points) > 0 and self.fresh(now_ns, since_ns)
                 and goal is not None and math.hypot(self.points[-1, 0] - goal[0],
                                                     self.points[-1, 1] - goal[1]) <= END_TOLERANCE)
 

@@ -84,6 +84,8 @@ class RobotSession:
     ready: object = None              # a complete step waiting for the batched act
     trajectory: list = field(default_factory=list)
     follower: PlanFollower = field(default_factory=lambda: PlanFollower(0.0, 0))  # off
+    observed: int = 0                 # steps observed, and those steered along a plan
+    steered: int = 0                  # (its lookahead point) instead of the goal
     room: tuple | None = None         # (cells, origin, resolution) of the last map (progress
     #                                   'path'), in the odometry frame
     episode: Episode = field(init=False)
@@ -174,6 +176,8 @@ class RobotSession:
             # on its lockstep timeout before the reset): the episode has not begun yet
             return None
         steer = self.follower.subgoal(step.pose, ep.goal, t, ep.start_ns or 0)  # None: the goal
+        self.observed += 1
+        self.steered += steer is not None
         obs, distance = ep.observe(step.scan, step.pose, t, steer)
         self.trajectory.append(step.pose)
         closed = ep.close_step(obs, distance, step.contact)

@@ -37,6 +37,7 @@ from rl_nav_common.stamps import stamp_ns, time_msg
 from rl_nav_agent.core import outcomes
 from rl_nav_agent.core.plan import PlanFollower
 from rl_nav_agent.core.policy import Policy
+from rl_nav_agent.core.plan_wait import PlanWait
 from rl_nav_agent.core.session import (EpisodeSchedule, Phase, RobotSession,
                                        ended_without_reset, without_reset)
 from rl_nav_agent.core.shield import scan_points
@@ -89,12 +90,6 @@ class AgentNode(Node):
         self.get_logger().info(
             f"{self.mode}: {len(self.robots)} robot(s) {p['robots']}, observation "
             f'{self.obs_cfg.dim} values, policy version {self.policy.version}')
-
-    def _on_map(self, r: RobotSession, cells, origin, resolution: float):
-        r.take_map(cells, origin, resolution)
-        self.get_logger().info(
-            f"{r.ns}progress 'path': rewards from a map of {cells.shape[1]} x "
-            f'{cells.shape[0]} cells of {resolution:g} m', throttle_duration_sec=60.0)
 
     # ---- episodes ---------------------------------------------------------------------
     def _start_idle_robots(self):
@@ -181,6 +176,9 @@ class AgentNode(Node):
             return
         acting = []
         for r in ready:
+            if self.plan_wait.holds(r.name, r.follower, stamp_ns(r.ready['scan'].header.stamp),
+                                    r.episode.start_ns or 0):
+                continue               # acted on when its plan comes (_on_plan)
             entry, r.ready = r.ready, None
             seen = self._observe(r, entry)
             if seen is not None:
@@ -257,16 +255,31 @@ class AgentNode(Node):
 
 def wire_robots(node: AgentNode, p: dict, group):
     """A RobotSession and its RobotIO per name in p['robots'], and a navigate action server
-    per robot with goal_source 'action': (sessions, {name: io}, {name: server})."""
+    per robot with goal_source 'action': (sessions, {name: io}, {name: server}); and the
+    node's PlanWait (plan_wait)."""
     robots, io = [], {}
     follows = p['plan_lookahead'] > 0 and not node.training    # plans subscribed
+    node.plan_wait = PlanWait(p['plan_wait'] if follows else 0.0,
+                              lambda text: node.complaints.warn('plan', text))
+
+    def on_plan(r: RobotSession, points, stamp: int):
+        r.follower.take(points, stamp)
+        if r.ready is not None:          # a step held for it (plan_wait)
+            node._flush_ready()
+
+    def on_map(r: RobotSession, cells, origin, resolution: float):
+        r.take_map(cells, origin, resolution)
+        node.get_logger().info(
+            f"{r.ns}progress 'path': rewards from a map of {cells.shape[1]} x "
+            f'{cells.shape[0]} cells of {resolution:g} m', throttle_duration_sec=60.0)
+
     for name in p['robots']:
         r = RobotSession(name, node.obs_cfg, node.task_cfg)
         r.follower = PlanFollower(p['plan_lookahead'], int(p['plan_timeout'] * 1e9))
         io[name] = RobotIO(node, r.ns, p, lambda e, r=r: node._on_step(r, e),
                            lambda x, y, r=r: node._on_goal(r, x, y), group,
-                           r.follower.take if follows else None,
-                           (lambda c, o, res, r=r: node._on_map(r, c, o, res))
+                           (lambda pts, t, r=r: on_plan(r, pts, t)) if follows else None,
+                           (lambda c, o, res, r=r: on_map(r, c, o, res))
                            if node.task_cfg.progress == 'path' else None)
         if p['goal_source'] == 'parameter':
             r.set_goal(p['fixed_goal'])

@@ -41,6 +41,12 @@ PARAMS = [
           'stale: the policy steers for the goal itself again, s (0 = a plan stays in use '
           'until a newer one comes, the goal changes or the robot is 1 m off it: a lockstep '
           'simulator outruns a planner on loaded cores)', low=0.0),
+    Param('plan_wait', 0.0, 'Lockstep evaluation beside an asynchronous planner (planner_node '
+          'and a lockstep simulator): hold a step whose plan is not fresh (made this episode '
+          'and no older than plan_timeout) for up to this many wall seconds, so that plans '
+          'arrive for the step they were made at, as on a robot in real time '
+          "(core/plan_wait.py); keep it below the simulator's lockstep_timeout; 0 = act at "
+          'once (a robot, a real-time simulator)', low=0.0),
     Param('sensor_qos', 'reliable', "QoS of the scan/odom/contact subscriptions: "
           "'reliable' (lockstep simulators; loses nothing) or 'best_effort' (matches "
           'sensor-QoS publishers of other simulators and robots)',

@@ -41,7 +41,12 @@ from rl_nav_tools.run.stop_validation import ValidationGate
 
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 SIMULATORS = ('sim_node', 'kinematic_sim')
-PLAN_CHOICES = ('none', 'scans', 'map')      # --eval-plan: NavTask's plan_source, or none
+PLAN_CHOICES = ('none', 'scans', 'map')      # --eval-plan: planner_node's map_source, or none
+# --eval-plan: the evaluating agent beside planner_node in lockstep: a plan older than a
+# replan period and a half (planner_node's replan_period, 1 s) is stale, and a step waits up
+# to 0.3 wall s (under the simulators' lockstep_timeout) for a fresh one (core/plan_wait.py)
+PLAN_EVAL_PARAMS = {'plan_timeout': 1.5, 'plan_wait': 0.3}
+PLAN_EVAL_TEXT = ', '.join(f'{k}:={v}' for k, v in PLAN_EVAL_PARAMS.items())
 DEFAULT_WORLD = 'random_obstacles'
 # agent_node parameters that runs before 2026-12-22 recorded in summary.json, and the value
 # agent_node now always has: such a run evaluates unchanged when it used that value
@@ -96,10 +101,12 @@ def parse(argv):
                     help='held-out episodes per world family not trained on, evaluated in '
                     'the simulator core after the ROS evaluations; 0 = skip')
     ap.add_argument('--eval-plan', default='none', choices=PLAN_CHOICES,
-                    help='the unseen-world evaluation steers the policy along global plans '
-                    "(the agent's plan_lookahead, from --eval-agent-param or its default): "
-                    "'scans' made on the robot's own scans as planner_node map_source:=scans "
-                    "does (no map), 'map' on the world's map; 'none' drives for the goal")
+                    help='every evaluation steers the policy along global plans (the '
+                    "agent's plan_lookahead, from --eval-agent-param or its default): "
+                    "'scans' made on the robot's own scans (no map), 'map' on the world's "
+                    'map; planner_node with that map_source runs beside the ROS evaluations '
+                    f'(the agent with {PLAN_EVAL_TEXT} unless given), the same code in the '
+                    "core's family table; 'none' drives for the goal")
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--hidden', default='128,128', help='hidden layer widths')
     ap.add_argument('--nice', type=int, default=5, help='lower the CPU priority of sim and '
@@ -162,8 +169,8 @@ def parse(argv):
         args.world = DEFAULT_WORLD
     try:
         args.agent_overrides = agent_overrides(args.agent_param)
-        args.eval_agent_overrides = eval_overrides(args.agent_overrides,
-                                                   agent_overrides(args.eval_agent_param))
+        args.eval_agent_overrides = with_plans(args, eval_overrides(
+            args.agent_overrides, agent_overrides(args.eval_agent_param)))
         args.trainer_overrides = trainer_overrides(args.trainer_param)
         args.sim_overrides = {**RANDOMISATION.get(args.randomise, {}),
                               **sim_overrides(args.sim_param, args.sim)}
@@ -187,6 +194,25 @@ def unseen_plan(args) -> dict:
         return {}
     return {'plan_source': args.eval_plan,
             'plan_lookahead': plan_lookahead(args.eval_agent_param)}
+
+
+def with_plans(args, overrides: dict) -> dict:
+    """The evaluations' agent parameters with --eval-plan's (PLAN_EVAL_PARAMS) where not
+    given."""
+    return {**PLAN_EVAL_PARAMS, **overrides} if args.eval_plan != 'none' else overrides
+
+
+def start_planner(launcher, args, run: pathlib.Path):
+    """--eval-plan: planner_node (map_source scans or map) for the ROS evaluations, up
+    before the evaluating agent drives."""
+    launcher.start('planner', 'rl_nav_agent', 'planner_node',
+                   ros_args=['-p', f'map_source:={args.eval_plan}'])
+    log = run / 'logs' / 'planner.log'
+    deadline = time.monotonic() + 60.0
+    while not (log.exists() and 'planning on' in log.read_text(errors='replace')):
+        if time.monotonic() > deadline or not launcher.running('planner'):
+            raise RuntimeError(f'planner_node did not start; see {log}')
+        time.sleep(0.2)
 
 
 def trained_world(args, summary: dict) -> str:
@@ -547,8 +573,8 @@ def main(argv=None):
             summary.pop(key, None)
         try:
             args.agent_overrides = trained_overrides(args, summary)
-            args.eval_agent_overrides = eval_overrides(
-                args.agent_overrides, agent_overrides(args.eval_agent_param))
+            args.eval_agent_overrides = with_plans(args, eval_overrides(
+                args.agent_overrides, agent_overrides(args.eval_agent_param)))
         except ValueError as exc:
             raise SystemExit(f'demo: {run}: {exc}') from None
     args.world = trained_world(args, summary)   # --eval-only: the run's, unless --world
@@ -590,6 +616,8 @@ def main(argv=None):
             train(launcher, monitor, args, run, summary)
             if args.sim_overrides:      # evaluated in a clean simulator
                 start_sim(launcher, args.sim, args)
+        if args.eval_plan != 'none':
+            start_planner(launcher, args, run)
         bag = run / 'eval_bag'
         if bag.exists():
             import shutil

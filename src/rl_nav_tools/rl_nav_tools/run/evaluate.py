@@ -5,8 +5,9 @@
     evaluate --checkpoint policies/sac_random_obstacles.npz     # a policy file works too
 
 Needs a running simulator (sim_node) on the same ROS domain. Reports success, collision and
-timeout rates, mean steps and path length, and SPL (success weighted by path length, with
-the straight start-goal distance standing in for the shortest path) as JSON and a table.
+timeout rates, mean steps and path length, SPL (success weighted by path length, with
+the straight start-goal distance standing in for the shortest path) and plan_steered (the
+share of steps steered along a plan, with a planner beside it) as JSON and a table.
 With a reset service at most the 100 held-out seeds are run; with `-p use_reset:=false`
 (a simulator or robot without one) no seed is used and --episodes has no such limit.
 Ctrl-C (SIGINT) stops it with the summary of the episodes finished so far (exit 130).
@@ -121,6 +122,9 @@ def run_evaluation(checkpoint, episodes: int, timeout: float, overrides=None,
             executor.spin_once(timeout_sec=0.2)
         executor.remove_node(probe)
         summary = summarize(probe.results)
+        if summary['episodes']:        # the share of steps a plan steered (plan_lookahead)
+            summary['plan_steered'] = round(sum(r.steered for r in probe.robots) / max(
+                sum(r.observed for r in probe.robots), 1), 4)
         if handle_signals and requested():
             summary['interrupted'] = True
         return summary, probe
