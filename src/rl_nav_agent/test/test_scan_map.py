@@ -1,6 +1,7 @@
 """core/scan_map.py: the grid a robot builds from its own scans marks what it saw (returns
-occupied, the beams' way free, the rest unknown), forgets what moved away, ignores readings
-that are none, and a plan on it goes round a dead end only once the dead end was seen."""
+seen in more than one scan occupied, the beams' way free, the rest unknown), forgets what moved
+away, takes nothing passing for an obstacle, ignores readings that are none, and a plan on
+it goes round a dead end only once the dead end was seen."""
 
 import math
 
@@ -8,11 +9,18 @@ import numpy as np
 import pytest
 
 from rl_nav_agent.core.plan import GridPlanner
-from rl_nav_agent.core.scan_map import MAX_BEAMS, ScanMap
+from rl_nav_agent.core.scan_map import HIT, MAX_BEAMS, OCCUPIED, ScanMap
 
 N = 360
 ANGLE_MIN, INC = -math.pi, 2 * math.pi / N
 RANGE_MAX = 3.5
+SEEN = math.ceil(OCCUPIED / HIT - 1e-9)     # scans of a return that make it an obstacle
+
+
+def see(grid, ranges, pose, times: int = SEEN):
+    """The robot standing at pose, taking the same scan `times` times."""
+    for _ in range(times):
+        grid.add(ranges, ANGLE_MIN, INC, RANGE_MAX, pose)
 
 
 def wall_scan(pose, x_wall: float) -> np.ndarray:
@@ -33,7 +41,9 @@ def test_returns_are_occupied_the_beams_way_free_and_the_rest_unknown():
     grid = ScanMap.around((0.0, 0.0), (5.0, 0.0))
     assert grid.origin == pytest.approx((-4.0, -4.0))
     assert grid.cells().shape == (80, 130) and (grid.cells() == -1).all()
-    grid.add(wall_scan((0.0, 0.0, 0.0), 2.05), ANGLE_MIN, INC, RANGE_MAX, (0.0, 0.0, 0.0))
+    see(grid, wall_scan((0.0, 0.0, 0.0), 2.05), (0.0, 0.0, 0.0), SEEN - 1)
+    assert cell(grid, 2.05, 0.0) == -1 and cell(grid, 1.0, 0.0) == 0    # not yet: a passer?
+    see(grid, wall_scan((0.0, 0.0, 0.0), 2.05), (0.0, 0.0, 0.0), 1)
     assert cell(grid, 2.05, 0.0) == 100 and cell(grid, 2.05, 1.0) == 100
     assert cell(grid, 1.0, 0.0) == 0 and cell(grid, -2.0, 0.5) == 0     # seen free
     assert cell(grid, 3.0, 0.0) == -1                                    # behind the wall
@@ -41,7 +51,7 @@ def test_returns_are_occupied_the_beams_way_free_and_the_rest_unknown():
     # the same wall seen from a turned pose lands in the same cells (odometry frame)
     turned = ScanMap.around((0.0, 0.0), (5.0, 0.0))
     pose = (0.5, 0.2, 0.7)
-    turned.add(wall_scan(pose, 2.05), ANGLE_MIN, INC, RANGE_MAX, pose)
+    see(turned, wall_scan(pose, 2.05), pose)
     assert cell(turned, 2.05, 0.0) == 100 and cell(turned, 1.0, 0.0) == 0
 
 
@@ -50,12 +60,26 @@ def test_a_moving_obstacle_is_forgotten_once_beams_pass_where_it_was():
     r = np.full(N, np.inf)
     ahead = N // 2                                   # the beam at angle 0
     r[ahead - 2:ahead + 3] = 1.5                     # a small disc 1.5 m ahead
-    grid.add(r, ANGLE_MIN, INC, RANGE_MAX, (0.0, 0.0, 0.0))
+    see(grid, r, (0.0, 0.0, 0.0))                    # standing there
     assert cell(grid, 1.5, 0.0) == 100
     gone = np.full(N, np.inf)
     for _ in range(4):                               # it moved away: the beams go on
         grid.add(gone, ANGLE_MIN, INC, RANGE_MAX, (0.0, 0.0, 0.0))
     assert cell(grid, 1.5, 0.0) == 0
+
+
+def test_an_obstacle_passing_through_leaves_no_trace():
+    """A disc 0.2 m wide crossing the robot's view 1.5 m ahead, a cell (0.1 m) of its way
+    in each scan (1 m/s): no cell it passed is an obstacle."""
+    grid = ScanMap.around((0.0, 0.0), (3.0, 0.0))
+    for k in range(-6, 7):
+        y = 0.1 * k
+        a = ANGLE_MIN + INC * np.arange(N)
+        r = np.full(N, np.inf)
+        near = np.abs(1.5 * np.tan(a) - y) < 0.1
+        r[near & (np.cos(a) > 0.9)] = 1.5
+        grid.add(r, ANGLE_MIN, INC, RANGE_MAX, (0.0, 0.0, 0.0))
+    assert not (grid.cells() == 100).any()
 
 
 def test_readings_that_are_none_add_nothing_and_dense_scans_are_thinned():
@@ -68,8 +92,9 @@ def test_readings_that_are_none_add_nothing_and_dense_scans_are_thinned():
     a = ANGLE_MIN + (2 * math.pi / n) * np.arange(n)
     with np.errstate(divide='ignore'):
         r = np.where(np.cos(a) > 1e-9, 2.05 / np.cos(a), np.inf)
-    dense.add(np.where(r < RANGE_MAX, r, np.inf), ANGLE_MIN, 2 * math.pi / n, RANGE_MAX,
-              (0.0, 0.0, 0.0))
+    for _ in range(SEEN):
+        dense.add(np.where(r < RANGE_MAX, r, np.inf), ANGLE_MIN, 2 * math.pi / n, RANGE_MAX,
+                  (0.0, 0.0, 0.0))
     assert cell(dense, 2.05, 0.0) == 100 and cell(dense, 1.0, 0.5) == 0
     with pytest.raises(ValueError, match='resolution'):
         ScanMap((0, 0), (1, 1), resolution=0.0)
@@ -92,7 +117,7 @@ def test_a_plan_on_the_scan_map_goes_round_a_dead_end_once_it_was_seen():
     with np.errstate(divide='ignore', invalid='ignore'):
         r = np.where(np.cos(a) > 1e-9, 2.0 / np.cos(a), np.inf)
         r = np.where(np.abs(r * np.sin(a)) <= 1.0, r, np.inf)
-    grid.add(r, ANGLE_MIN, INC, RANGE_MAX, (0.0, 0.0, 0.0))
+    see(grid, r, (0.0, 0.0, 0.0))
     around = plan()
     assert np.abs(around[:, 1]).max() > 1.0                 # past the wall's end
 
@@ -103,7 +128,7 @@ def test_a_plan_on_the_scan_map_goes_round_a_dead_end_once_it_was_seen():
 
 def test_the_box_grows_with_a_robot_near_its_edge_and_keeps_what_it_saw():
     grid = ScanMap.around((0.0, 0.0), (1.0, 0.0), margin=2.0)
-    grid.add(wall_scan((0.0, 0.0, 0.0), 1.55), ANGLE_MIN, INC, RANGE_MAX, (0.0, 0.0, 0.0))
+    see(grid, wall_scan((0.0, 0.0, 0.0), 1.55), (0.0, 0.0, 0.0))
     before = grid.cells().copy()
     assert grid.holds((0.0, 0.0), 1.0) and not grid.holds((-1.5, 0.0), 1.0)
     assert not grid.cover((0.0, 0.0))                        # well inside: unchanged

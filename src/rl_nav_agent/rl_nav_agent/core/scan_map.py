@@ -8,8 +8,12 @@ a plan on this grid runs through what the robot has not seen yet and around what
     cells = grid.cells()      # nav_msgs/OccupancyGrid's layout: 100, 0 (seen free), -1
 
 Each scan adds HIT to the cell of every return and takes MISS off every cell its beams
-crossed, the score held to [LOW, HIGH]; a cell is occupied from OCCUPIED on. A wall seen once
-is an obstacle; a moving obstacle's old cells are cleared by the beams that later pass them.
+crossed, the score held to [LOW, HIGH]; a cell is occupied from OCCUPIED on, so a return must
+come back in a second scan: a wall in view is an obstacle from its second scan on, a mover
+that passes a cell within a scan leaves none there (among crowds, plans on a grid that took
+a single return for an obstacle led the robot round the discs' traces:
+docs/EXPERIMENTS.md), and a moving obstacle's old cells are cleared by the beams that later
+pass them.
 Pure NumPy (core/plan.py's GridPlanner plans on cells()).
 """
 
@@ -19,7 +23,7 @@ import math
 
 import numpy as np
 
-HIT, MISS = 1.0, 0.4
+HIT, MISS = 0.3, 0.4
 LOW, HIGH, OCCUPIED = -2.0, 3.0, 0.5
 MAX_BEAMS = 2048           # beams drawn of a scan (a denser one is thinned evenly)
 MAX_REACH = 8.0            # m of each beam drawn (a longer-range lidar's far returns are not)
