@@ -14,7 +14,7 @@ that passes a cell within a scan leaves none there (among crowds, plans on a gri
 a single return for an obstacle led the robot round the discs' traces:
 docs/EXPERIMENTS.md), and a moving obstacle's old cells are cleared by the beams that later
 pass them.
-Pure NumPy (core/plan.py's GridPlanner plans on cells()).
+Pure NumPy; plan() plans on cells() with core/plan.py's GridPlanner.
 """
 
 from __future__ import annotations
@@ -22,6 +22,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+from rl_nav_agent.core.plan import GridPlanner
 
 HIT, MISS = 0.3, 0.4
 LOW, HIGH, OCCUPIED = -2.0, 3.0, 0.5
@@ -100,6 +102,14 @@ class ScanMap:
         self.score[miss] -= MISS
         self.score[hits] += HIT + MISS * np.isin(hits, miss)   # a return's cell: no miss
         np.clip(self.score, LOW, HIGH, out=self.score)
+
+    def plan(self, goal, start, robot_radius: float) -> tuple[np.ndarray, str | None]:
+        """A plan on what the grid holds now (core/plan.py's GridPlanner at the grid's
+        resolution): (points from start to goal, None), or (no points, why none)."""
+        planner = GridPlanner(self.cells(), self.origin, self.resolution, robot_radius,
+                              self.resolution)
+        problem = planner.set_goal(goal)
+        return (np.zeros((0, 2)) if problem else planner.plan(start)), problem
 
     def cells(self) -> np.ndarray:
         """int8 [row, column]: 100 occupied, 0 seen free, -1 not seen."""

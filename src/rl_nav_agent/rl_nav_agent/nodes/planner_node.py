@@ -196,15 +196,13 @@ class PlannerNode(Node):
 
     def _plan(self, xy, t: int):
         if self.scans:
-            self.planner = GridPlanner(self.grid.cells(), self.grid.origin,
-                                       self.grid.resolution, self.p['robot_radius'],
-                                       self.p['resolution'])
-            problem = self.planner.set_goal(self.goal)
+            points, problem = self.grid.plan(self.goal, xy, self.p['robot_radius'])
             if problem:
                 self._warn('plan', problem + ': no plan (the agent steers for the goal)')
-                self._publish(np.zeros((0, 2)), t)
+                self._publish(points, t)
                 return
-        points = self.planner.plan(xy)
+        else:
+            points = self.planner.plan(xy)
         if len(points) == 0:
             self._warn('plan', f'no free path from ({xy[0]:.2f}, {xy[1]:.2f}) to the goal '
                        f'({self.goal[0]:.2f}, {self.goal[1]:.2f})')

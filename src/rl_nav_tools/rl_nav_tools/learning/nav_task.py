@@ -135,10 +135,8 @@ class NavTask:
             grid.add(ranges, self.lidar.angle_min, self.lidar.angle_increment,
                      self.lidar.range_max, pose)
             if len(self.trajectories[i]) % REPLAN_STEPS == 1:
-                planner = GridPlanner(grid.cells(), grid.origin, grid.resolution,
-                                      self.sim.robot_cfg.radius)
-                planned = planner.set_goal(self.episodes[i].goal) is None
-                self.followers[i].take(planner.plan(pose) if planned else np.zeros((0, 2)), 0)
+                points, _ = grid.plan(self.episodes[i].goal, pose, self.sim.robot_cfg.radius)
+                self.followers[i].take(points, 0)
         if self.planners[i] is not None:
             if len(self.trajectories[i]) % REPLAN_STEPS == 1:
                 self.followers[i].take(self.planners[i].plan(pose), 0)

@@ -162,9 +162,6 @@ def parse(argv):
         ap.error(f'--validate-episodes ({args.validate_episodes}) must be in '
                  f'[0, {VALIDATION_EPISODES}] and --validate-wait ({args.validate_wait}) '
                  'at least 0')
-    if args.eval_plan != 'none' and plan_lookahead(args.eval_agent_param) <= 0:
-        ap.error(f'--eval-plan {args.eval_plan} needs a plan_lookahead above 0 (the agent '
-                 'ignores plans at 0)')
     if args.world is None and not args.eval_only:
         args.world = DEFAULT_WORLD
     try:
@@ -176,16 +173,17 @@ def parse(argv):
                               **sim_overrides(args.sim_param, args.sim)}
     except ValueError as exc:
         ap.error(str(exc))
+    if args.eval_plan != 'none' and plan_lookahead(args.eval_agent_overrides) <= 0:
+        ap.error(f'--eval-plan {args.eval_plan} needs a plan_lookahead above 0 (the agent '
+                 'ignores plans at 0)')
     return args
 
 
-def plan_lookahead(eval_agent_param) -> float:
-    """The plan lookahead the evaluations run with: --eval-agent-param's, else the
-    agent's default (m)."""
+def plan_lookahead(overrides: dict) -> float:
+    """The plan lookahead of agent_node run with these parameter overrides (m)."""
     from rl_nav_agent.nodes.agent_params import PARAMS
     from rl_nav_common.param_table import defaults
-    given = agent_overrides([p for p in eval_agent_param if p.startswith('plan_lookahead:=')])
-    return float(given.get('plan_lookahead', defaults(PARAMS)['plan_lookahead']))
+    return float({**defaults(PARAMS), **overrides}['plan_lookahead'])
 
 
 def unseen_plan(args) -> dict:
@@ -193,7 +191,7 @@ def unseen_plan(args) -> dict:
     if args.eval_plan == 'none':
         return {}
     return {'plan_source': args.eval_plan,
-            'plan_lookahead': plan_lookahead(args.eval_agent_param)}
+            'plan_lookahead': plan_lookahead(args.eval_agent_overrides)}
 
 
 def with_plans(args, overrides: dict) -> dict:
