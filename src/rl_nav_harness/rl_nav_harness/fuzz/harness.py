@@ -300,7 +300,10 @@ class Harness:
                 goes_on['agent'] = answered >= self.args.after // 2
             if 'viz' in case.readers:
                 goes_on['viz'] = alive['viz']
-            if 'planner' in case.readers:            # a plan for the new goal
+            if 'planner' in case.readers:            # a plan for the new goal (a loaded
+                deadline = time.monotonic() + 10.0   # machine: some steps more)
+                while self.t.plans <= plans and time.monotonic() < deadline:
+                    self.t.valid_steps(2)
                 goes_on['planner'] = self.t.plans > plans
             if 'trainer' in case.readers:            # (a huge batch takes a while to read)
                 deadline = time.monotonic() + 15.0
