@@ -34,22 +34,31 @@ AGENT_ARGS = ['-p', 'policy_file:=policies/sac_random_obstacles.npz', '-p', 'max
 
 
 @contextlib.contextmanager
-def plan_stack(node, sim_args, planner_args, agent_args, seeds, started, timeout):
-    """sim_node, planner_node and, once the planner has logged `started` (the stack's order,
-    as docs/DEPLOY.md starts it: the planner is up before the agent drives), agent_node on
-    `seeds`; yields (plans, results, planner, agent) once every episode has ended, and
-    stops the three however the checks end."""
+def plan_stack(node, sim_args, planner_args, agent_args, seeds, started, timeout,
+               agent_first=False):
+    """sim_node, planner_node and, once the planner has logged `started` (as docs/DEPLOY.md
+    starts the stack: the planner is up before the agent drives), agent_node on `seeds`;
+    with agent_first the agent before the planner (its plan_wait waits for a planner
+    before its first episode, which the test checks); yields (plans, results, planner,
+    agent) once every episode has ended, and stops the three however the checks end."""
     plans, results = [], []
     node.create_subscription(Path, 'plan', plans.append, LATCHED)
     node.create_subscription(EpisodeResult, 'episode_results', results.append, STREAM)
     sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=sim_args)
-    planner = RosProcess('rl_nav_agent', 'planner_node', ros_args=planner_args)
-    agent = None
+    planner = agent = None
     try:
+        if agent_first:
+            agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+                *agent_args, '-p', f'episode_seeds:={seeds}', '-p', f'episodes:={len(seeds)}'])
+            wait_for(lambda: 'waiting for a planner on /plan' in agent.output(), 60.0,
+                     message=f'the agent waiting for a planner\n{agent.output()[-2000:]}')
+            assert not results
+        planner = RosProcess('rl_nav_agent', 'planner_node', ros_args=planner_args)
         wait_for(lambda: started in planner.output(), 60.0,
                  message=f'the planner starting\n{planner.output()[-2000:]}')
-        agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
-            *agent_args, '-p', f'episode_seeds:={seeds}', '-p', f'episodes:={len(seeds)}'])
+        if agent is None:
+            agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+                *agent_args, '-p', f'episode_seeds:={seeds}', '-p', f'episodes:={len(seeds)}'])
         wait_for(lambda: len(results) >= len(seeds), timeout,
                  message=f'{len(seeds)} episodes\n{agent.output()[-2000:]}\n'
                  f'{planner.output()[-2000:]}')
@@ -95,11 +104,15 @@ def test_the_agent_follows_the_planners_plan_to_goals_it_cannot_find_alone(ros_p
 def test_with_map_source_scans_the_planner_needs_no_map_and_leads_out_of_mazes(ros_probe):
     """sim_node without its map message; planner_node plans on the grid it builds from
     scan and odom: the shipped policy reaches the goals of the four mazes it times out in
-    alone (tests/test_plan_following.py's MAZE_TIMEOUTS, in the core)."""
+    alone (tests/test_plan_following.py's MAZE_TIMEOUTS, in the core). The agent is
+    started first: with plan_wait it begins no episode before the planner is there (in
+    lockstep a whole episode passed before a planner started beside it was discovered)."""
     with plan_stack(ros_probe.node, SCAN_SIM_ARGS, SCAN_PLANNER_ARGS, SCAN_AGENT_ARGS,
-                    MAZE_TIMEOUTS, 'planning on /scan', 300.0) as (plans, results, planner, _):
+                    MAZE_TIMEOUTS, 'planning on /scan', 300.0, agent_first=True) as (
+                        plans, results, planner, agent):
         assert all(r.outcome == EpisodeResult.OUTCOME_GOAL_REACHED for r in results), \
-            ([(r.world_seed, r.outcome, r.steps) for r in results], planner.output()[-3000:])
+            ([(r.world_seed, r.outcome, r.steps) for r in results], planner.output()[-3000:],
+             agent.output())
         assert 'no free path' not in planner.output()
         made = [p for p in plans if p.poses]
         assert len(made) >= 5 and {p.header.frame_id for p in made} == {'odom'}

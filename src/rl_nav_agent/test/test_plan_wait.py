@@ -55,5 +55,21 @@ def test_without_an_answer_it_gives_up_once_and_says_so_until_the_next_plan():
     assert len(said) == 1
 
 
+def test_a_plan_that_comes_stale_after_giving_up_is_waited_on_again():
+    """A planner that fell behind (its plan for step 2 came at step 5): the steps wait for
+    it again, and it catches up with the simulator held."""
+    clock, said = Clock(), []
+    wait = PlanWait(0.3, said.append, clock)
+    follower = PlanFollower(1.5, int(1.5 * S))
+    assert wait.holds('', follower, 2 * S)
+    clock.now += 0.31
+    assert not wait.holds('', follower, 2 * S) and len(said) == 1     # given up
+    assert not wait.holds('', follower, 4 * S)
+    follower.take([(0.0, 0.0)], 2 * S)                     # late: stale at step 5
+    assert wait.holds('', follower, 5 * S)                 # waits for the planner again
+    follower.take([(0.0, 0.0)], 5 * S)                     # caught up
+    assert not wait.holds('', follower, 5 * S)
+
+
 def test_zero_never_waits():
     assert not PlanWait(0.0, clock=Clock()).holds('', PlanFollower(1.5, 0), 10 * S)

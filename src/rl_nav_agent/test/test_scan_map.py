@@ -136,3 +136,30 @@ def test_the_box_grows_with_a_robot_near_its_edge_and_keeps_what_it_saw():
     assert grid.holds((-1.5, -1.8), 1.0) and grid.cells().shape[0] > before.shape[0]
     assert cell(grid, 1.55, 0.0) == 100 and cell(grid, 0.5, 0.0) == 0   # kept where it was
     assert (grid.cells() != -1).sum() == (before != -1).sum()
+
+
+def test_a_way_that_leads_out_of_the_box_is_found_by_growing_it():
+    """A wall at x = 1.5 seen across the whole box (|y| <= 2) between the robot and the goal:
+    no way inside the box, but its ends lie outside it, unseen. The plan grows the box and
+    goes round; the wall it saw is kept."""
+    start, goal = (0.0, 0.0), (3.0, 0.0)
+    grid = ScanMap.around(start, goal, margin=2.0)
+    see(grid, wall_scan((0.0, 0.0, 0.0), 1.5), (0.0, 0.0, 0.0))
+    assert cell(grid, 1.55, 1.9) == 100 and cell(grid, 1.55, -1.9) == 100
+    rows = grid.rows
+    points, problem = grid.plan(goal, start, 0.18)
+    assert problem is None and len(points) and np.abs(points[:, 1]).max() > 2.0
+    assert grid.rows > rows and cell(grid, 1.55, 0.0) == 100
+    assert tuple(points[-1]) == goal
+
+
+def test_a_robot_walled_in_grows_the_box_a_bounded_number_of_times():
+    grid = ScanMap.around((0.0, 0.0), (3.0, 0.0), margin=2.0)
+    see(grid, np.full(N, 1.0), (0.0, 0.0, 0.0))               # a ring about the robot
+    shape = grid.cells().shape
+    points, problem = grid.plan((3.0, 0.0), (0.0, 0.0), 0.18)
+    assert problem is None and len(points) == 0
+    grown = grid.cells().shape
+    assert grown[0] > shape[0] and grown[1] > shape[1]
+    assert len(grid.plan((3.0, 0.0), (0.0, 0.0), 0.18)[0]) == 0
+    assert grid.cells().shape == grown                         # not again

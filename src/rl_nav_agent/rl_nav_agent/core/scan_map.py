@@ -30,6 +30,7 @@ LOW, HIGH, OCCUPIED = -2.0, 3.0, 0.5
 MAX_BEAMS = 2048           # beams drawn of a scan (a denser one is thinned evenly)
 MAX_REACH = 8.0            # m of each beam drawn (a longer-range lidar's far returns are not)
 MARGIN = 4.0               # m about the start and goal: the box a plan may use
+GROWTHS = 2                # times a box that holds no way to the goal is grown by MARGIN
 
 
 class ScanMap:
@@ -41,6 +42,7 @@ class ScanMap:
         self.cols = max(int(math.ceil(size[0] / resolution)), 1)
         self.rows = max(int(math.ceil(size[1] / resolution)), 1)
         self.score = np.zeros(self.rows * self.cols)
+        self.growths_left = GROWTHS       # plan() may grow the box this many times more
         self._steps = None
 
     @classmethod
@@ -61,17 +63,21 @@ class ScanMap:
         if self.holds(xy, inset):
             return False
         res = self.resolution
-        left = max(math.ceil((self.origin[0] - (xy[0] - margin)) / res), 0)
-        below = max(math.ceil((self.origin[1] - (xy[1] - margin)) / res), 0)
-        right = max(math.ceil((xy[0] + margin - self.origin[0]) / res) - self.cols, 0)
-        above = max(math.ceil((xy[1] + margin - self.origin[1]) / res) - self.rows, 0)
+        self._grow(max(math.ceil((self.origin[0] - (xy[0] - margin)) / res), 0),
+                   max(math.ceil((self.origin[1] - (xy[1] - margin)) / res), 0),
+                   max(math.ceil((xy[0] + margin - self.origin[0]) / res) - self.cols, 0),
+                   max(math.ceil((xy[1] + margin - self.origin[1]) / res) - self.rows, 0))
+        return True
+
+    def _grow(self, left: int, below: int, right: int, above: int):
+        """Unseen cells added on each side, the score kept where it was."""
+        res = self.resolution
         grid = np.zeros((self.rows + below + above, self.cols + left + right))
         grid[below:below + self.rows, left:left + self.cols] = self.score.reshape(
             self.rows, self.cols)
         self.origin = (self.origin[0] - left * res, self.origin[1] - below * res)
         self.rows, self.cols = grid.shape
         self.score = grid.ravel()
-        return True
 
     def _flat(self, x, y):
         i = np.floor((x - self.origin[0]) / self.resolution).astype(np.int64)
@@ -105,11 +111,23 @@ class ScanMap:
 
     def plan(self, goal, start, robot_radius: float) -> tuple[np.ndarray, str | None]:
         """A plan on what the grid holds now (core/plan.py's GridPlanner at the grid's
-        resolution): (points from start to goal, None), or (no points, why none)."""
-        planner = GridPlanner(self.cells(), self.origin, self.resolution, robot_radius,
-                              self.resolution)
-        problem = planner.set_goal(goal)
-        return (np.zeros((0, 2)) if problem else planner.plan(start)), problem
+        resolution): (points from start to goal, None), or (no points, why none). When what
+        the robot has seen closes every way inside the box, the way may lead out of it (a
+        maze's corridor round the box's edge): the box is grown by MARGIN on every side and
+        the plan made again, GROWTHS times in the grid's life at most (a goal walled in
+        does not grow it without end)."""
+        while True:
+            planner = GridPlanner(self.cells(), self.origin, self.resolution, robot_radius,
+                                  self.resolution)
+            problem = planner.set_goal(goal)
+            if problem:
+                return np.zeros((0, 2)), problem
+            points = planner.plan(start)
+            if len(points) or self.growths_left == 0:
+                return points, None
+            self.growths_left -= 1
+            edge = int(math.ceil(MARGIN / self.resolution))
+            self._grow(edge, edge, edge, edge)
 
     def cells(self) -> np.ndarray:
         """int8 [row, column]: 100 occupied, 0 seen free, -1 not seen."""

@@ -118,7 +118,8 @@ class AgentNode(Node):
                     f"{r.ns}waiting for a{' new' if r.goal else ''} goal on "
                     f"{self.resolve_topic_name(r.ns + 'goal_pose')} (no reset service)",
                     throttle_duration_sec=10.0)
-        elif client.service_is_ready():  # else retried by the timer
+        elif client.service_is_ready() and (self.plan_wait.wait_s <= 0   # else retried
+                                            or self.io[r.name].planner_up()):   # by the timer
             seed = self.schedule.next_seed()
             if seed is None:
                 r.phase = Phase.DONE
@@ -259,8 +260,8 @@ def wire_robots(node: AgentNode, p: dict, group):
     node's PlanWait (plan_wait)."""
     robots, io = [], {}
     follows = p['plan_lookahead'] > 0 and not node.training    # plans subscribed
-    node.plan_wait = PlanWait(p['plan_wait'] if follows else 0.0,
-                              lambda text: node.complaints.warn('plan', text))
+    node.plan_wait = PlanWait(p['plan_wait'] if follows else 0.0, lambda text: (
+        node.get_logger().warning(text, throttle_duration_sec=p['warn_period'])))
 
     def on_plan(r: RobotSession, points, stamp: int):
         r.follower.take(points, stamp)

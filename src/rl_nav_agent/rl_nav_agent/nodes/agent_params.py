@@ -45,8 +45,9 @@ PARAMS = [
           'and a lockstep simulator): hold a step whose plan is not fresh (made this episode '
           'and no older than plan_timeout) for up to this many wall seconds, so that plans '
           'arrive for the step they were made at, as on a robot in real time '
-          "(core/plan_wait.py); keep it below the simulator's lockstep_timeout; 0 = act at "
-          'once (a robot, a real-time simulator)', low=0.0),
+          "(core/plan_wait.py), and begin no episode before a first plan has come; keep it "
+          "below the simulator's lockstep_timeout; 0 = act at once (a robot, a real-time "
+          'simulator)', low=0.0),
     Param('sensor_qos', 'reliable', "QoS of the scan/odom/contact subscriptions: "
           "'reliable' (lockstep simulators; loses nothing) or 'best_effort' (matches "
           'sensor-QoS publishers of other simulators and robots)',

@@ -18,7 +18,11 @@ With map_source 'scans' there is no map: each scan is added, at the odometry of 
 to a grid of the node's own (core/scan_map.py: a box about the robot and the goal, unknown
 space free), begun at the first odometry stamped from the goal's stamp on (a simulator's
 reset stamps its new goal: what came before was the last episode's; a goal stamped 0, or
-far ahead of odometry in another clock, takes what comes next), again when odometry goes
+far ahead of odometry in another clock, takes what comes next). Scans stamped at the goal's
+stamp are not drawn: a reset publishes the new episode's first scan and odometry at the
+stamp of the old one's last, and either may arrive first (the old maze's walls would be
+drawn into the new one). The plan made at the goal's stamp is made again at the next
+odometry, from where the robot is for certain. The grid is begun again when odometry goes
 back in time (a reset), and grown, keeping what it holds, when the robot nears the box's
 edge. Each plan is made on what the robot has seen so far: round the dead ends it has met,
 straight through what it has not (the lidar taken to sit at the odometry frame's child,
@@ -128,14 +132,16 @@ class PlannerNode(Node):
 
     def _on_scan(self, msg: LaserScan):
         t = stamp_ns(msg.header.stamp)
-        if t >= self.goal_ns:
-            self._add_scan(self.sync.add('scan', t, msg))
+        if t > self.goal_ns:        # at the goal's stamp: the last episode's scan, or the
+            self._add_scan(self.sync.add('scan', t, msg))    # new one's first (not drawn)
 
     def _add_scan(self, step: dict | None):
         """A scan with its odometry (core/step_sync.py's LatestSync) into this goal's grid."""
         if step is None or self.grid is None:
             return
         scan, odom = step['scan'], step['odom']
+        if stamp_ns(scan.header.stamp) <= self.goal_ns:    # waited for odometry since
+            return                                          # before the goal came
         problem, _ = scan_problem(scan.ranges, scan.angle_min, scan.angle_max,
                                   scan.angle_increment, scan.range_min, scan.range_max)
         if problem:
@@ -191,6 +197,7 @@ class PlannerNode(Node):
                 self.grid.cover(self.pose[0])       # a robot near the box's edge: grown
             self._add_scan(self.sync.add('odom', t, msg))
         if self.ready and (self.last_plan_ns is None or t < self.last_plan_ns
+                           or self.last_plan_ns <= self.goal_ns < t
                            or t - self.last_plan_ns >= self.p['replan_period'] * 1e9):
             self._plan((position.x, position.y), t)
 

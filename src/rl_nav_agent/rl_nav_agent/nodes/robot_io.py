@@ -52,9 +52,9 @@ class RobotIO:
                                      qos)
         node.create_subscription(PoseStamped, ns + 'goal_pose',
                                  lambda m: self._on_goal(m, on_goal), LATCHED)
-        if on_plan is not None:
-            node.create_subscription(Path, ns + 'plan',
-                                     lambda m: self._on_plan(m, on_plan), PLAN)
+        self.plans_heard = 0
+        self.plan_sub = None if on_plan is None else node.create_subscription(
+            Path, ns + 'plan', lambda m: self._on_plan(m, on_plan), PLAN)
         if on_map is not None:
             node.create_subscription(OccupancyGrid, ns + 'map',
                                      lambda m: self._on_map(m, on_map), LATCHED)
@@ -107,7 +107,21 @@ class RobotIO:
                                skipped=False)
         return True
 
+    def planner_up(self) -> bool:
+        """Whether a plan has come (plans not subscribed: True): a planner is up and hears
+        the robot. With plan_wait an episode begins only then: in lockstep a whole episode
+        can pass before a planner started beside it has discovered the simulator and the
+        agent (a lockstep simulator steps on its timeout meanwhile, and the planner plans
+        from that odometry)."""
+        if self.plan_sub is None or self.plans_heard:
+            return True
+        self.node.get_logger().info(f'{self.ns}waiting for a planner on '
+                                    f'{self.plan_sub.topic_name} (plan_wait > 0)',
+                                    throttle_duration_sec=10.0)
+        return False
+
     def _on_plan(self, msg: Path, on_plan):
+        self.plans_heard += 1
         frame = msg.header.frame_id
         if self.odom_frame and frame != self.odom_frame:
             self._complain('plan', f"frame '{frame}' is not odometry's '{self.odom_frame}' "
