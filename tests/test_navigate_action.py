@@ -21,6 +21,7 @@ from rl_nav_msgs.action import NavigateToGoal
 pytestmark = pytest.mark.ros
 R = NavigateToGoal.Result
 STREAM = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
+FEEDBACK = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 STAMPED = ['-p', 'cmd_vel_type:=twist_stamped']
 
 
@@ -29,6 +30,12 @@ class Navigator:
         self.client = ActionClient(probe.node, NavigateToGoal, 'navigate_to_goal')
         self.feedback, self.odom, self.cmds = [], [], []
         self.lock = threading.Lock()
+        # feedback read from the action's own topic: rclpy's ActionClient drops feedback it
+        # takes after the goal's result (it forgets the goal's feedback callback then), and
+        # on loaded cores the result was taken before the last 5 feedback messages were
+        probe.node.create_subscription(NavigateToGoal.Impl.FeedbackMessage,
+                                       'navigate_to_goal/_action/feedback',
+                                       lambda m: self.feedback.append(m.feedback), FEEDBACK)
         probe.node.create_subscription(Odometry, 'odom', self.odom.append, STREAM)
         probe.node.create_subscription(TwistStamped, 'cmd_vel', self.cmds.append, STREAM)
 
@@ -46,7 +53,7 @@ class Navigator:
         # (once in a fresh-clone CI run, the first goal after start-up). Asked again then,
         # the server takes the new goal (pre-empting the old if it ran): 3 tries of 8 s
         for attempt in range(3):
-            future = self.client.send_goal_async(goal, feedback_callback=self._feedback)
+            future = self.client.send_goal_async(goal)
             try:
                 handle = wait_for(lambda: future.done() and future.result(), 8.0,
                                   message='the goal accepted')
@@ -56,9 +63,6 @@ class Navigator:
                     raise
         assert handle.accepted
         return handle
-
-    def _feedback(self, msg):
-        self.feedback.append(msg.feedback)
 
     def feedback_covers(self, metres: float) -> bool:
         """At least 3 feedback messages, whose remaining distance fell by over metres."""
@@ -98,7 +102,7 @@ def test_navigate_to_goal_through_an_action_client(ros_probe):
         assert done.outcome == R.OUTCOME_GOAL_REACHED, (done, agent.output()[-2000:])
         assert done.distance_remaining <= 0.35 and done.navigation_time.sec >= 1
         # feedback every 0.5 s of sim time; the result travels on another channel and
-        # can be taken before the last feedback messages are (once 5 of about 10 were)
+        # can come before the last feedback messages do
         wait_for(lambda: nav.feedback_covers(1.0), 10.0, message=lambda: (
             f'feedback covering 1 m: {[f.distance_remaining for f in nav.feedback]}'))
         # 3. a new goal pre-empts the old one; the robot drives on to the new one
