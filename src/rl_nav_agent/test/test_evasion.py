@@ -1,5 +1,6 @@
 """core/evasion.py: a command that would meet a moving object is turned into one that keeps
-clear of it and of the walls; everything else passes unchanged."""
+clear of it and of the walls (backing off where nothing ahead does); everything else passes
+unchanged."""
 
 import numpy as np
 import pytest
@@ -87,6 +88,20 @@ def test_the_way_out_keeps_clear_of_the_walls():
     assert changed
     x, y, t = evasion.rollout(np.array([(v, w)]), evasion.STATIC_HORIZON)
     assert np.abs(y).max() <= 0.6 - RADIUS - evasion.WALL_MARGIN + 1e-9
+
+
+def test_a_disc_crossing_close_ahead_in_a_corridor_is_backed_away_from():
+    # 0.9 m between the walls, a disc 1.2 m ahead at 0.5 m/s: standing still it strikes
+    # the robot, turning aside meets a wall; backing off keeps clear of both
+    corridor = [((-3, -0.45), (4, -0.45)), ((-3, 0.45), (4, 0.45)), ((4, -0.45), (4, 0.45))]
+    centre, velocity = (1.2, 0.0), (-0.5, 0.0)
+    scan, tracked = tracked_disc(centre, velocity, segments=corridor)
+    assert closest_approach((0.0, 0.0), centre, velocity) < 0
+    v, w, changed = evasion.evade(V, 0.0, tracked, scan, RADIUS, HORIZON, V, W)
+    assert changed and -evasion.REVERSE_SHARE * V - 1e-9 <= v < 0
+    assert closest_approach((v, w), centre, velocity) > 0.1
+    x, y, t = evasion.rollout(np.array([(v, w)]), evasion.STATIC_HORIZON)
+    assert np.abs(y).max() <= 0.45 - RADIUS - evasion.WALL_MARGIN + 1e-9
 
 
 def test_the_task_applies_it_when_on_and_the_episode_tracks_without_motion_inputs():

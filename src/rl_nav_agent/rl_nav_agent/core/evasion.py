@@ -6,7 +6,9 @@ the scan shows moving (core/motion.py `track`: a small surface matched with the 
 steps back, faster than MOVING) at its present velocity. The command is kept when the
 robot's disc (the task's collision_distance) keeps MARGIN of free space from every moving
 object over the roll-out. Otherwise the robot takes the command of a fan (SPEEDS speeds
-from 0 to the top one x TURNS turn rates across +-the top one) nearest the commanded one
+from 0 to the top one and REVERSE backwards to REVERSE_SHARE of it, x TURNS turn rates
+across +-the top one: backing off is the way out of a disc crossing close ahead, which
+neither stopping nor turning gives; docs/EXPERIMENTS.md) nearest the commanded one
 that keeps that space and, over its first STATIC_HORIZON s, keeps WALL_MARGIN from every
 other return within REACH (walls, still objects); when none does, the one of those clear
 of the walls that keeps farthest from the movers (getting out of a disc's way, which
@@ -34,11 +36,14 @@ SAME_SIZE = 0.05        # m: an object whose half chord changed more than this s
 #                         face coming into view moves its centre): taken to be still
 STEP = 0.1              # s between the roll-out's checks
 SPEEDS, TURNS = 6, 11
+REVERSE, REVERSE_SHARE = 2, 0.5   # speeds backwards, to this share of the top speed
 
 
 def fan(max_v: float, max_w: float) -> np.ndarray:
-    """(SPEEDS * TURNS, 2) commands (v, w) the robot may take instead."""
-    v = np.linspace(0.0, max_v, SPEEDS)
+    """((SPEEDS + REVERSE) * TURNS, 2) commands (v, w) the robot may take instead."""
+    back = REVERSE_SHARE * max_v
+    v = np.concatenate([np.linspace(0.0, max_v, SPEEDS),
+                        -np.linspace(back / REVERSE, back, REVERSE)])
     w = np.linspace(-max_w, max_w, TURNS)
     return np.stack(np.meshgrid(v, w, indexing='ij'), -1).reshape(-1, 2)
 
