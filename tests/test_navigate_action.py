@@ -6,7 +6,6 @@ at once, a goal behind a wall ends without a collision and says why, and a simul
 stops publishing ends the goal."""
 
 import math
-import threading
 import time
 
 import pytest
@@ -29,7 +28,6 @@ class Navigator:
     def __init__(self, probe):
         self.client = ActionClient(probe.node, NavigateToGoal, 'navigate_to_goal')
         self.feedback, self.odom, self.cmds = [], [], []
-        self.lock = threading.Lock()
         # feedback read from the action's own topic: rclpy's ActionClient drops feedback it
         # takes after the goal's result (it forgets the goal's feedback callback then), and
         # on loaded cores the result was taken before the last 5 feedback messages were

@@ -46,19 +46,20 @@ def plan_stack(node, sim_args, planner_args, agent_args, seeds, started, timeout
     node.create_subscription(EpisodeResult, 'episode_results', results.append, STREAM)
     sim = RosProcess('rl_nav_sim', 'sim_node', ros_args=sim_args)
     planner = agent = None
+
+    def start_agent():
+        return RosProcess('rl_nav_agent', 'agent_node', ros_args=[
+            *agent_args, '-p', f'episode_seeds:={seeds}', '-p', f'episodes:={len(seeds)}'])
     try:
         if agent_first:
-            agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
-                *agent_args, '-p', f'episode_seeds:={seeds}', '-p', f'episodes:={len(seeds)}'])
+            agent = start_agent()
             wait_for(lambda: 'waiting for a planner on /plan' in agent.output(), 60.0,
                      message=f'the agent waiting for a planner\n{agent.output()[-2000:]}')
             assert not results
         planner = RosProcess('rl_nav_agent', 'planner_node', ros_args=planner_args)
         wait_for(lambda: started in planner.output(), 60.0,
                  message=f'the planner starting\n{planner.output()[-2000:]}')
-        if agent is None:
-            agent = RosProcess('rl_nav_agent', 'agent_node', ros_args=[
-                *agent_args, '-p', f'episode_seeds:={seeds}', '-p', f'episodes:={len(seeds)}'])
+        agent = agent or start_agent()
         wait_for(lambda: len(results) >= len(seeds), timeout,
                  message=f'{len(seeds)} episodes\n{agent.output()[-2000:]}\n'
                  f'{planner.output()[-2000:]}')

@@ -131,17 +131,15 @@ class PlannerNode(Node):
         self._prepare()
 
     def _on_scan(self, msg: LaserScan):
-        t = stamp_ns(msg.header.stamp)
-        if t > self.goal_ns:        # at the goal's stamp: the last episode's scan, or the
-            self._add_scan(self.sync.add('scan', t, msg))    # new one's first (not drawn)
+        self._add_scan(self.sync.add('scan', stamp_ns(msg.header.stamp), msg))
 
     def _add_scan(self, step: dict | None):
         """A scan with its odometry (core/step_sync.py's LatestSync) into this goal's grid."""
         if step is None or self.grid is None:
             return
         scan, odom = step['scan'], step['odom']
-        if stamp_ns(scan.header.stamp) <= self.goal_ns:    # waited for odometry since
-            return                                          # before the goal came
+        if stamp_ns(scan.header.stamp) <= self.goal_ns:    # the last episode's, or, at
+            return                                          # the goal's stamp, either's
         problem, _ = scan_problem(scan.ranges, scan.angle_min, scan.angle_max,
                                   scan.angle_increment, scan.range_min, scan.range_max)
         if problem:
