@@ -10,12 +10,15 @@ behind, struck while stopped). --evasion-horizons evaluates each run at each of 
 agent `evasion_horizon` values (core/evasion.py; a row per run and value) instead of the
 run's own. --plan scans steers each policy along plans made on nothing but its own scans
 (core/scan_map.py, as planner_node's map_source scans; --plan map: on the world's map),
---plan-lookahead m along them (the agent's plan_lookahead).
+--plan-lookahead m along them (the agent's plan_lookahead), --rotate-to-plan turning in
+place towards them beyond that angle (the agent's rotate_to_plan, core/rotation_shim.py).
 
     python benchmarks/unseen_worlds.py runs/d200s0 runs/d200s1 runs/d200s2
     python benchmarks/unseen_worlds.py policies/sac_random_obstacles.npz   # a policy file
     python benchmarks/unseen_worlds.py runs/mixed_lat_s0 --evasion-horizons 0,2.5
     python benchmarks/unseen_worlds.py runs/mixed_s0 --evasion-horizons 2.5 --plan scans
+    python benchmarks/unseen_worlds.py runs/mixed_s0 --evasion-horizons 2.5 --plan scans \
+        --rotate-to-plan 1.57
 """
 
 import argparse
@@ -48,6 +51,9 @@ def main():
                     help='steer along plans made on the robot\'s own scans or on the map')
     ap.add_argument('--plan-lookahead', type=float, default=1.5,
                     help='m along the plan (agent plan_lookahead)')
+    ap.add_argument('--rotate-to-plan', type=float, default=None,
+                    help="rad: turn in place towards a plan's steering point beyond it "
+                    "(agent rotate_to_plan; default the run's)")
     args = ap.parse_args()
     plan = {} if args.plan == 'none' else {'plan_lookahead': args.plan_lookahead,
                                            'plan_source': args.plan}
@@ -63,11 +69,15 @@ def main():
             run = path if h is None else f'{path} (evasion {h:g} s)'
             if plan:
                 run += f' (plans on {args.plan}, {args.plan_lookahead:g} m)'
+            if args.rotate_to_plan is not None:
+                task_cfg = dataclasses.replace(task_cfg, rotate_to_plan=args.rotate_to_plan)
+                run += f' (turning to the plan beyond {args.rotate_to_plan:g} rad)'
             for world in worlds:
                 result = evaluate(policy, args.episodes, obs_cfg, world=world,
                                   task_cfg=task_cfg, **plan)
                 print(json.dumps({'run': run, 'world': world, 'episodes': args.episodes,
                                   'evasion_horizon': task_cfg.evasion_horizon,
+                                  'rotate_to_plan': task_cfg.rotate_to_plan,
                                   'plan': args.plan, **result}),
                       flush=True)
                 rows.setdefault(run, {})[world] = result

@@ -34,6 +34,7 @@
     max_angular_velocity: 2.0
     shield_radius: 0.0
     evasion_horizon: 0.0
+    rotate_to_plan: 0.0
     footprint_margin: 0.0
     transition_queue_depth: 1000
     transition_readers: 1

@@ -82,6 +82,25 @@ def test_an_obstacle_passing_through_leaves_no_trace():
     assert not (grid.cells() == 100).any()
 
 
+def test_a_wall_the_robot_drives_along_stays_an_obstacle():
+    """A wall's face along y = 0.45 (inside a row of cells) beside a robot driving along
+    y = 0, as in a maze's corridor: the beams that reach far along it cross its cells at a
+    grazing angle just short of their own returns; the wall stays occupied wherever it was
+    seen, with no gap a plan could run through (half its cells were lost before)."""
+    grid = ScanMap.around((0.0, 0.0), (6.0, 0.0))
+    for x in np.arange(0.0, 6.0, 0.05):                # 0.5 m/s, a scan every 0.1 s
+        a = ANGLE_MIN + INC * np.arange(N)
+        with np.errstate(divide='ignore'):
+            r = np.where(np.sin(a) > 1e-9, 0.45 / np.sin(a), np.inf)
+        grid.add(np.where(r < RANGE_MAX, r, np.inf), ANGLE_MIN, INC, RANGE_MAX, (x, 0.0, 0.0))
+    c = grid.cells()
+    row = int((0.45 - grid.origin[1]) / grid.resolution)
+    columns = [int((x - grid.origin[0]) / grid.resolution) for x in np.arange(0.0, 6.0, 0.1)]
+    wall = c[row, columns] == 100
+    assert wall.all(), f'the wall lost {int((~wall).sum())} of its {len(wall)} cells'
+    assert cell(grid, 3.0, 0.0) == 0 and cell(grid, 3.0, 0.3) == 0   # the corridor free
+
+
 def test_readings_that_are_none_add_nothing_and_dense_scans_are_thinned():
     grid = ScanMap.around((0.0, 0.0), (3.0, 0.0))
     grid.add(np.full(N, np.nan), ANGLE_MIN, INC, RANGE_MAX, (0.0, 0.0, 0.0))

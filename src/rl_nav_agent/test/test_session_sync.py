@@ -215,3 +215,22 @@ def test_the_command_evades_what_the_sessions_scans_show_coming():
         commands[horizon] = r.command(np.array([1.0, 0.0]), None)
     assert commands[0.0] == (0.5, 0.0)                      # off: the action's command
     assert commands[2.5] != (0.5, 0.0) and abs(commands[2.5][1]) > 0.1   # on: it turns away
+
+
+def test_the_command_turns_in_place_towards_a_plan_behind_the_robot():
+    # agent_node's path: a plan (core/plan.py's follower, as the agent's /plan subscription
+    # fills it) that leads back behind the robot; with rotate_to_plan the session's command
+    # for a full-speed action is a turn in place towards it, without the action's command
+    from rl_nav_agent.core.plan import PlanFollower
+    commands = {}
+    for angle in (0.0, 1.57):
+        r = session(rotate_to_plan=angle)
+        r.follower = PlanFollower(1.5, 0)
+        r.begin_reset(0.0)
+        r.reset_done(1, (5.0, 0.0), (0.0, 0.0), 1, 0, keep_goal=False)
+        r.follower.take([(0.0, 0.0), (-2.0, 0.0), (-2.0, 3.0), (5.0, 0.0)], 0)
+        seen = r.observe(step(0.0, 0.0))
+        r.act(seen.obs, seen.distance, np.array([1.0, 0.0]), -1.0, 1)
+        commands[angle] = r.command(np.array([1.0, 0.0]), None)
+    assert commands[0.0] == (0.5, 0.0)                      # off: the action's command
+    assert commands[1.57][0] == 0.0 and abs(commands[1.57][1]) == 2.0   # on: turning in place

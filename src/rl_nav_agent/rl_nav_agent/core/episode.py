@@ -14,6 +14,7 @@ import numpy as np
 from rl_nav_agent.core.motion import closing_speeds, lateral_of, track
 from rl_nav_agent.core.observation import ObservationConfig, build_observation, scan_sectors
 from rl_nav_agent.core.passages import passage_sectors
+from rl_nav_agent.core.rotation_shim import nearest_return, turn_direction
 from rl_nav_agent.core.task import StepOutcome, TaskConfig, evaluate_step
 from rl_nav_agent.core.trail import trail_features
 
@@ -61,6 +62,7 @@ class Episode:
         self.episode_id = -1
         self.potential = None
         self.tracked = self.scan = None
+        self.turn = 0
 
     def start(self, episode_id: int, goal, stamp_ns: int | None):
         """stamp_ns: sim time the episode starts at; None = at its first observation."""
@@ -81,6 +83,8 @@ class Episode:
         self.tracked = None         # the last scan's tracked objects (motion.track) and
         self.scan = None            # that scan, for evasion (core/evasion.py)
         self.trail = []             # (x, y) of every observation so far (trail_radius)
+        self.turn = 0               # turning in place towards the plan: -1, 0, +1
+        #                             (rotate_to_plan, core/rotation_shim.py)
         self.potential = None       # xy -> path length to the goal, m (progress 'path')
         self.last_path = None       # (the potential, its value) at the last observation
 
@@ -127,6 +131,9 @@ class Episode:
         if c.trail_radius > 0:
             trail = trail_features(self.trail, pose, c.trail_radius)
             self.trail.append((float(pose[0]), float(pose[1])))
+        if self.task_cfg.rotate_to_plan > 0:
+            self.turn = turn_direction(pose, steer, self.task_cfg.rotate_to_plan, self.turn,
+                                       nearest_return(scan))
         obs = build_observation(sectors, pose, self.goal if steer is None else steer,
                                 self.last_action, c, motion, passages, trail)
         if self.task_cfg.progress == 'path' and self.potential is not None:

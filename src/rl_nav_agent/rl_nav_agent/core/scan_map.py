@@ -7,11 +7,13 @@ a plan on this grid runs through what the robot has not seen yet and around what
     grid.add(ranges, angle_min, angle_increment, range_max, pose)    # each scan
     cells = grid.cells()      # nav_msgs/OccupancyGrid's layout: 100, 0 (seen free), -1
 
-Each scan adds HIT to the cell of every return and takes MISS off every cell its beams
-crossed, the score held to [LOW, HIGH]; a cell is occupied from OCCUPIED on, so a return must
-come back in a second scan: a wall in view is an obstacle from its second scan on, a mover
-that passes a cell within a scan leaves none there (among crowds, plans on a grid that took
-a single return for an obstacle led the robot round the discs' traces:
+Each scan adds HIT to the cell of every return and takes MISS off every other cell its
+beams crossed, but for those next to a return (a beam grazing a wall crosses the wall's
+cells short of its own return: a maze's wall along the robot's way was wiped out and
+planned through), the score held to [LOW, HIGH]; a cell is occupied from OCCUPIED on, so a
+return must come back in a second scan: a wall in view is an obstacle from its second scan
+on, a mover that passes a cell within a scan leaves none there (among crowds, plans on a
+grid that took a single return for an obstacle led the robot round the discs' traces:
 docs/EXPERIMENTS.md), and a moving obstacle's old cells are cleared by the beams that later
 pass them.
 Pure NumPy; plan() plans on cells() with core/plan.py's GridPlanner.
@@ -105,9 +107,20 @@ class ScanMap:
         miss = np.unique(self._flat((pose[0] + c[:, None] * t)[crossed],
                                     (pose[1] + s[:, None] * t)[crossed]))
         hits = np.unique(self._flat(pose[0] + c[hit] * r[hit], pose[1] + s[hit] * r[hit]))
+        # no miss next to a return: a beam that grazes a wall crosses the wall's cells just
+        # short of its own return, and would wipe out what the beams that hit them found
+        miss = miss[~np.isin(miss, self._around(hits), assume_unique=True)]
         self.score[miss] -= MISS
-        self.score[hits] += HIT + MISS * np.isin(hits, miss)   # a return's cell: no miss
+        self.score[hits] += HIT
         np.clip(self.score, LOW, HIGH, out=self.score)
+
+    def _around(self, flat: np.ndarray) -> np.ndarray:
+        """The cells flat (flat indices) and their eight neighbours inside the grid."""
+        j, i = np.divmod(flat, self.cols)
+        dj, di = (a.ravel() for a in np.mgrid[-1:2, -1:2])
+        jj, ii = j[:, None] + dj[None, :], i[:, None] + di[None, :]
+        inside = (jj >= 0) & (jj < self.rows) & (ii >= 0) & (ii < self.cols)
+        return np.unique((jj * self.cols + ii)[inside])
 
     def plan(self, goal, start, robot_radius: float) -> tuple[np.ndarray, str | None]:
         """A plan on what the grid holds now (core/plan.py's GridPlanner at the grid's

@@ -192,10 +192,11 @@ class RobotSession:
         self.episode.act(obs, distance, action, log_prob, math.nan, version)
 
     def command(self, action, points) -> tuple[float, float]:
-        """The (v, w) to send for the policy's action: the task's mapping, evasion of what
-        the episode's last scan showed moving, the shield over points (core/task.py)."""
+        """The (v, w) to send for the policy's action: the task's mapping (or a turn in place
+        towards the plan), evasion of what the episode's last scan showed moving, the shield
+        over points (core/task.py)."""
         return shielded_command(self.task_cfg, action, points, self.episode.tracked,
-                                self.episode.scan)
+                                self.episode.scan, self.episode.turn)
 
     def next_sequence(self) -> int:
         self.sequence += 1

@@ -6,10 +6,11 @@ reward = progress_weight * (previous goal distance - goal distance)
          - step_cost          every step
 or, with reward 'sparse' (as in the HER study): 0 when the goal is reached, -1 otherwise,
 and - collision_penalty on contact as well.
-The action mapping can end in evasion (evasion_horizon > 0, core/evasion.py), which turns
-a command that would meet a moving object within that horizon into one that keeps clear,
-and in a safety shield (shield_radius > 0, core/shield.py) that slows the robot where the
-scan shows it could not stop in time.
+The action mapping can begin with a turn in place towards the plan (rotate_to_plan > 0,
+core/rotation_shim.py: Episode.turn), and end in evasion (evasion_horizon > 0,
+core/evasion.py), which turns a command that would meet a moving object within that
+horizon into one that keeps clear, and in a safety shield (shield_radius > 0,
+core/shield.py) that slows the robot where the scan shows it could not stop in time.
 Truncation (time limit) is kept apart from termination: learners bootstrap through it.
 A collision comes from the simulator's contact signal when it has one, else from the scan
 (any valid range closer than collision_distance).
@@ -62,6 +63,8 @@ class TaskConfig:
     progress: str = 'straight'         # the progress term's distance: 'straight' or 'path'
     evasion_horizon: float = 0.0       # s a command is rolled out against moving objects
     #                                    (core/evasion.py); 0 = off
+    rotate_to_plan: float = 0.0        # rad off the heading a plan's steering point makes
+    #                                    the robot turn in place (core/rotation_shim.py); 0 = off
 
     def __post_init__(self):
         if self.reward not in REWARDS:
@@ -76,6 +79,9 @@ class TaskConfig:
         if not (math.isfinite(self.evasion_horizon) and 0 <= self.evasion_horizon <= 10):
             raise ValueError('evasion_horizon must be in [0, 10] s, got '
                              f'{self.evasion_horizon!r}')
+        if not (math.isfinite(self.rotate_to_plan) and 0 <= self.rotate_to_plan <= math.pi):
+            raise ValueError(f'rotate_to_plan must be in [0, pi] rad, got '
+                             f'{self.rotate_to_plan!r}')
         if not (math.isfinite(self.footprint_margin) and self.footprint_margin >= 0):
             raise ValueError(f'footprint_margin must be >= 0 m, got {self.footprint_margin!r}')
 
@@ -170,13 +176,16 @@ def action_to_command(cfg: TaskConfig, action) -> tuple[float, float]:
     return v, a1 * cfg.max_angular_velocity
 
 
-def shielded_command(cfg: TaskConfig, action, points, tracked=None,
-                     scan=None) -> tuple[float, float]:
-    """action_to_command, then evasion (core/evasion.py) when evasion_horizon > 0, then the
-    safety shield (core/shield.py) when shield_radius > 0; points: the step's scan_points;
-    tracked, scan: the step's tracked objects (Episode.tracked) and its LaserScan fields.
-    (v, w)."""
+def shielded_command(cfg: TaskConfig, action, points, tracked=None, scan=None,
+                     turn: int = 0) -> tuple[float, float]:
+    """action_to_command, or a turn in place at the top turn rate when turn (Episode.turn,
+    core/rotation_shim.py) is -1 or +1; then evasion (core/evasion.py) when evasion_horizon
+    > 0, then the safety shield (core/shield.py) when shield_radius > 0; points: the
+    step's scan_points; tracked, scan: the step's tracked objects (Episode.tracked) and its
+    LaserScan fields. (v, w)."""
     v, w = action_to_command(cfg, action)
+    if turn:
+        v, w = 0.0, math.copysign(cfg.max_angular_velocity, turn)
     if cfg.evasion_horizon > 0 and tracked is not None:
         v, w, _ = evasion.evade(v, w, tracked, scan, cfg.collision_distance,
                                 cfg.evasion_horizon, cfg.max_linear_velocity,

@@ -4,6 +4,7 @@ core configs built from them."""
 from __future__ import annotations
 
 import dataclasses
+import math
 
 from rl_nav_common.param_table import Param
 from rl_nav_agent.core.observation import ObservationConfig
@@ -106,6 +107,11 @@ PARAMS = [
           'that would come within 0.23 m of one is turned into the nearest command of a fan '
           'that keeps clear of them and of the walls (core/evasion.py); 0 = off',
           low=0.0, high=10.0),
+    Param('rotate_to_plan', 0.0, 'Rotation shim: while the policy steers along a plan, a '
+          'steering point more than this (rad) off the heading turns the robot in place '
+          'towards it at max_angular_velocity, until within half of it, before evasion and '
+          'the shield (core/rotation_shim.py, as Nav2\'s RotationShimController); 0 = off',
+          low=0.0, high=math.pi),
     Param('footprint_margin', 0.0, "How much the robot's footprint radius exceeds the one "
           'the policy was trained for, m: the policy sees every scan range this much '
           'shorter (docs/ROBUSTNESS.md; 0 = as trained)', low=0.0, high=1.0),

@@ -86,8 +86,8 @@ class NavTask:
         self.trajectories = [[] for _ in range(n_robots)]
         self.transitions = [None] * n_robots    # each robot's last Transition (HER's poses)
         self._points = [np.zeros((0, 2))] * n_robots   # the last scan's points (the shield)
-        self.steps = self.changed = 0    # steps taken, and those whose command evasion or
-        #                                  the shield changed (all robots, all episodes)
+        self.steps = self.changed = 0    # steps taken, and those whose command the turn,
+        #                                  evasion or the shield changed (all robots and episodes)
         self.observed = self.planned = 0   # observations made, and those steered along a plan
 
     act_dim = 2                 # (linear, angular) velocity commands in [-1, 1]
@@ -183,8 +183,9 @@ class NavTask:
             episode.act(obs, distance, actions[i], 0.0, math.nan, 0)
             action = np.clip(actions[i], -1.0, 1.0)
             commands[i] = shielded_command(self.task_cfg, action, self._points[i],
-                                           episode.tracked, episode.scan)
-            if self.task_cfg.evasion_horizon > 0 or self.task_cfg.shield_radius > 0:
+                                           episode.tracked, episode.scan, episode.turn)
+            if (self.task_cfg.evasion_horizon > 0 or self.task_cfg.shield_radius > 0
+                    or self.task_cfg.rotate_to_plan > 0):
                 self.changed += bool(np.any(commands[i] != action_to_command(self.task_cfg,
                                                                              action)))
         self.steps += self.n_robots
